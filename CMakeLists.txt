@@ -1,0 +1,74 @@
+# demfem: coupled DEM–FEM model of the dynamic triaxial section.
+cmake_minimum_required(VERSION 3.16)
+
+# Release unless asked otherwise (deal.II would default to Debug).
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Debug or Release")
+endif()
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+deal_ii_initialize_cached_variables()
+
+project(demfem LANGUAGES C CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(DEMFEM_NATIVE "Optimise for the build machine (-march=native)" ON)
+option(DEMFEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DEMFEM_BUILD_BENCHMARKS "Build the benchmarks in tests/bench" ON)
+
+foreach(feature MPI TRILINOS HDF5)
+  if(NOT DEAL_II_WITH_${feature})
+    message(FATAL_ERROR "deal.II must be built with ${feature}")
+  endif()
+endforeach()
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# deal.II links the MPI build of HDF5; every module uses the same one.
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "the MPI build of HDF5 is needed (Debian: libhdf5-openmpi-dev, pulled in by libdeal.ii-dev)")
+endif()
+# The interpreter that runs the plot scripts: Debian's python3 carries
+# python3-matplotlib and python3-numpy.
+find_program(DEMFEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT DEMFEM_PYTHON)
+  find_program(DEMFEM_PYTHON NAMES python3 REQUIRED)
+endif()
+
+# Optimisation for every target (deal.II's own flags follow on the targets
+# that use it).
+set(DEMFEM_WARNINGS -Wall -Wextra -Wpedantic)
+set(DEMFEM_OPTIMISE $<$<CONFIG:Release>:-O3>)
+if(DEMFEM_NATIVE)
+  list(APPEND DEMFEM_OPTIMISE $<$<CONFIG:Release>:-march=native>)
+endif()
+add_compile_options(${DEMFEM_OPTIMISE})
+if(DEMFEM_SANITIZE)
+  add_compile_options(-g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The one place deal.II is attached to a target (9.4 has no imported target;
+# from 9.5 on this becomes target_link_libraries(<t> dealii::dealii)).
+function(demfem_use_deal_ii target)
+  # deal.II's flags carry -g; it only slows the build of deal.II-heavy files.
+  string(REPLACE " -g " " " DEAL_II_CXX_FLAGS " ${DEAL_II_CXX_FLAGS} ")
+  deal_ii_setup_target(${target})
+endfunction()
+
+function(demfem_module_flags target)
+  target_compile_options(${target} PRIVATE ${DEMFEM_WARNINGS})
+endfunction()
+
+enable_testing()
+
+add_subdirectory(dem)
+add_subdirectory(fem)
+add_subdirectory(coupling)
+add_subdirectory(cases)
+add_subdirectory(tests)

@@ -1,0 +1,39 @@
+# Test suite: GoogleTest executables registered with ctest, one folder per module.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# demfem_add_tests(<label> [USES_DEAL_II] <libraries...>): every test_*.cc in
+# the calling folder becomes one executable; its TESTs are registered with
+# ctest under <label>.
+function(demfem_add_tests label)
+  cmake_parse_arguments(arg "USES_DEAL_II" "" "" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
+  foreach(source ${sources})
+    get_filename_component(name ${source} NAME_WE)
+    set(target ${label}_${name})
+    add_executable(${target} ${source})
+    target_link_libraries(${target} ${arg_UNPARSED_ARGUMENTS} GTest::gtest GTest::gtest_main)
+    if(arg_USES_DEAL_II)
+      demfem_use_deal_ii(${target})
+    endif()
+    target_compile_definitions(${target} PRIVATE
+      DEMFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      DEMFEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${target}
+      DISCOVERY_MODE PRE_TEST
+      PROPERTIES LABELS ${label}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endforeach()
+endfunction()
+
+add_subdirectory(dem)
+if(TARGET fem)
+  add_subdirectory(fem)
+endif()
+if(TARGET coupling)
+  add_subdirectory(coupling)
+endif()
+add_subdirectory(cases)
+if(DEMFEM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

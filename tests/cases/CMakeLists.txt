@@ -1,0 +1,1 @@
+demfem_add_tests(case USES_DEAL_II cases)

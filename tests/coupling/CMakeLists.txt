@@ -1,0 +1,1 @@
+demfem_add_tests(coupling USES_DEAL_II coupling)

@@ -1,0 +1,1 @@
+demfem_add_tests(fem USES_DEAL_II fem)
