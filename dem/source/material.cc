@@ -29,8 +29,7 @@ namespace dem
             "density = " + value(m.density) + " must be > 0 (kg/m^3)");
     require(std::isfinite(m.young_modulus) && m.young_modulus > 0,
             where,
-            "young modulus = " + value(m.young_modulus) +
-              " must be > 0 (Pa)");
+            "young modulus = " + value(m.young_modulus) + " must be > 0 (Pa)");
     require(std::isfinite(m.poisson_ratio) && m.poisson_ratio > -1 &&
               m.poisson_ratio < 0.5,
             where,

@@ -31,16 +31,16 @@ namespace dem
    * r_a + r_b − |x_b − x_a|; coincident centres give the normal +x.
    */
   inline ContactGeometry
-  disk_disk_contact(const Vec2 &center_a,
+  disk_disk_contact(const Vec2  &center_a,
                     const double radius_a,
-                    const Vec2 &center_b,
+                    const Vec2  &center_b,
                     const double radius_b)
   {
     ContactGeometry g;
-    const Vec2   d        = center_b - center_a;
-    const double distance = norm(d);
-    g.normal              = distance > 0.0 ? (1.0 / distance) * d : Vec2{1, 0};
-    g.overlap             = radius_a + radius_b - distance;
+    const Vec2      d        = center_b - center_a;
+    const double    distance = norm(d);
+    g.normal   = distance > 0.0 ? (1.0 / distance) * d : Vec2{1, 0};
+    g.overlap  = radius_a + radius_b - distance;
     g.point    = center_a + (radius_a - 0.5 * g.overlap) * g.normal;
     g.radius_a = radius_a;
     g.radius_b = radius_b;

@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""Backbone curve, modulus reduction and damping of an amplitude sweep
+(DESIGN.md §2.6 item 7).
+
+    /usr/bin/python3 plot_backbone.py SWEEP_DIR --output-dir DIR
+
+Reads SWEEP_DIR/backbone.csv and SWEEP_DIR/model.json and writes
+DIR/backbone.png (loop tips and the fitted hyperbola), DIR/modulus_reduction.png
+(G/G_max against γ, log axis) and DIR/damping.png (D against γ).
+"""
+
+import argparse
+import os
+
+from plot_common import (
+    draw_backbone,
+    draw_damping,
+    draw_modulus_reduction,
+    output_directory,
+    plt,
+    read_sweep,
+    run,
+    save,
+)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("sweep", metavar="SWEEP_DIR", help="sweep directory")
+    parser.add_argument("--output-dir", required=True, metavar="DIR")
+    args = parser.parse_args()
+
+    backbone, model = read_sweep(args.sweep)
+    directory = output_directory(args.output_dir)
+    for name, draw, title in (
+        ("backbone.png", draw_backbone, "Backbone curve (Hardin–Drnevich fit)"),
+        ("modulus_reduction.png", draw_modulus_reduction, "Modulus reduction"),
+        ("damping.png", draw_damping, "Damping ratio"),
+    ):
+        figure, ax = plt.subplots(figsize=(6.5, 4.8), constrained_layout=True)
+        draw(ax, backbone, model)
+        ax.set_title(title)
+        ax.legend(fontsize="small")
+        save(figure, os.path.join(directory, name))
+
+
+if __name__ == "__main__":
+    run(main)

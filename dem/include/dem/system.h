@@ -1,0 +1,399 @@
+#ifndef dem_system_h
+#define dem_system_h
+
+#include <dem/contact_geometry.h>
+#include <dem/contact_law.h>
+#include <dem/material.h>
+#include <dem/particle_store.h>
+#include <dem/wall.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace dem
+{
+  /// Limits of the stability guard (DESIGN.md §2.5; README "Stability").
+  struct StabilityLimits
+  {
+    /// Largest overlap allowed, as a fraction of the smaller semi-minor
+    /// axis (radius) of the two bodies.
+    double max_overlap_fraction = 0.1;
+    /// Largest distance a particle may move in one step, as a fraction of
+    /// its semi-minor axis (radius).
+    double max_step_fraction = 0.05;
+  };
+
+  struct SystemParameters
+  {
+    Vec2 gravity{0.0, -9.81};
+    /// Δt in s; 0 selects safety × the stable time step.
+    double time_step = 0.0;
+    /// f in Δt = f · min(Δt_R, 2 sqrt(m* / K_max)) (DESIGN.md §2.5).
+    double time_step_safety = 0.2;
+    /// Overlap, as a fraction of the smallest radius, at which K_max of the
+    /// spring limit is evaluated.
+    double reference_overlap_fraction = 0.05;
+    /// Verlet skin in m; 0 selects 0.3 × the smallest semi-minor axis.
+    double neighbor_skin = 0.0;
+    /// Spatial sort of the particles every this many neighbour rebuilds
+    /// (0: never).
+    unsigned int      sort_interval = 10;
+    ContactParameters contact;
+    StabilityLimits   stability;
+  };
+
+  /// The time-step limits of §2.5, computed from the particles.
+  struct TimeStepLimits
+  {
+    double rayleigh = 0;
+    double spring   = 0;
+    double safety   = 0.2;
+
+    /// min(Δt_R, spring limit).
+    double
+    critical() const
+    {
+      return rayleigh < spring ? rayleigh : spring;
+    }
+
+    /// The largest step the code accepts: safety × critical().
+    double
+    stable() const
+    {
+      return safety * critical();
+    }
+  };
+
+  struct Energies
+  {
+    double translational = 0;
+    double rotational    = 0;
+    /// Normal and tangential spring energy of all contacts.
+    double elastic = 0;
+    /// −Σ m g·x.
+    double potential = 0;
+
+    double
+    kinetic() const
+    {
+      return translational + rotational;
+    }
+
+    double
+    total() const
+    {
+      return kinetic() + elastic + potential;
+    }
+  };
+
+  /// The complete mutable state of a System, for checkpoints: restoring it
+  /// continues the run bitwise identically.
+  struct SystemState
+  {
+    ParticleStore                  particles;
+    std::vector<std::vector<Vec2>> wall_points, wall_velocities;
+    std::vector<std::vector<Vec2>> wall_reference_points;
+    std::uint64_t                  step_count = 0;
+    double                         start_time = 0;
+    std::uint64_t                  n_rebuilds = 0;
+    std::vector<double>            reference_x, reference_y;
+    std::vector<std::uint32_t>     pair_i, pair_j;
+    std::vector<double>            pair_displacement, pair_angle;
+    std::vector<std::uint8_t>      pair_touching;
+    std::vector<std::uint32_t>     wall_pair_particle, wall_pair_wall,
+      wall_pair_segment;
+    std::vector<double>       wall_pair_displacement, wall_pair_angle;
+    std::vector<std::uint8_t> wall_pair_touching;
+  };
+
+  /**
+   * The DEM: particles, walls, contact laws and the velocity-Verlet stepper
+   * (DESIGN.md §2.2–2.5).
+   *
+   * Contact detection is a Verlet list with skin built from a cell grid
+   * (O(N)); it is rebuilt when a particle or wall vertex has moved far
+   * enough to close the skin. The per-contact history (tangential spring ξ,
+   * warm-start normal of ellipse pairs) is keyed by the particles'
+   * persistent ids, so it survives the spatial sorting of the store.
+   *
+   * Threads: every loop over particles or pairs writes only its own
+   * entries; forces are gathered per particle over a fixed list of its
+   * pairs, so the summation order does not depend on the thread count and
+   * results are bitwise identical for any number of threads.
+   */
+  class System
+  {
+  public:
+    System(ParticleStore           particles,
+           std::vector<Material>   materials,
+           std::vector<Wall>       walls,
+           const SystemParameters &parameters);
+
+    /// One velocity-Verlet step.
+    void
+    step();
+
+    /// n steps.
+    void
+    advance(std::uint64_t n);
+
+    double
+    time() const
+    {
+      return start_time + static_cast<double>(step_count_) * dt;
+    }
+
+    double
+    time_step() const
+    {
+      return dt;
+    }
+
+    std::uint64_t
+    step_count() const
+    {
+      return step_count_;
+    }
+
+    const TimeStepLimits &
+    time_step_limits() const
+    {
+      return limits;
+    }
+
+    ParticleStore &
+    particles()
+    {
+      return store;
+    }
+
+    const ParticleStore &
+    particles() const
+    {
+      return store;
+    }
+
+    std::vector<Wall> &
+    walls()
+    {
+      return wall_list;
+    }
+
+    const std::vector<Wall> &
+    walls() const
+    {
+      return wall_list;
+    }
+
+    const std::vector<Material> &
+    materials() const
+    {
+      return material_list;
+    }
+
+    const SystemParameters &
+    parameters() const
+    {
+      return params;
+    }
+
+    /// Energies at the current (full-step) velocities.
+    Energies
+    energies() const;
+
+    /// Σ over contacts of f ⊗ l (Love–Weber, DESIGN.md §2.6 item 4), in
+    /// N·m per m: xx, xy, yx, yy. Divide by the area for the stress.
+    std::array<double, 4>
+    contact_stress_sum() const;
+
+    /// Mean unbalanced force (contact force + weight) over the mean contact
+    /// force magnitude; +inf without contacts.
+    double
+    unbalanced_force_ratio() const;
+
+    /// Particle–particle contacts in touch.
+    std::size_t
+    n_contacts() const;
+
+    std::size_t
+    n_neighbor_pairs() const
+    {
+      return pair_i.size();
+    }
+
+    std::uint64_t
+    n_rebuilds() const
+    {
+      return n_rebuilds_;
+    }
+
+    /// Sum of |normal contact force| on every particle (for pictures).
+    std::vector<double>
+    contact_force_magnitudes() const;
+
+    /// The id pairs and forces (on the higher-index body) of the touching
+    /// particle pairs, for tests and output.
+    struct PairForce
+    {
+      std::uint32_t id_a, id_b;
+      Vec2          force_on_b;
+      Vec2          point;
+    };
+    std::vector<PairForce>
+    touching_pairs() const;
+
+    /// Call after changing particle or wall data from outside the stepper:
+    /// rebuilds the neighbour list and recomputes the forces without
+    /// advancing the tangential springs.
+    void
+    refresh();
+
+    SystemState
+    save_state() const;
+
+    void
+    restore_state(const SystemState &state);
+
+    /// Smallest semi-minor axis among the particles.
+    double
+    min_radius() const
+    {
+      return smallest_radius;
+    }
+
+  private:
+    using ForceFunction  = void (System::*)(double);
+    using EnergyFunction = double (System::*)() const;
+    using NormalFunction = NormalResponse (*)(double,
+                                              double,
+                                              double,
+                                              const PairProperties &);
+    using CheckFunction  = const char *(*)(const PairProperties &, bool);
+
+    template <typename Normal, typename Damping, typename Tangential>
+    void
+    compute_forces(double dt_spring);
+
+    template <typename Normal, typename Damping, typename Tangential>
+    double
+    elastic_energy() const;
+
+    void
+    select_laws();
+
+    void
+    compute_time_step_limits();
+
+    void
+    rebuild_neighbors();
+
+    void
+    build_pair_index();
+
+    void
+    sort_spatially(const std::vector<std::uint32_t> &cell_of_particle,
+                   std::size_t                       n_cells);
+
+    bool
+    needs_rebuild() const;
+
+    void
+    check_overlaps() const;
+
+    [[noreturn]] void
+    fail_step(const std::string &what, std::size_t particle) const;
+
+    /// Geometry of candidate pair p, warm-started from `angle` (the normal
+    /// angle from i to j, NaN for none), which it updates; false if not in
+    /// touch or if the pair is too deep (then `too_deep` is set).
+    bool
+    pair_geometry(std::size_t      p,
+                  ContactGeometry &g,
+                  double          &angle,
+                  bool            &too_deep) const;
+
+    /// The same without changing the stored warm start (for diagnostics).
+    bool
+    pair_geometry(std::size_t p, ContactGeometry &g) const;
+
+    /// Geometry of a particle against one segment of a wall with the
+    /// polyline vertex rule (§2.2); false if not in touch or too deep.
+    bool
+    wall_geometry(std::size_t      particle,
+                  const Wall      &wall,
+                  std::size_t      segment,
+                  ContactGeometry &g,
+                  double          &t,
+                  double          &angle,
+                  bool            &too_deep) const;
+
+    bool
+    wall_geometry(std::size_t c, ContactGeometry &g, double &t) const;
+
+    [[noreturn]] void
+    fail_too_deep(std::size_t pair, bool wall) const;
+
+    const PairProperties &
+    pair_properties(const std::size_t i, const std::size_t j) const
+    {
+      return pair_table[store.material[i] * material_list.size() +
+                        store.material[j]];
+    }
+
+    const PairProperties &
+    wall_properties(const std::size_t particle, const std::size_t wall) const
+    {
+      return wall_pair_table[store.material[particle] * wall_list.size() +
+                             wall];
+    }
+
+    ParticleStore         store;
+    std::vector<Material> material_list;
+    std::vector<Wall>     wall_list;
+    SystemParameters      params;
+    TimeStepLimits        limits;
+    double                dt              = 0;
+    double                skin            = 0;
+    double                smallest_radius = 0;
+    double                start_time      = 0;
+    std::uint64_t         step_count_     = 0;
+    std::uint64_t         n_rebuilds_     = 0;
+
+    ForceFunction  force_function  = nullptr;
+    EnergyFunction energy_function = nullptr;
+    NormalFunction normal_function = nullptr;
+    CheckFunction  check_function  = nullptr;
+
+    /// Per pair of particle materials, row-major.
+    std::vector<PairProperties> pair_table;
+    /// Per particle material and wall, row-major.
+    std::vector<PairProperties> wall_pair_table;
+
+    // Verlet list of candidate particle pairs (store indices).
+    std::vector<std::uint32_t> pair_i, pair_j;
+    std::vector<double>        pair_displacement; // ξ
+    std::vector<double>        pair_angle;        // warm-start normal angle
+    std::vector<std::uint8_t>  pair_touching;
+    std::vector<double>        pair_fx, pair_fy; // force on j
+    std::vector<double>        pair_torque_i, pair_torque_j;
+    // Per particle, the pairs it belongs to (CSR); the top bit marks j.
+    std::vector<std::uint32_t> particle_pair_offsets, particle_pairs;
+
+    // Candidate particle–segment pairs.
+    std::vector<std::uint32_t> wall_pair_particle, wall_pair_wall,
+      wall_pair_segment;
+    std::vector<double>       wall_pair_displacement, wall_pair_angle;
+    std::vector<std::uint8_t> wall_pair_touching;
+    std::vector<double>       wall_pair_fx, wall_pair_fy; // on the particle
+    std::vector<double>       wall_pair_px, wall_pair_py; // contact point
+
+    // Positions at the last rebuild (skin criterion).
+    std::vector<double>            reference_x, reference_y;
+    std::vector<std::vector<Vec2>> wall_reference_points;
+    double                         max_displacement_sq = 0;
+  };
+} // namespace dem
+
+#endif

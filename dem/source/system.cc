@@ -1,0 +1,1468 @@
+#include <dem/ellipse_geometry.h>
+#include <dem/exceptions.h>
+#include <dem/laws/law_registry.h>
+#include <dem/system.h>
+#include <dem/time_step.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <type_traits>
+
+namespace dem
+{
+  namespace
+  {
+    constexpr double        infinity = std::numeric_limits<double>::infinity();
+    constexpr std::uint32_t j_side   = 0x80000000u;
+
+    std::string
+    to_string(const double value)
+    {
+      std::ostringstream s;
+      s.precision(6);
+      s << value;
+      return s.str();
+    }
+
+    std::string
+    join(const std::vector<std::string> &names)
+    {
+      std::string result;
+      for (const std::string &name : names)
+        result += (result.empty() ? "" : " | ") + name;
+      return result;
+    }
+
+    /// Calls f with a null pointer of the law type whose name matches.
+    template <typename F, typename... Laws>
+    bool
+    find_law(const std::string &name, LawList<Laws...>, F &&f)
+    {
+      return ((name == Laws::name ? (f(static_cast<Laws *>(nullptr)), true) :
+                                    false) ||
+              ...);
+    }
+
+    /// Key of a particle pair by persistent ids, order-independent.
+    std::uint64_t
+    pair_key(const std::uint32_t id_a, const std::uint32_t id_b)
+    {
+      const std::uint32_t lo = std::min(id_a, id_b);
+      const std::uint32_t hi = std::max(id_a, id_b);
+      return (static_cast<std::uint64_t>(lo) << 32) | hi;
+    }
+
+    std::uint64_t
+    wall_pair_key(const std::uint32_t id,
+                  const std::uint32_t wall,
+                  const std::uint32_t segment)
+    {
+      return (static_cast<std::uint64_t>(id) << 32) |
+             (static_cast<std::uint64_t>(wall) << 20) | segment;
+    }
+
+    struct SavedHistory
+    {
+      std::uint64_t key;
+      double        displacement;
+      double        angle;
+
+      bool
+      operator<(const SavedHistory &other) const
+      {
+        return key < other.key;
+      }
+    };
+
+    const SavedHistory *
+    find_history(const std::vector<SavedHistory> &saved,
+                 const std::uint64_t              key)
+    {
+      const auto it =
+        std::lower_bound(saved.begin(), saved.end(), SavedHistory{key, 0, 0});
+      return (it != saved.end() && it->key == key) ? &*it : nullptr;
+    }
+
+    double
+    point_segment_distance_sq(const Vec2 c, const Vec2 a, const Vec2 b)
+    {
+      const Vec2   e    = b - a;
+      const double len2 = norm_squared(e);
+      double       t    = len2 > 0 ? dot(c - a, e) / len2 : 0.0;
+      t                 = std::clamp(t, 0.0, 1.0);
+      return norm_squared(c - (a + t * e));
+    }
+  } // namespace
+
+
+  System::System(ParticleStore           particles,
+                 std::vector<Material>   materials,
+                 std::vector<Wall>       walls,
+                 const SystemParameters &parameters)
+    : store(std::move(particles))
+    , material_list(std::move(materials))
+    , wall_list(std::move(walls))
+    , params(parameters)
+  {
+    if (material_list.empty())
+      throw Error("no material is defined");
+    for (std::size_t m = 0; m < material_list.size(); ++m)
+      validate(material_list[m], "material " + std::to_string(m));
+    if (store.size() == 0)
+      throw Error("the scene has no particles");
+    if (store.size() >= j_side)
+      throw Error("too many particles (at most 2^31 - 1)");
+
+    smallest_radius = infinity;
+    for (std::size_t i = 0; i < store.size(); ++i)
+      {
+        const std::string where = "particle " + std::to_string(store.id[i]);
+        if (store.material[i] >= material_list.size())
+          throw Error(where + ": material " +
+                      std::to_string(store.material[i]) +
+                      " is not defined (materials 0.." +
+                      std::to_string(material_list.size() - 1) + ")");
+        if (!(store.semi_minor[i] > 0) ||
+            !(store.semi_major[i] >= store.semi_minor[i]) ||
+            !std::isfinite(store.semi_major[i]))
+          throw Error(where + ": semi-axes must satisfy a >= b > 0");
+        for (const double v : {store.x[i],
+                               store.y[i],
+                               store.theta[i],
+                               store.vx[i],
+                               store.vy[i],
+                               store.omega[i]})
+          if (!std::isfinite(v))
+            throw Error(where + ": position, orientation and velocity must "
+                                "be finite numbers");
+        smallest_radius = std::min(smallest_radius, store.semi_minor[i]);
+      }
+
+    for (std::size_t w = 0; w < wall_list.size(); ++w)
+      {
+        Wall             &wall  = wall_list[w];
+        const std::string where = "wall " + std::to_string(w);
+        if (wall.points.size() < 2)
+          throw Error(where + ": a wall needs at least two points");
+        if (wall.velocities.size() != wall.points.size())
+          {
+            const Vec2 v =
+              wall.velocities.empty() ? Vec2{} : wall.velocities.front();
+            wall.set_velocity(v);
+          }
+        if (wall.material >= material_list.size())
+          throw Error(where + ": material " + std::to_string(wall.material) +
+                      " is not defined");
+        if (wall.n_segments() >= (1u << 20))
+          throw Error(where + ": too many segments (at most 2^20)");
+        for (std::size_t k = 0; k < wall.n_segments(); ++k)
+          if (!(norm(wall.segment_end(k) - wall.segment_start(k)) > 0))
+            throw Error(where + ": segment " + std::to_string(k) +
+                        " has zero length (repeated point)");
+        for (const Vec2 &p : wall.points)
+          if (!std::isfinite(p.x) || !std::isfinite(p.y))
+            throw Error(where + ": points must be finite numbers");
+        wall.segment_forces.assign(wall.n_segments(), Vec2{});
+      }
+    if (wall_list.size() >= 4096)
+      throw Error("too many walls (at most 4095)");
+
+    select_laws();
+
+    const std::size_t n_materials = material_list.size();
+    pair_table.resize(n_materials * n_materials);
+    for (std::size_t a = 0; a < n_materials; ++a)
+      for (std::size_t b = 0; b < n_materials; ++b)
+        pair_table[a * n_materials + b] = make_pair_properties(material_list[a],
+                                                               material_list[b],
+                                                               false,
+                                                               params.contact);
+    wall_pair_table.resize(n_materials * wall_list.size());
+    for (std::size_t a = 0; a < n_materials; ++a)
+      for (std::size_t w = 0; w < wall_list.size(); ++w)
+        {
+          const PairProperties pair =
+            make_pair_properties(material_list[a],
+                                 material_list[wall_list[w].material],
+                                 wall_list[w].rigid,
+                                 params.contact);
+          if (const char *problem = check_function(pair, true))
+            throw Error("wall " + std::to_string(w) + ": " + problem);
+          wall_pair_table[a * wall_list.size() + w] = pair;
+        }
+
+    compute_time_step_limits();
+    if (!(params.time_step_safety > 0 && params.time_step_safety <= 1))
+      throw Error("time step safety = " + to_string(params.time_step_safety) +
+                  " must lie in (0, 1]");
+    if (params.time_step > 0)
+      {
+        if (params.time_step > limits.stable() * (1 + 1e-12))
+          throw Error(
+            "time step = " + to_string(params.time_step) +
+            " s exceeds the stable time step " + to_string(limits.stable()) +
+            " s = safety " + to_string(limits.safety) + " x min(Rayleigh " +
+            to_string(limits.rayleigh) + " s, spring limit " +
+            to_string(limits.spring) +
+            " s); use a smaller time step, 'auto', or a larger time step "
+            "safety (at most 1)");
+        dt = params.time_step;
+      }
+    else if (params.time_step == 0)
+      dt = limits.stable();
+    else
+      throw Error("time step = " + to_string(params.time_step) +
+                  " must be > 0 (or auto)");
+
+    if (params.neighbor_skin < 0)
+      throw Error("neighbor skin must be >= 0 (0 = auto)");
+    skin =
+      params.neighbor_skin > 0 ? params.neighbor_skin : 0.3 * smallest_radius;
+
+    rebuild_neighbors();
+    (this->*force_function)(0.0);
+    check_overlaps();
+  }
+
+
+  void
+  System::select_laws()
+  {
+    const ContactParameters &c = params.contact;
+    if (!find_law(c.normal_law, NormalLaws{}, [](auto *) {}))
+      throw Error("normal law = " + c.normal_law +
+                  " is unknown; allowed: " + join(law_names(NormalLaws{})));
+    if (!find_law(c.damping_law, DampingLaws{}, [](auto *) {}))
+      throw Error("damping law = " + c.damping_law +
+                  " is unknown; allowed: " + join(law_names(DampingLaws{})));
+    if (!find_law(c.tangential_law, TangentialLaws{}, [](auto *) {}))
+      throw Error("tangential law = " + c.tangential_law + " is unknown; " +
+                  "allowed: " + join(law_names(TangentialLaws{})));
+
+    find_law(c.normal_law, NormalLaws{}, [&](auto *normal) {
+      using N = std::remove_pointer_t<decltype(normal)>;
+      find_law(c.damping_law, DampingLaws{}, [&](auto *damping) {
+        using D = std::remove_pointer_t<decltype(damping)>;
+        find_law(c.tangential_law, TangentialLaws{}, [&](auto *tangential) {
+          using T         = std::remove_pointer_t<decltype(tangential)>;
+          force_function  = &System::compute_forces<N, D, T>;
+          energy_function = &System::elastic_energy<N, D, T>;
+          normal_function = &N::evaluate;
+          check_function  = &N::check_pair;
+        });
+      });
+    });
+  }
+
+
+  void
+  System::compute_time_step_limits()
+  {
+    // §2.5: Rayleigh step of the smallest particle, spring limit
+    // 2 sqrt(m* / K_max) with K_max the tangent stiffness at a reference
+    // overlap and m* of the lightest particles.
+    limits.safety   = params.time_step_safety;
+    limits.rayleigh = infinity;
+    double min_mass = infinity;
+    for (std::size_t i = 0; i < store.size(); ++i)
+      {
+        const Material &m = material_list[store.material[i]];
+        limits.rayleigh   = std::min(limits.rayleigh,
+                                   rayleigh_time_step(store.semi_minor[i],
+                                                      m.density,
+                                                      m.shear_modulus(),
+                                                      m.poisson_ratio));
+        min_mass          = std::min(min_mass, store.mass[i]);
+      }
+    const double reference_overlap =
+      params.reference_overlap_fraction * smallest_radius;
+    limits.spring = infinity;
+    for (const PairProperties &pair : pair_table)
+      {
+        const double k = normal_function(reference_overlap,
+                                         smallest_radius,
+                                         smallest_radius,
+                                         pair)
+                           .stiffness;
+        if (k > 0)
+          limits.spring =
+            std::min(limits.spring, spring_time_step(0.5 * min_mass, k));
+      }
+    for (const PairProperties &pair : wall_pair_table)
+      {
+        const double k =
+          normal_function(reference_overlap, smallest_radius, infinity, pair)
+            .stiffness;
+        if (k > 0)
+          limits.spring =
+            std::min(limits.spring, spring_time_step(min_mass, k));
+      }
+  }
+
+
+  void
+  System::step()
+  {
+    const double      h  = dt;
+    const double      gx = params.gravity.x;
+    const double      gy = params.gravity.y;
+    const std::size_t n  = store.size();
+    ParticleStore    &s  = store;
+
+    // Velocity Verlet (§2.5): half kick with the forces of the last step,
+    // then drift. The half-step velocities feed the dashpots.
+    double max_step_ratio_sq = 0;
+    double max_disp_sq       = 0;
+#pragma omp parallel for schedule(static) \
+  reduction(max                           \
+            : max_step_ratio_sq, max_disp_sq)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        s.vx[i] += 0.5 * h * (s.fx[i] * s.inv_mass[i] + gx);
+        s.vy[i] += 0.5 * h * (s.fy[i] * s.inv_mass[i] + gy);
+        s.omega[i] += 0.5 * h * s.torque[i] * s.inv_inertia[i];
+        s.x[i] += h * s.vx[i];
+        s.y[i] += h * s.vy[i];
+        s.theta[i] += h * s.omega[i];
+        if (s.shape[i] == Shape::ellipse)
+          {
+            s.axis_x[i] = std::cos(s.theta[i]);
+            s.axis_y[i] = std::sin(s.theta[i]);
+          }
+        const double r = s.semi_minor[i];
+        max_step_ratio_sq =
+          std::max(max_step_ratio_sq,
+                   h * h * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) / (r * r));
+        const double ddx = s.x[i] - reference_x[i];
+        const double ddy = s.y[i] - reference_y[i];
+        max_disp_sq      = std::max(max_disp_sq, ddx * ddx + ddy * ddy);
+      }
+    max_displacement_sq = max_disp_sq;
+    for (Wall &wall : wall_list)
+      for (std::size_t k = 0; k < wall.points.size(); ++k)
+        wall.points[k] += h * wall.velocities[k];
+    ++step_count_;
+
+    const double step_limit = params.stability.max_step_fraction;
+    if (!(max_step_ratio_sq <= step_limit * step_limit))
+      {
+        std::size_t worst = 0;
+        double      value = -1;
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            const double r = h * norm(s.velocity(i)) / s.semi_minor[i];
+            if (!(r <= value))
+              {
+                worst = i;
+                value = std::isnan(r) ? infinity : r;
+                if (std::isnan(r))
+                  break;
+              }
+          }
+        fail_step("particle moved " + to_string(value) +
+                    " radii in one step (limit " + to_string(step_limit) + ")",
+                  worst);
+      }
+
+    if (needs_rebuild())
+      rebuild_neighbors();
+    (this->*force_function)(h);
+    check_overlaps();
+
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        s.vx[i] += 0.5 * h * (s.fx[i] * s.inv_mass[i] + gx);
+        s.vy[i] += 0.5 * h * (s.fy[i] * s.inv_mass[i] + gy);
+        s.omega[i] += 0.5 * h * s.torque[i] * s.inv_inertia[i];
+      }
+  }
+
+
+  void
+  System::advance(const std::uint64_t n)
+  {
+    for (std::uint64_t k = 0; k < n; ++k)
+      step();
+  }
+
+
+  bool
+  System::needs_rebuild() const
+  {
+    double max_wall_sq = 0;
+    for (std::size_t w = 0; w < wall_list.size(); ++w)
+      for (std::size_t k = 0; k < wall_list[w].points.size(); ++k)
+        max_wall_sq = std::max(max_wall_sq,
+                               norm_squared(wall_list[w].points[k] -
+                                            wall_reference_points[w][k]));
+    const double d = std::sqrt(max_displacement_sq);
+    return 2.0 * d > skin || d + std::sqrt(max_wall_sq) > skin;
+  }
+
+
+  void
+  System::fail_step(const std::string &what, const std::size_t i) const
+  {
+    std::ostringstream message;
+    message.precision(6);
+    message << "unstable run stopped at t = " << time() << " s (step "
+            << step_count_ << "): " << what << "; particle id " << store.id[i]
+            << " at (" << store.x[i] << ", " << store.y[i] << "), velocity ("
+            << store.vx[i] << ", " << store.vy[i] << ") m/s; time step " << dt
+            << " s against the stable " << limits.stable() << " s (Rayleigh "
+            << limits.rayleigh << " s, spring " << limits.spring
+            << " s). Lower the time step or the loading rate, or check the "
+               "particle stiffness.";
+    throw Error(message.str());
+  }
+
+
+  void
+  System::check_overlaps() const
+  {
+    // The stability guard on overlaps (README "Stability"): δ may not exceed
+    // max_overlap_fraction of the smaller semi-minor axis.
+    const double limit = params.stability.max_overlap_fraction;
+    double       worst = 0;
+    std::size_t  where = 0;
+    bool         wall  = false;
+    for (std::size_t p = 0; p < pair_i.size(); ++p)
+      if (pair_touching[p])
+        {
+          ContactGeometry g;
+          pair_geometry(p, g);
+          const double ratio =
+            g.overlap /
+            std::min(store.semi_minor[pair_i[p]], store.semi_minor[pair_j[p]]);
+          if (!(ratio <= worst))
+            {
+              worst = std::isnan(ratio) ? infinity : ratio;
+              where = p;
+            }
+        }
+    for (std::size_t c = 0; c < wall_pair_particle.size(); ++c)
+      if (wall_pair_touching[c])
+        {
+          ContactGeometry   g;
+          double            t;
+          const std::size_t i = wall_pair_particle[c];
+          wall_geometry(c, g, t);
+          const double ratio = g.overlap / store.semi_minor[i];
+          if (!(ratio <= worst))
+            {
+              worst = std::isnan(ratio) ? infinity : ratio;
+              where = c;
+              wall  = true;
+            }
+        }
+    if (worst <= limit)
+      return;
+    std::ostringstream what;
+    what.precision(6);
+    if (wall)
+      what << "overlap of " << worst << " radii with wall "
+           << wall_pair_wall[where] << " ('"
+           << wall_list[wall_pair_wall[where]].name << "') segment "
+           << wall_pair_segment[where] << " (limit " << limit << ")";
+    else
+      what << "overlap of " << worst << " radii between particles "
+           << store.id[pair_i[where]] << " and " << store.id[pair_j[where]]
+           << " (limit " << limit << ")";
+    fail_step(what.str(), wall ? wall_pair_particle[where] : pair_i[where]);
+  }
+
+
+  namespace
+  {
+    Ellipse
+    ellipse_of(const ParticleStore &s, const std::size_t i)
+    {
+      Ellipse e;
+      e.center = s.position(i);
+      e.a      = s.semi_major[i];
+      e.b      = s.semi_minor[i];
+      e.axis   = {s.axis_x[i], s.axis_y[i]};
+      return e;
+    }
+
+    /// The angle turned by π into (−π, π].
+    double
+    opposite_angle(const double angle)
+    {
+      return angle > 0 ? angle - M_PI : angle + M_PI;
+    }
+  } // namespace
+
+
+  bool
+  System::pair_geometry(const std::size_t p,
+                        ContactGeometry  &g,
+                        double           &angle,
+                        bool             &too_deep) const
+  {
+    // §2.2: disks analytically, ellipses by the common-normal method,
+    // warm-started from the pair's last normal.
+    const std::size_t i = pair_i[p];
+    const std::size_t j = pair_j[p];
+    const Shape       a = store.shape[i];
+    const Shape       b = store.shape[j];
+    GeometryStatus    status;
+    if (a == Shape::disk && b == Shape::disk)
+      {
+        g = disk_disk_contact(store.position(i),
+                              store.radius[i],
+                              store.position(j),
+                              store.radius[j]);
+        return g.overlap > 0;
+      }
+    else if (a == Shape::ellipse && b == Shape::ellipse)
+      status = ellipse_ellipse_contact(
+        ellipse_of(store, i), ellipse_of(store, j), angle, g, angle);
+    else if (a == Shape::ellipse)
+      status = ellipse_disk_contact(ellipse_of(store, i),
+                                    store.position(j),
+                                    store.radius[j],
+                                    angle,
+                                    g,
+                                    angle);
+    else
+      {
+        // The solver's normal points from the ellipse j to the disk i.
+        double reversed = std::isnan(angle) ? angle : opposite_angle(angle);
+        status          = ellipse_disk_contact(ellipse_of(store, j),
+                                      store.position(i),
+                                      store.radius[i],
+                                      reversed,
+                                      g,
+                                      reversed);
+        angle    = std::isnan(reversed) ? reversed : opposite_angle(reversed);
+        g.normal = -g.normal;
+        std::swap(g.radius_a, g.radius_b);
+      }
+    if (status == GeometryStatus::too_deep)
+      {
+        too_deep = true;
+        return false;
+      }
+    return status == GeometryStatus::ok && g.overlap > 0;
+  }
+
+
+  bool
+  System::pair_geometry(const std::size_t p, ContactGeometry &g) const
+  {
+    double angle    = pair_angle[p];
+    bool   too_deep = false;
+    return pair_geometry(p, g, angle, too_deep);
+  }
+
+
+  bool
+  System::wall_geometry(const std::size_t i,
+                        const Wall       &wall,
+                        const std::size_t k,
+                        ContactGeometry  &g,
+                        double           &t,
+                        double           &angle,
+                        bool             &too_deep) const
+  {
+    // §2.2: closest point on the segment (ellipse: its support point in the
+    // direction of the wall); a vertex shared by two segments belongs to the
+    // segment that starts there, and only if the particle does not project
+    // into the previous segment's interior: one contact per vertex, none
+    // beside an interior contact.
+    const Vec2 c    = store.position(i);
+    const Vec2 a    = wall.segment_start(k);
+    const Vec2 b    = wall.segment_end(k);
+    const bool disk = store.shape[i] == Shape::disk;
+    Ellipse    e;
+    if (!disk)
+      e = ellipse_of(store, i);
+    // Parameter along segment q of the particle's projection: the centre for
+    // a disk, the support point for an ellipse.
+    auto parameter =
+      [&](const Vec2 &p0, const Vec2 &p1, ContactGeometry &line) {
+        if (disk)
+          return dot(c - p0, p1 - p0) / norm_squared(p1 - p0);
+        double s;
+        ellipse_segment_contact(e, p0, p1, line, s);
+        return s;
+      };
+    ContactGeometry line;
+    t = parameter(a, b, line);
+    Vec2 vertex;
+    if (t > 0 && t < 1)
+      {
+        if (!disk)
+          {
+            g = line;
+            return g.overlap > 0;
+          }
+        const Vec2   closest = a + t * (b - a);
+        const Vec2   d       = closest - c;
+        const double dist    = norm(d);
+        const double r       = store.radius[i];
+        if (!(dist < r))
+          return false;
+        g.normal =
+          dist > 0 ? (1.0 / dist) * d : (1.0 / norm(b - a)) * perp(b - a);
+        g.overlap  = r - dist;
+        g.point    = 0.5 * (c + r * g.normal + closest);
+        g.radius_a = r;
+        g.radius_b = infinity;
+        return true;
+      }
+    else if (t <= 0)
+      {
+        if (wall.has_previous(k))
+          {
+            const std::size_t kp = k == 0 ? wall.n_segments() - 1 : k - 1;
+            ContactGeometry   previous;
+            const double tp = parameter(wall.segment_start(kp), a, previous);
+            if (tp > 0 && tp < 1)
+              return false;
+          }
+        t      = 0;
+        vertex = a;
+      }
+    else
+      {
+        if (wall.has_next(k))
+          return false;
+        t      = 1;
+        vertex = b;
+      }
+    // Vertex contact; the vertex counts as flat in the contact law.
+    if (disk)
+      {
+        const Vec2   d    = vertex - c;
+        const double dist = norm(d);
+        const double r    = store.radius[i];
+        if (!(dist < r))
+          return false;
+        g.normal =
+          dist > 0 ? (1.0 / dist) * d : (1.0 / norm(b - a)) * perp(b - a);
+        g.overlap  = r - dist;
+        g.point    = 0.5 * (c + r * g.normal + vertex);
+        g.radius_a = r;
+        g.radius_b = infinity;
+        return true;
+      }
+    const GeometryStatus status =
+      ellipse_point_contact(e, vertex, angle, g, angle);
+    if (status == GeometryStatus::too_deep)
+      {
+        too_deep = true;
+        return false;
+      }
+    return status == GeometryStatus::ok && g.overlap > 0;
+  }
+
+
+  bool
+  System::wall_geometry(const std::size_t c,
+                        ContactGeometry  &g,
+                        double           &t) const
+  {
+    double angle    = wall_pair_angle[c];
+    bool   too_deep = false;
+    return wall_geometry(wall_pair_particle[c],
+                         wall_list[wall_pair_wall[c]],
+                         wall_pair_segment[c],
+                         g,
+                         t,
+                         angle,
+                         too_deep);
+  }
+
+
+  void
+  System::fail_too_deep(const std::size_t p, const bool wall) const
+  {
+    std::ostringstream what;
+    what << "the contact geometry of ";
+    if (wall)
+      what << "particle " << store.id[wall_pair_particle[p]] << " and wall "
+           << wall_pair_wall[p] << " segment " << wall_pair_segment[p];
+    else
+      what << "particles " << store.id[pair_i[p]] << " and "
+           << store.id[pair_j[p]];
+    what << " is meaningless: the overlap exceeds " << max_relative_overlap
+         << " of the smaller semi-axis (nearly concentric bodies)";
+    fail_step(what.str(), wall ? wall_pair_particle[p] : pair_i[p]);
+  }
+
+
+  template <typename Normal, typename Damping, typename Tangential>
+  void
+  System::compute_forces(const double dt_spring)
+  {
+    ParticleStore    &s             = store;
+    const std::size_t n_pairs       = pair_i.size();
+    std::size_t       too_deep_pair = n_pairs;
+
+    // Particle pairs (§2.3–2.4); each pair writes only its own slots.
+#pragma omp parallel for schedule(static)
+    for (std::size_t p = 0; p < n_pairs; ++p)
+      {
+        const std::uint32_t i = pair_i[p];
+        const std::uint32_t j = pair_j[p];
+        ContactGeometry     g;
+        bool                touching;
+        if (s.shape[i] == Shape::disk && s.shape[j] == Shape::disk)
+          {
+            const double dx  = s.x[j] - s.x[i];
+            const double dy  = s.y[j] - s.y[i];
+            const double d2  = dx * dx + dy * dy;
+            const double sum = s.radius[i] + s.radius[j];
+            touching         = d2 < sum * sum;
+            if (touching)
+              {
+                const double d   = std::sqrt(d2);
+                const double inv = 1.0 / d;
+                g.normal         = {dx * inv, dy * inv};
+                g.overlap        = sum - d;
+                g.radius_a       = s.radius[i];
+                g.radius_b       = s.radius[j];
+                const double arm = s.radius[i] - 0.5 * g.overlap;
+                g.point          = {s.x[i] + arm * g.normal.x,
+                                    s.y[i] + arm * g.normal.y};
+              }
+          }
+        else
+          {
+            bool deep = false;
+            touching  = pair_geometry(p, g, pair_angle[p], deep);
+            if (deep)
+#pragma omp critical(dem_too_deep)
+              too_deep_pair = std::min(too_deep_pair, p);
+          }
+
+        if (!touching)
+          {
+            pair_touching[p]     = 0;
+            pair_displacement[p] = 0;
+            pair_fx[p]           = 0;
+            pair_fy[p]           = 0;
+            pair_torque_i[p]     = 0;
+            pair_torque_j[p]     = 0;
+            continue;
+          }
+        pair_touching[p]         = 1;
+        const PairProperties &pp = pair_properties(i, j);
+        const NormalResponse  nr =
+          Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp);
+        const double m   = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
+        const Vec2   r_i = {g.point.x - s.x[i], g.point.y - s.y[i]};
+        const Vec2   r_j = {g.point.x - s.x[j], g.point.y - s.y[j]};
+        // v_rel = v_j + ω_j ẑ×r_j − v_i − ω_i ẑ×r_i
+        const Vec2   v_rel = {s.vx[j] - s.omega[j] * r_j.y - s.vx[i] +
+                                s.omega[i] * r_i.y,
+                              s.vy[j] + s.omega[j] * r_j.x - s.vy[i] -
+                                s.omega[i] * r_i.x};
+        const Vec2   t     = perp(g.normal);
+        const double v_n   = dot(v_rel, g.normal);
+        const double v_t   = dot(v_rel, t);
+        double f_n = nr.force - Damping::coefficient(nr.stiffness, m, pp) * v_n;
+        f_n        = f_n > 0 ? f_n : 0.0; // no pulling (§2.3)
+        double f_t = 0;
+        if (pp.friction > 0)
+          f_t = Tangential::force(
+            pair_displacement[p], v_t, dt_spring, f_n, nr.stiffness, m, pp);
+        else
+          pair_displacement[p] = 0;
+        const Vec2 f     = f_n * g.normal + f_t * t; // on j
+        pair_fx[p]       = f.x;
+        pair_fy[p]       = f.y;
+        pair_torque_i[p] = -cross(r_i, f);
+        pair_torque_j[p] = cross(r_j, f);
+      }
+
+    if (too_deep_pair < n_pairs)
+      fail_too_deep(too_deep_pair, false);
+
+    // Gather per particle over its fixed pair list.
+    const std::size_t n = s.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        double fx = 0, fy = 0, torque = 0;
+        for (std::uint32_t e = particle_pair_offsets[k];
+             e < particle_pair_offsets[k + 1];
+             ++e)
+          {
+            const std::uint32_t entry = particle_pairs[e];
+            const std::uint32_t p     = entry & ~j_side;
+            if (entry & j_side)
+              {
+                fx += pair_fx[p];
+                fy += pair_fy[p];
+                torque += pair_torque_j[p];
+              }
+            else
+              {
+                fx -= pair_fx[p];
+                fy -= pair_fy[p];
+                torque += pair_torque_i[p];
+              }
+          }
+        s.fx[k]     = fx;
+        s.fy[k]     = fy;
+        s.torque[k] = torque;
+      }
+
+    // Particle–wall contacts, in candidate order (few, serial).
+    for (Wall &wall : wall_list)
+      {
+        wall.force = {};
+        std::fill(wall.segment_forces.begin(),
+                  wall.segment_forces.end(),
+                  Vec2{});
+        wall.contact_stiffness = 0;
+        wall.n_contacts        = 0;
+        wall.contacts.clear();
+      }
+    for (std::size_t c = 0; c < wall_pair_particle.size(); ++c)
+      {
+        const std::uint32_t i    = wall_pair_particle[c];
+        const std::uint32_t w    = wall_pair_wall[c];
+        const std::uint32_t k    = wall_pair_segment[c];
+        Wall               &wall = wall_list[w];
+        ContactGeometry     g;
+        double              t;
+        bool                deep = false;
+        const bool          touching =
+          wall_geometry(i, wall, k, g, t, wall_pair_angle[c], deep);
+        if (deep)
+          fail_too_deep(c, true);
+        if (!touching)
+          {
+            wall_pair_touching[c]     = 0;
+            wall_pair_displacement[c] = 0;
+            wall_pair_fx[c]           = 0;
+            wall_pair_fy[c]           = 0;
+            continue;
+          }
+        wall_pair_touching[c]    = 1;
+        const PairProperties &pp = wall_properties(i, w);
+        const NormalResponse  nr =
+          Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp);
+        const double m   = s.mass[i];
+        const Vec2   r_i = g.point - s.position(i);
+        const Vec2   v_p = {s.vx[i] - s.omega[i] * r_i.y,
+                            s.vy[i] + s.omega[i] * r_i.x};
+        const Vec2   v_w = (1.0 - t) * wall.velocities[k] +
+                         t * wall.velocities[(k + 1) % wall.points.size()];
+        const Vec2   v_rel = v_w - v_p;
+        const Vec2   tt    = perp(g.normal);
+        const double v_n   = dot(v_rel, g.normal);
+        const double v_t   = dot(v_rel, tt);
+        double f_n = nr.force - Damping::coefficient(nr.stiffness, m, pp) * v_n;
+        f_n        = f_n > 0 ? f_n : 0.0;
+        double f_t = 0;
+        if (wall.tangential && pp.friction > 0)
+          f_t = Tangential::force(wall_pair_displacement[c],
+                                  v_t,
+                                  dt_spring,
+                                  f_n,
+                                  nr.stiffness,
+                                  m,
+                                  pp);
+        else
+          wall_pair_displacement[c] = 0;
+        const Vec2 f = f_n * g.normal + f_t * tt; // on the wall
+        s.fx[i] -= f.x;
+        s.fy[i] -= f.y;
+        s.torque[i] -= cross(r_i, f);
+        wall_pair_fx[c] = -f.x;
+        wall_pair_fy[c] = -f.y;
+        wall_pair_px[c] = g.point.x;
+        wall_pair_py[c] = g.point.y;
+        wall.force += f;
+        wall.segment_forces[k] += f;
+        wall.contact_stiffness += nr.stiffness;
+        ++wall.n_contacts;
+        if (wall.record_contacts)
+          wall.contacts.push_back({k, t, g.point, f, s.id[i]});
+      }
+  }
+
+
+  template <typename Normal, typename Damping, typename Tangential>
+  double
+  System::elastic_energy() const
+  {
+    double energy = 0;
+    for (std::size_t p = 0; p < pair_i.size(); ++p)
+      if (pair_touching[p])
+        {
+          ContactGeometry g;
+          if (!pair_geometry(p, g))
+            continue;
+          const PairProperties &pp = pair_properties(pair_i[p], pair_j[p]);
+          energy +=
+            Normal::elastic_energy(g.overlap, g.radius_a, g.radius_b, pp) +
+            Tangential::elastic_energy(
+              pair_displacement[p],
+              Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp).stiffness,
+              pp);
+        }
+    for (std::size_t c = 0; c < wall_pair_particle.size(); ++c)
+      if (wall_pair_touching[c])
+        {
+          ContactGeometry   g;
+          double            t;
+          const std::size_t i = wall_pair_particle[c];
+          if (!wall_geometry(c, g, t))
+            continue;
+          const PairProperties &pp = wall_properties(i, wall_pair_wall[c]);
+          energy +=
+            Normal::elastic_energy(g.overlap, g.radius_a, g.radius_b, pp) +
+            Tangential::elastic_energy(
+              wall_pair_displacement[c],
+              Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp).stiffness,
+              pp);
+        }
+    return energy;
+  }
+
+
+  void
+  System::sort_spatially(const std::vector<std::uint32_t> &cell_of_particle,
+                         const std::size_t                 n_cells)
+  {
+    // Counting sort by cell: particles of one cell become contiguous, so
+    // the pair loop walks memory in order.
+    std::vector<std::uint32_t> start(n_cells + 1, 0);
+    for (const std::uint32_t c : cell_of_particle)
+      ++start[c + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    std::vector<std::uint32_t> new_to_old(store.size());
+    for (std::uint32_t i = 0; i < store.size(); ++i)
+      new_to_old[start[cell_of_particle[i]]++] = i;
+    store.permute(new_to_old);
+  }
+
+
+  void
+  System::rebuild_neighbors()
+  {
+    const std::size_t n = store.size();
+
+    // 1. The history of touching contacts, keyed by persistent ids; the
+    //    stored normal angle is made to point from the lower id.
+    std::vector<SavedHistory> saved;
+    for (std::size_t p = 0; p < pair_i.size(); ++p)
+      if (pair_touching[p])
+        {
+          const std::uint32_t a     = store.id[pair_i[p]];
+          const std::uint32_t b     = store.id[pair_j[p]];
+          double              angle = pair_angle[p];
+          if (a > b && !std::isnan(angle))
+            angle += M_PI;
+          saved.push_back({pair_key(a, b), pair_displacement[p], angle});
+        }
+    std::sort(saved.begin(), saved.end());
+    std::vector<SavedHistory> saved_walls;
+    for (std::size_t c = 0; c < wall_pair_particle.size(); ++c)
+      if (wall_pair_touching[c])
+        saved_walls.push_back({wall_pair_key(store.id[wall_pair_particle[c]],
+                                             wall_pair_wall[c],
+                                             wall_pair_segment[c]),
+                               wall_pair_displacement[c],
+                               wall_pair_angle[c]});
+    std::sort(saved_walls.begin(), saved_walls.end());
+
+    // 2. The cell grid over the particles' bounding box; a cell holds the
+    //    largest interaction distance. Its size is capped at ~4N cells.
+    double x_min = infinity, y_min = infinity;
+    double x_max = -infinity, y_max = -infinity, r_max = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        x_min = std::min(x_min, store.x[i]);
+        x_max = std::max(x_max, store.x[i]);
+        y_min = std::min(y_min, store.y[i]);
+        y_max = std::max(y_max, store.y[i]);
+        r_max = std::max(r_max, store.radius[i]);
+      }
+    double cell = 2.0 * r_max + skin;
+    auto   dims = [&](const double size) {
+      return std::pair<std::size_t, std::size_t>{
+        static_cast<std::size_t>((x_max - x_min) / size) + 1,
+        static_cast<std::size_t>((y_max - y_min) / size) + 1};
+    };
+    const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
+    while (static_cast<double>(dims(cell).first) *
+             static_cast<double>(dims(cell).second) >
+           max_cells)
+      cell *= 1.5;
+    const auto [nx, ny]        = dims(cell);
+    const std::size_t n_cells  = nx * ny;
+    const double      inv_cell = 1.0 / cell;
+    auto              cell_x   = [&](const double x) {
+      return std::min(static_cast<std::size_t>((x - x_min) * inv_cell), nx - 1);
+    };
+    auto cell_y = [&](const double y) {
+      return std::min(static_cast<std::size_t>((y - y_min) * inv_cell), ny - 1);
+    };
+    std::vector<std::uint32_t> cell_of(n);
+    for (std::size_t i = 0; i < n; ++i)
+      cell_of[i] = static_cast<std::uint32_t>(cell_x(store.x[i]) +
+                                              nx * cell_y(store.y[i]));
+
+    if (params.sort_interval > 0 && n_rebuilds_ % params.sort_interval == 0)
+      {
+        sort_spatially(cell_of, n_cells);
+        std::sort(cell_of.begin(), cell_of.end());
+      }
+    ++n_rebuilds_;
+
+    std::vector<std::uint32_t> cell_start(n_cells + 1, 0);
+    for (const std::uint32_t c : cell_of)
+      ++cell_start[c + 1];
+    std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+    std::vector<std::uint32_t> cell_list(n);
+    {
+      std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+      for (std::uint32_t i = 0; i < n; ++i)
+        cell_list[fill[cell_of[i]]++] = i;
+    }
+
+    // 3. Candidate pairs: own cell (j > i) and four forward cells, in a
+    //    count pass and a fill pass so the order is thread-independent.
+    static constexpr int forward[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+    auto                 visit = [&](const std::uint32_t i, auto &&emit) {
+      const std::size_t cx = cell_of[i] % nx;
+      const std::size_t cy = cell_of[i] / nx;
+      const double      xi = store.x[i], yi = store.y[i];
+      const double      ri    = store.radius[i] + skin;
+      auto              check = [&](const std::uint32_t j) {
+        const double dx  = store.x[j] - xi;
+        const double dy  = store.y[j] - yi;
+        const double cut = ri + store.radius[j];
+        if (dx * dx + dy * dy < cut * cut)
+          emit(j);
+      };
+      const std::size_t c = cell_of[i];
+      for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k)
+        if (cell_list[k] > i)
+          check(cell_list[k]);
+      for (const auto &o : forward)
+        {
+          const long qx = static_cast<long>(cx) + o[0];
+          const long qy = static_cast<long>(cy) + o[1];
+          if (qx < 0 || qx >= static_cast<long>(nx) ||
+              qy >= static_cast<long>(ny))
+            continue;
+          const std::size_t q =
+            static_cast<std::size_t>(qx) + nx * static_cast<std::size_t>(qy);
+          for (std::uint32_t k = cell_start[q]; k < cell_start[q + 1]; ++k)
+            check(cell_list[k]);
+        }
+    };
+    std::vector<std::uint32_t> count(n + 1, 0);
+#pragma omp parallel for schedule(dynamic, 512)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        std::uint32_t found = 0;
+        visit(static_cast<std::uint32_t>(i), [&](std::uint32_t) { ++found; });
+        count[i + 1] = found;
+      }
+    std::partial_sum(count.begin(), count.end(), count.begin());
+    const std::size_t n_pairs = count[n];
+    pair_i.resize(n_pairs);
+    pair_j.resize(n_pairs);
+#pragma omp parallel for schedule(dynamic, 512)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        std::uint32_t slot = count[i];
+        visit(static_cast<std::uint32_t>(i), [&](const std::uint32_t j) {
+          pair_i[slot] = static_cast<std::uint32_t>(i);
+          pair_j[slot] = j;
+          ++slot;
+        });
+      }
+
+    // 4. History transfer.
+    pair_displacement.assign(n_pairs, 0.0);
+    pair_angle.assign(n_pairs, std::numeric_limits<double>::quiet_NaN());
+    pair_touching.assign(n_pairs, 0);
+    pair_fx.assign(n_pairs, 0.0);
+    pair_fy.assign(n_pairs, 0.0);
+    pair_torque_i.assign(n_pairs, 0.0);
+    pair_torque_j.assign(n_pairs, 0.0);
+    if (!saved.empty())
+      {
+#pragma omp parallel for schedule(static)
+        for (std::size_t p = 0; p < n_pairs; ++p)
+          {
+            const std::uint32_t a = store.id[pair_i[p]];
+            const std::uint32_t b = store.id[pair_j[p]];
+            if (const SavedHistory *h = find_history(saved, pair_key(a, b)))
+              {
+                pair_displacement[p] = h->displacement;
+                pair_angle[p] =
+                  (a > b && !std::isnan(h->angle)) ? h->angle - M_PI : h->angle;
+                pair_touching[p] = 1;
+              }
+          }
+      }
+    build_pair_index();
+
+    // 5. Candidate particle–segment pairs: segments binned into the cells
+    //    their inflated bounding boxes cover.
+    const double               reach = r_max + skin;
+    std::vector<std::uint32_t> segment_cell_count(n_cells + 1, 0);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> binned; // (w, k)
+    std::vector<std::uint32_t>                           binned_cell;
+    for (std::uint32_t w = 0; w < wall_list.size(); ++w)
+      for (std::uint32_t k = 0; k < wall_list[w].n_segments(); ++k)
+        {
+          const Vec2   a    = wall_list[w].segment_start(k);
+          const Vec2   b    = wall_list[w].segment_end(k);
+          const double lo_x = std::min(a.x, b.x) - reach;
+          const double hi_x = std::max(a.x, b.x) + reach;
+          const double lo_y = std::min(a.y, b.y) - reach;
+          const double hi_y = std::max(a.y, b.y) + reach;
+          if (hi_x < x_min || lo_x > x_max || hi_y < y_min || lo_y > y_max)
+            continue;
+          for (std::size_t qy = cell_y(std::max(lo_y, y_min));
+               qy <= cell_y(std::min(hi_y, y_max));
+               ++qy)
+            for (std::size_t qx = cell_x(std::max(lo_x, x_min));
+                 qx <= cell_x(std::min(hi_x, x_max));
+                 ++qx)
+              {
+                binned.emplace_back(w, k);
+                binned_cell.push_back(static_cast<std::uint32_t>(qx + nx * qy));
+                ++segment_cell_count[qx + nx * qy + 1];
+              }
+        }
+    std::partial_sum(segment_cell_count.begin(),
+                     segment_cell_count.end(),
+                     segment_cell_count.begin());
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> cell_segments(
+      binned.size());
+    {
+      std::vector<std::uint32_t> fill(segment_cell_count.begin(),
+                                      segment_cell_count.end() - 1);
+      for (std::size_t e = 0; e < binned.size(); ++e)
+        cell_segments[fill[binned_cell[e]]++] = binned[e];
+    }
+    auto visit_walls = [&](const std::uint32_t i, auto &&emit) {
+      const std::uint32_t c   = cell_of[i];
+      const Vec2          ci  = store.position(i);
+      const double        cut = store.radius[i] + skin;
+      for (std::uint32_t e = segment_cell_count[c];
+           e < segment_cell_count[c + 1];
+           ++e)
+        {
+          const auto [w, k] = cell_segments[e];
+          if (point_segment_distance_sq(ci,
+                                        wall_list[w].segment_start(k),
+                                        wall_list[w].segment_end(k)) <
+              cut * cut)
+            emit(w, k);
+        }
+    };
+    std::vector<std::uint32_t> wall_count(n + 1, 0);
+    if (!cell_segments.empty())
+      {
+#pragma omp parallel for schedule(dynamic, 512)
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            std::uint32_t found = 0;
+            visit_walls(static_cast<std::uint32_t>(i),
+                        [&](std::uint32_t, std::uint32_t) { ++found; });
+            wall_count[i + 1] = found;
+          }
+      }
+    std::partial_sum(wall_count.begin(), wall_count.end(), wall_count.begin());
+    const std::size_t n_wall_pairs = wall_count[n];
+    wall_pair_particle.resize(n_wall_pairs);
+    wall_pair_wall.resize(n_wall_pairs);
+    wall_pair_segment.resize(n_wall_pairs);
+    if (n_wall_pairs > 0)
+      {
+#pragma omp parallel for schedule(dynamic, 512)
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            std::uint32_t slot = wall_count[i];
+            visit_walls(static_cast<std::uint32_t>(i),
+                        [&](const std::uint32_t w, const std::uint32_t k) {
+                          wall_pair_particle[slot] =
+                            static_cast<std::uint32_t>(i);
+                          wall_pair_wall[slot]    = w;
+                          wall_pair_segment[slot] = k;
+                          ++slot;
+                        });
+          }
+      }
+    wall_pair_displacement.assign(n_wall_pairs, 0.0);
+    wall_pair_angle.assign(n_wall_pairs,
+                           std::numeric_limits<double>::quiet_NaN());
+    wall_pair_touching.assign(n_wall_pairs, 0);
+    wall_pair_fx.assign(n_wall_pairs, 0.0);
+    wall_pair_fy.assign(n_wall_pairs, 0.0);
+    wall_pair_px.assign(n_wall_pairs, 0.0);
+    wall_pair_py.assign(n_wall_pairs, 0.0);
+    for (std::size_t c = 0; c < n_wall_pairs; ++c)
+      if (const SavedHistory *h =
+            find_history(saved_walls,
+                         wall_pair_key(store.id[wall_pair_particle[c]],
+                                       wall_pair_wall[c],
+                                       wall_pair_segment[c])))
+        {
+          wall_pair_displacement[c] = h->displacement;
+          wall_pair_angle[c]        = h->angle;
+          wall_pair_touching[c]     = 1;
+        }
+
+    // 6. Reference positions for the skin criterion.
+    reference_x         = store.x;
+    reference_y         = store.y;
+    max_displacement_sq = 0;
+    wall_reference_points.resize(wall_list.size());
+    for (std::size_t w = 0; w < wall_list.size(); ++w)
+      wall_reference_points[w] = wall_list[w].points;
+  }
+
+
+  void
+  System::build_pair_index()
+  {
+    const std::size_t n = store.size();
+    particle_pair_offsets.assign(n + 1, 0);
+    for (std::size_t p = 0; p < pair_i.size(); ++p)
+      {
+        ++particle_pair_offsets[pair_i[p] + 1];
+        ++particle_pair_offsets[pair_j[p] + 1];
+      }
+    std::partial_sum(particle_pair_offsets.begin(),
+                     particle_pair_offsets.end(),
+                     particle_pair_offsets.begin());
+    particle_pairs.resize(2 * pair_i.size());
+    std::vector<std::uint32_t> fill(particle_pair_offsets.begin(),
+                                    particle_pair_offsets.end() - 1);
+    for (std::uint32_t p = 0; p < pair_i.size(); ++p)
+      {
+        particle_pairs[fill[pair_i[p]]++] = p;
+        particle_pairs[fill[pair_j[p]]++] = p | j_side;
+      }
+  }
+
+
+  void
+  System::refresh()
+  {
+    rebuild_neighbors();
+    (this->*force_function)(0.0);
+  }
+
+
+  Energies
+  System::energies() const
+  {
+    Energies e;
+    for (std::size_t i = 0; i < store.size(); ++i)
+      {
+        e.translational +=
+          0.5 * store.mass[i] *
+          (store.vx[i] * store.vx[i] + store.vy[i] * store.vy[i]);
+        e.rotational +=
+          0.5 * store.inertia[i] * store.omega[i] * store.omega[i];
+        e.potential -= store.mass[i] * (params.gravity.x * store.x[i] +
+                                        params.gravity.y * store.y[i]);
+      }
+    e.elastic = (this->*energy_function)();
+    return e;
+  }
+
+
+  std::array<double, 4>
+  System::contact_stress_sum() const
+  {
+    // Love–Weber, compression positive: Σ f_on_b ⊗ (x_b − x_a) over pairs,
+    // Σ f_on_particle ⊗ (x_particle − x_c) over wall contacts.
+    std::array<double, 4> sum{0, 0, 0, 0};
+    for (std::size_t p = 0; p < pair_i.size(); ++p)
+      if (pair_touching[p])
+        {
+          const double lx = store.x[pair_j[p]] - store.x[pair_i[p]];
+          const double ly = store.y[pair_j[p]] - store.y[pair_i[p]];
+          sum[0] += pair_fx[p] * lx;
+          sum[1] += pair_fx[p] * ly;
+          sum[2] += pair_fy[p] * lx;
+          sum[3] += pair_fy[p] * ly;
+        }
+    for (std::size_t c = 0; c < wall_pair_particle.size(); ++c)
+      if (wall_pair_touching[c])
+        {
+          const double lx = store.x[wall_pair_particle[c]] - wall_pair_px[c];
+          const double ly = store.y[wall_pair_particle[c]] - wall_pair_py[c];
+          sum[0] += wall_pair_fx[c] * lx;
+          sum[1] += wall_pair_fx[c] * ly;
+          sum[2] += wall_pair_fy[c] * lx;
+          sum[3] += wall_pair_fy[c] * ly;
+        }
+    return sum;
+  }
+
+
+  double
+  System::unbalanced_force_ratio() const
+  {
+    double      unbalanced = 0, contact = 0;
+    std::size_t n_contacts = 0;
+    for (std::size_t i = 0; i < store.size(); ++i)
+      unbalanced += norm(Vec2{store.fx[i] + store.mass[i] * params.gravity.x,
+                              store.fy[i] + store.mass[i] * params.gravity.y});
+    for (std::size_t p = 0; p < pair_i.size(); ++p)
+      if (pair_touching[p])
+        {
+          contact += norm(Vec2{pair_fx[p], pair_fy[p]});
+          ++n_contacts;
+        }
+    for (std::size_t c = 0; c < wall_pair_particle.size(); ++c)
+      if (wall_pair_touching[c])
+        {
+          contact += norm(Vec2{wall_pair_fx[c], wall_pair_fy[c]});
+          ++n_contacts;
+        }
+    if (n_contacts == 0 || contact == 0)
+      return infinity;
+    return (unbalanced / static_cast<double>(store.size())) /
+           (contact / static_cast<double>(n_contacts));
+  }
+
+
+  std::size_t
+  System::n_contacts() const
+  {
+    return static_cast<std::size_t>(
+      std::count(pair_touching.begin(), pair_touching.end(), 1));
+  }
+
+
+  std::vector<double>
+  System::contact_force_magnitudes() const
+  {
+    std::vector<double> sum(store.size(), 0.0);
+    for (std::size_t p = 0; p < pair_i.size(); ++p)
+      if (pair_touching[p])
+        {
+          const double f = norm(Vec2{pair_fx[p], pair_fy[p]});
+          sum[pair_i[p]] += f;
+          sum[pair_j[p]] += f;
+        }
+    for (std::size_t c = 0; c < wall_pair_particle.size(); ++c)
+      if (wall_pair_touching[c])
+        sum[wall_pair_particle[c]] +=
+          norm(Vec2{wall_pair_fx[c], wall_pair_fy[c]});
+    return sum;
+  }
+
+
+  std::vector<System::PairForce>
+  System::touching_pairs() const
+  {
+    std::vector<PairForce> result;
+    for (std::size_t p = 0; p < pair_i.size(); ++p)
+      if (pair_touching[p])
+        {
+          ContactGeometry g;
+          pair_geometry(p, g);
+          result.push_back({store.id[pair_i[p]],
+                            store.id[pair_j[p]],
+                            {pair_fx[p], pair_fy[p]},
+                            g.point});
+        }
+    return result;
+  }
+
+
+  SystemState
+  System::save_state() const
+  {
+    SystemState state;
+    state.particles = store;
+    for (const Wall &wall : wall_list)
+      {
+        state.wall_points.push_back(wall.points);
+        state.wall_velocities.push_back(wall.velocities);
+      }
+    state.wall_reference_points  = wall_reference_points;
+    state.step_count             = step_count_;
+    state.start_time             = start_time;
+    state.n_rebuilds             = n_rebuilds_;
+    state.reference_x            = reference_x;
+    state.reference_y            = reference_y;
+    state.pair_i                 = pair_i;
+    state.pair_j                 = pair_j;
+    state.pair_displacement      = pair_displacement;
+    state.pair_angle             = pair_angle;
+    state.pair_touching          = pair_touching;
+    state.wall_pair_particle     = wall_pair_particle;
+    state.wall_pair_wall         = wall_pair_wall;
+    state.wall_pair_segment      = wall_pair_segment;
+    state.wall_pair_displacement = wall_pair_displacement;
+    state.wall_pair_angle        = wall_pair_angle;
+    state.wall_pair_touching     = wall_pair_touching;
+    return state;
+  }
+
+
+  void
+  System::restore_state(const SystemState &state)
+  {
+    if (state.particles.size() != store.size() ||
+        state.wall_points.size() != wall_list.size())
+      throw Error("the saved state does not match this scene (particle or "
+                  "wall count differs)");
+    store = state.particles;
+    for (std::size_t w = 0; w < wall_list.size(); ++w)
+      {
+        wall_list[w].points     = state.wall_points[w];
+        wall_list[w].velocities = state.wall_velocities[w];
+      }
+    wall_reference_points     = state.wall_reference_points;
+    step_count_               = state.step_count;
+    start_time                = state.start_time;
+    n_rebuilds_               = state.n_rebuilds;
+    reference_x               = state.reference_x;
+    reference_y               = state.reference_y;
+    pair_i                    = state.pair_i;
+    pair_j                    = state.pair_j;
+    pair_displacement         = state.pair_displacement;
+    pair_angle                = state.pair_angle;
+    pair_touching             = state.pair_touching;
+    wall_pair_particle        = state.wall_pair_particle;
+    wall_pair_wall            = state.wall_pair_wall;
+    wall_pair_segment         = state.wall_pair_segment;
+    wall_pair_displacement    = state.wall_pair_displacement;
+    wall_pair_angle           = state.wall_pair_angle;
+    wall_pair_touching        = state.wall_pair_touching;
+    const std::size_t n_pairs = pair_i.size();
+    pair_fx.assign(n_pairs, 0.0);
+    pair_fy.assign(n_pairs, 0.0);
+    pair_torque_i.assign(n_pairs, 0.0);
+    pair_torque_j.assign(n_pairs, 0.0);
+    const std::size_t n_wall_pairs = wall_pair_particle.size();
+    wall_pair_fx.assign(n_wall_pairs, 0.0);
+    wall_pair_fy.assign(n_wall_pairs, 0.0);
+    wall_pair_px.assign(n_wall_pairs, 0.0);
+    wall_pair_py.assign(n_wall_pairs, 0.0);
+    build_pair_index();
+    max_displacement_sq = 0;
+    for (std::size_t i = 0; i < store.size(); ++i)
+      max_displacement_sq =
+        std::max(max_displacement_sq,
+                 (store.x[i] - reference_x[i]) * (store.x[i] - reference_x[i]) +
+                   (store.y[i] - reference_y[i]) *
+                     (store.y[i] - reference_y[i]));
+  }
+} // namespace dem

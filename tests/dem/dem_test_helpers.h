@@ -1,0 +1,55 @@
+#ifndef tests_dem_dem_test_helpers_h
+#define tests_dem_dem_test_helpers_h
+
+// Small builders shared by the DEM tests.
+
+#include <dem/material.h>
+#include <dem/system.h>
+
+#include <vector>
+
+namespace dem_test
+{
+  /// Glass of reference/contact-and-verification.md §1: E = 48 GPa,
+  /// ν = 0.2, ρ = 2800 kg/m³.
+  inline dem::Material
+  glass(const double restitution = 1.0, const double friction = 0.0)
+  {
+    dem::Material m;
+    m.density       = 2800;
+    m.young_modulus = 48e9;
+    m.poisson_ratio = 0.2;
+    m.restitution   = restitution;
+    m.friction      = friction;
+    return m;
+  }
+
+  /// Parameters without gravity and with the given contact law.
+  inline dem::SystemParameters
+  parameters(const std::string &normal_law, const double time_step = 0)
+  {
+    dem::SystemParameters p;
+    p.gravity            = {0, 0};
+    p.time_step          = time_step;
+    p.contact.normal_law = normal_law;
+    return p;
+  }
+
+  /// The four walls of the box [x0, x1] × [y0, y1] (normal-only unless
+  /// told otherwise).
+  inline std::vector<dem::Wall>
+  box(const double x0,
+      const double y0,
+      const double x1,
+      const double y1,
+      const bool   tangential = false)
+  {
+    return {
+      dem::make_straight_wall("bottom", {x0, y0}, {x1, y0}, 0, tangential),
+      dem::make_straight_wall("top", {x0, y1}, {x1, y1}, 0, tangential),
+      dem::make_straight_wall("left", {x0, y0}, {x0, y1}, 0, tangential),
+      dem::make_straight_wall("right", {x1, y0}, {x1, y1}, 0, tangential)};
+  }
+} // namespace dem_test
+
+#endif
