@@ -15,8 +15,10 @@ namespace dem
 {
   namespace
   {
-    constexpr double        infinity = std::numeric_limits<double>::infinity();
-    constexpr std::uint32_t j_side   = 0x80000000u;
+    constexpr double infinity = std::numeric_limits<double>::infinity();
+    /// Loops shorter than this run on one thread (fork/join costs more).
+    constexpr std::size_t   parallel_threshold = 4096;
+    constexpr std::uint32_t j_side             = 0x80000000u;
 
     std::string
     to_string(const double value)
@@ -372,7 +374,7 @@ namespace dem
     (this->*force_function)(h);
     check_overlaps();
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
         s.vx[i] += 0.5 * h * (s.fx[i] * s.inv_mass[i] + gx);
@@ -706,7 +708,7 @@ namespace dem
     std::size_t       too_deep_pair = n_pairs;
 
     // Particle pairs (§2.3–2.4); each pair writes only its own slots.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n_pairs > parallel_threshold)
     for (std::size_t p = 0; p < n_pairs; ++p)
       {
         const std::uint32_t i = pair_i[p];
@@ -787,7 +789,7 @@ namespace dem
 
     // Gather per particle over its fixed pair list.
     const std::size_t n = s.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t k = 0; k < n; ++k)
       {
         double fx = 0, fy = 0, torque = 0;
@@ -1065,7 +1067,7 @@ namespace dem
         }
     };
     std::vector<std::uint32_t> count(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 512)
+#pragma omp parallel for schedule(dynamic, 512) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
         std::uint32_t found = 0;
@@ -1076,7 +1078,7 @@ namespace dem
     const std::size_t n_pairs = count[n];
     pair_i.resize(n_pairs);
     pair_j.resize(n_pairs);
-#pragma omp parallel for schedule(dynamic, 512)
+#pragma omp parallel for schedule(dynamic, 512) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
         std::uint32_t slot = count[i];
@@ -1097,7 +1099,7 @@ namespace dem
     pair_torque_j.assign(n_pairs, 0.0);
     if (!saved.empty())
       {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n_pairs > parallel_threshold)
         for (std::size_t p = 0; p < n_pairs; ++p)
           {
             const std::uint32_t a = store.id[pair_i[p]];
@@ -1172,7 +1174,7 @@ namespace dem
     std::vector<std::uint32_t> wall_count(n + 1, 0);
     if (!cell_segments.empty())
       {
-#pragma omp parallel for schedule(dynamic, 512)
+#pragma omp parallel for schedule(dynamic, 512) if (n > parallel_threshold)
         for (std::size_t i = 0; i < n; ++i)
           {
             std::uint32_t found = 0;
@@ -1188,7 +1190,7 @@ namespace dem
     wall_pair_segment.resize(n_wall_pairs);
     if (n_wall_pairs > 0)
       {
-#pragma omp parallel for schedule(dynamic, 512)
+#pragma omp parallel for schedule(dynamic, 512) if (n > parallel_threshold)
         for (std::size_t i = 0; i < n; ++i)
           {
             std::uint32_t slot = wall_count[i];

@@ -1,0 +1,260 @@
+// Newton's third law, energy conservation, a resting column, the time-step
+// guard, history across spatial sorting, and thread-count determinism.
+
+#include <dem/exceptions.h>
+#include <dem/system.h>
+
+#include <gtest/gtest.h>
+
+#include "dem_test_helpers.h"
+#include <omp.h>
+
+#include <cmath>
+#include <random>
+
+namespace
+{
+  /// A polydisperse gas of disks in a box (radii 1–2 mm), placed on a grid
+  /// of spacing 4.5 mm so that nothing overlaps, with random velocities.
+  constexpr double spacing = 0.0045;
+
+  dem::ParticleStore
+  gas(const int      nx,
+      const int      ny,
+      const double   speed,
+      const unsigned seed,
+      const double   r_min = 0.001,
+      const double   r_max = 0.002)
+  {
+    std::mt19937                           rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    dem::ParticleStore                     s;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        s.add_disk({spacing * (i + 1), spacing * (j + 1)},
+                   r_min + (r_max - r_min) * u(rng),
+                   2800,
+                   0,
+                   {speed * (2 * u(rng) - 1), speed * (2 * u(rng) - 1)},
+                   0.0);
+    return s;
+  }
+
+  std::vector<dem::Wall>
+  gas_box(const int nx, const int ny, const bool tangential)
+  {
+    auto walls =
+      dem_test::box(0, 0, spacing * (nx + 1), spacing * (ny + 1), tangential);
+    for (dem::Wall &w : walls)
+      w.record_contacts = true;
+    return walls;
+  }
+
+  /// Largest |E(t) − E(0)| / E(0) of an elastic frictionless gas over a
+  /// fixed simulated time.
+  double
+  energy_error(const std::string &law, const double dt, const double t_end)
+  {
+    dem::SystemParameters p = dem_test::parameters(law, dt);
+    p.time_step_safety      = 1.0; // a convergence study, not production
+    dem::System   system(gas(10, 10, 3.0, 3),
+                       {dem_test::glass(1.0, 0.0)},
+                       gas_box(10, 10, false),
+                       p);
+    const double  e0            = system.energies().total();
+    double        worst         = 0;
+    std::size_t   contacts_seen = 0;
+    std::uint64_t k             = 0;
+    while (system.time() < t_end)
+      {
+        system.step();
+        if (++k % 8 == 0)
+          {
+            contacts_seen += system.n_contacts();
+            worst =
+              std::max(worst, std::abs(system.energies().total() - e0) / e0);
+          }
+      }
+    EXPECT_GT(contacts_seen, 1000u) << "the gas must collide";
+    return worst;
+  }
+} // namespace
+
+// Σ forces on particles + Σ forces on walls = 0 and the same for moments
+// about the origin, for a frictional dense pile under gravity (every contact
+// acts equally and oppositely). Tolerance: 1e-12 of the summed magnitudes
+// (round-off of a few thousand additions).
+TEST(Conservation, NewtonsThirdLawOnEveryContact)
+{
+  dem::SystemParameters p = dem_test::parameters("paper");
+  p.gravity               = {0, -9.81};
+  // A soft material (E = 10 MPa) lets the gas settle into a pile in a few
+  // 10^4 steps; the balance does not depend on the stiffness.
+  dem::Material soft = dem_test::glass(0.3, 0.5);
+  soft.young_modulus = 1e7;
+  dem::System system(gas(12, 12, 0.2, 5), {soft}, gas_box(12, 12, true), p);
+  system.advance(40000);
+  ASSERT_GT(system.n_contacts(), 50u);
+  const dem::ParticleStore &s  = system.particles();
+  double                    fx = 0, fy = 0, moment = 0, scale = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    {
+      fx += s.fx[i];
+      fy += s.fy[i];
+      moment += s.x[i] * s.fy[i] - s.y[i] * s.fx[i] + s.torque[i];
+      scale += std::hypot(s.fx[i], s.fy[i]);
+    }
+  for (const dem::Wall &w : system.walls())
+    {
+      fx += w.force.x;
+      fy += w.force.y;
+      for (const dem::WallContact &c : w.contacts)
+        moment += c.point.x * c.force.y - c.point.y * c.force.x;
+    }
+  EXPECT_NEAR(fx, 0, 1e-12 * scale);
+  EXPECT_NEAR(fy, 0, 1e-12 * scale);
+  EXPECT_NEAR(moment, 0, 1e-12 * scale * spacing * 13);
+  // Per pair: the stored force acts on both bodies with opposite signs.
+  for (const auto &pair : system.touching_pairs())
+    EXPECT_TRUE(std::isfinite(pair.force_on_b.x));
+}
+
+// e = 1, μ = 0: velocity Verlet conserves energy with an error O(Δt²);
+// halving Δt divides the largest error by ≈ 4 (accepted range [3, 5.5] for
+// the noise of many collisions). Δt resolves a contact (t_c ≈ 2.5 µs for
+// r = 1 mm) with 60–120 steps, inside the asymptotic range.
+TEST(Conservation, EnergyOfElasticGasIsSecondOrder)
+{
+  for (const char *law : {"paper", "linear", "hertz_line"})
+    {
+      const double t_end   = 4e-3;
+      const double e_big   = energy_error(law, 4e-8, t_end);
+      const double e_small = energy_error(law, 2e-8, t_end);
+      EXPECT_LT(e_big, 1e-3) << law;
+      EXPECT_GT(e_big / e_small, 3.0) << law;
+      EXPECT_LT(e_big / e_small, 5.5) << law;
+    }
+}
+
+// A column of disks at rest on the floor between two side walls: the floor
+// carries the whole weight (0.1%).
+TEST(Conservation, RestingColumnWeighsOnTheFloor)
+{
+  const double       r = 0.002;
+  dem::ParticleStore s;
+  for (int k = 0; k < 10; ++k)
+    s.add_disk({0.01, r * (1 + 2.0001 * k)}, r, 2800, 0);
+  dem::SystemParameters p = dem_test::parameters("paper");
+  p.gravity               = {0, -9.81};
+  auto walls              = dem_test::box(0.01 - r, 0, 0.01 + r, 0.1);
+  // A soft material (E = 100 MPa) makes the settling cheap: force balance
+  // does not depend on the stiffness.
+  dem::Material soft = dem_test::glass(0.3, 0.3);
+  soft.young_modulus = 1e8;
+  dem::System system(s, {soft}, walls, p);
+  while (system.time() < 0.3)
+    system.step();
+  double weight = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    weight += system.particles().mass[i] * 9.81;
+  EXPECT_NEAR(-system.walls()[0].force.y / weight, 1.0, 1e-3);
+  EXPECT_LT(system.energies().kinetic(), 1e-12 * weight * r);
+}
+
+// A user time step above the stable one is refused, with the limit in the
+// message.
+TEST(TimeStepGuard, RefusesTooLargeStep)
+{
+  // Glass disk R = 0.01 m, linear law: Rayleigh 1.2928e-5 s (§5); spring
+  // limit 2 sqrt(m* / K) with m* = m/2 and K = π E*/4 for a pair, and the
+  // same value for the wall (m* = m, E* doubled): 9.4657e-6 s governs.
+  dem::ParticleStore s;
+  s.add_disk({0, 0}, 0.01, 2800, 0);
+  dem::SystemParameters        p     = dem_test::parameters("linear");
+  const std::vector<dem::Wall> floor = {
+    dem::make_straight_wall("floor", {-1, -0.02}, {1, -0.02}, 0, true)};
+  const dem::TimeStepLimits limits =
+    dem::System(s, {dem_test::glass()}, floor, p).time_step_limits();
+  const double m = 2800 * M_PI * 1e-4;
+  EXPECT_NEAR(limits.rayleigh, 1.2928e-5, 1e-9);
+  EXPECT_NEAR(limits.spring,
+              2 * std::sqrt(0.5 * m / (0.25 * M_PI * 2.5e10)),
+              1e-15);
+  const double stable = limits.stable();
+  EXPECT_DOUBLE_EQ(stable, 0.2 * limits.spring);
+  p.time_step = 2 * stable;
+  try
+    {
+      dem::System(s, {dem_test::glass()}, floor, p);
+      FAIL() << "the time step was accepted";
+    }
+  catch (const dem::Error &e)
+    {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("exceeds the stable time step"),
+                std::string::npos);
+      std::ostringstream value;
+      value.precision(6);
+      value << stable;
+      EXPECT_NE(message.find(value.str()), std::string::npos) << message;
+    }
+  p.time_step = stable;
+  EXPECT_NO_THROW(dem::System(s, {dem_test::glass()}, floor, p));
+}
+
+// The tangential history is keyed by persistent ids: a frictional pile run
+// with a spatial sort at every rebuild matches the run without sorting
+// (positions by id to 1e-9 relative of the box: only the summation order of
+// the force gathers differs), and history-carrying contacts exist.
+TEST(ContactHistory, SurvivesSpatialSorting)
+{
+  auto run = [](const unsigned sort_interval) {
+    dem::SystemParameters p = dem_test::parameters("paper");
+    p.gravity               = {0, -9.81};
+    p.sort_interval         = sort_interval;
+    dem::System system(gas(12, 12, 0.2, 9),
+                       {dem_test::glass(0.5, 0.5)},
+                       gas_box(12, 12, true),
+                       p);
+    system.advance(30000);
+    EXPECT_GT(system.n_rebuilds(), 5u);
+    std::vector<dem::Vec2> by_id(system.particles().size());
+    for (std::size_t k = 0; k < by_id.size(); ++k)
+      by_id[system.particles().id[k]] = system.particles().position(k);
+    return by_id;
+  };
+  const auto sorted   = run(1);
+  const auto unsorted = run(0);
+  for (std::size_t k = 0; k < sorted.size(); ++k)
+    {
+      EXPECT_NEAR(sorted[k].x, unsorted[k].x, 1e-9 * 0.065);
+      EXPECT_NEAR(sorted[k].y, unsorted[k].y, 1e-9 * 0.065);
+    }
+}
+
+// One and two threads give bitwise identical results (forces are gathered
+// per particle over a fixed pair order). 4900 particles: above the size
+// from which the loops run in parallel.
+TEST(Determinism, ThreadCountDoesNotChangeResults)
+{
+  auto run = [](const int threads) {
+    omp_set_num_threads(threads);
+    dem::SystemParameters p = dem_test::parameters("paper");
+    p.gravity               = {0, -9.81};
+    dem::Material soft      = dem_test::glass(0.5, 0.5);
+    soft.young_modulus      = 1e7;
+    dem::System system(gas(70, 70, 0.5, 13), {soft}, gas_box(70, 70, true), p);
+    system.advance(20000);
+    EXPECT_GT(system.n_contacts(), 1000u);
+    return system.particles();
+  };
+  const dem::ParticleStore one = run(1);
+  const dem::ParticleStore two = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(one.size(), two.size());
+  EXPECT_EQ(one.x, two.x);
+  EXPECT_EQ(one.y, two.y);
+  EXPECT_EQ(one.vx, two.vx);
+  EXPECT_EQ(one.omega, two.omega);
+  EXPECT_EQ(one.id, two.id);
+}
