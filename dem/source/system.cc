@@ -604,16 +604,16 @@ namespace dem
             g = line;
             return g.overlap > 0;
           }
-        const Vec2   closest = a + t * (b - a);
-        const Vec2   d       = closest - c;
-        const double dist    = norm(d);
-        const double r       = store.radius[i];
-        if (!(dist < r))
+        // Interior: the distance along the segment's unit normal (better
+        // conditioned than the difference to the projected point).
+        const Vec2   unit_normal = (1.0 / norm(b - a)) * perp(b - a);
+        const double side        = dot(c - a, unit_normal);
+        const double r           = store.radius[i];
+        if (!(std::abs(side) < r))
           return false;
-        g.normal =
-          dist > 0 ? (1.0 / dist) * d : (1.0 / norm(b - a)) * perp(b - a);
-        g.overlap  = r - dist;
-        g.point    = 0.5 * (c + r * g.normal + closest);
+        g.normal   = side > 0 ? -unit_normal : unit_normal;
+        g.overlap  = r - std::abs(side);
+        g.point    = c + (r - 0.5 * g.overlap) * g.normal;
         g.radius_a = r;
         g.radius_b = infinity;
         return true;
