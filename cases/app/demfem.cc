@@ -1,9 +1,105 @@
-// demfem: the command-line driver. Sub-commands are added as they land.
+// demfem: coupled DEM–FEM model of the dynamic triaxial section.
+// The command-line driver: one sub-command per kind of run.
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+
+#include <cases/scene.h>
+#include <dem/exceptions.h>
+
+#include <cstring>
 #include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+  const char *usage =
+    R"(demfem: coupled DEM-FEM model of the dynamic triaxial section
+
+usage:
+  demfem scene FILE.prm [--output DIR]   a free DEM scene (particles file, walls)
+  demfem <command> --print-parameters     every entry of <command> with its
+                                          documentation, unit and range
+  demfem --help                           this text
+
+Results go to the output directory of the .prm file (relative to the working
+directory) unless --output DIR is given. Errors in the input stop the run
+before anything is written; the exit status is then non-zero.
+)";
+
+  int
+  fail(const std::string &message)
+  {
+    std::cerr << "demfem: error: " << message << '\n';
+    return 1;
+  }
+} // namespace
+
 
 int
-main()
+main(int argc, char **argv)
 {
-  std::cout << "demfem\n";
-  return 0;
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  dealii::deal_II_exceptions::disable_abort_on_exception();
+
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" ||
+      args[0] == "help")
+    {
+      std::cout << usage;
+      return args.empty() ? 1 : 0;
+    }
+  const std::string command = args[0];
+  std::string       file, output;
+  bool              print_parameters = false;
+  for (std::size_t k = 1; k < args.size(); ++k)
+    {
+      if (args[k] == "--print-parameters")
+        print_parameters = true;
+      else if (args[k] == "--output")
+        {
+          if (k + 1 == args.size())
+            return fail("--output needs a directory");
+          output = args[++k];
+        }
+      else if (!args[k].empty() && args[k][0] == '-')
+        return fail("unknown option '" + args[k] + "' (see demfem --help)");
+      else if (file.empty())
+        file = args[k];
+      else
+        return fail("more than one parameter file given ('" + file + "', '" +
+                    args[k] + "')");
+    }
+
+  try
+    {
+      if (command == "scene")
+        {
+          if (print_parameters)
+            {
+              cases::print_scene_parameters(std::cout);
+              return 0;
+            }
+          if (file.empty())
+            return fail("demfem scene needs a parameter file");
+          cases::run_scene(cases::read_scene_parameters(file, output));
+          return 0;
+        }
+      return fail("unknown command '" + command + "' (see demfem --help)");
+    }
+  catch (const dem::Error &e)
+    {
+      return fail(e.what());
+    }
+  catch (const dealii::ExceptionBase &e)
+    {
+      std::cerr << "demfem: error:\n";
+      e.print_info(std::cerr);
+      return 1;
+    }
+  catch (const std::exception &e)
+    {
+      return fail(e.what());
+    }
 }

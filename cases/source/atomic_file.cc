@@ -1,6 +1,5 @@
-#include <dem/exceptions.h>
-
 #include <cases/atomic_file.h>
+#include <dem/exceptions.h>
 
 #include <cerrno>
 #include <cstdio>

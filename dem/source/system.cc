@@ -423,15 +423,10 @@ namespace dem
   }
 
 
-  void
-  System::check_overlaps() const
+  System::OverlapReport
+  System::largest_overlap() const
   {
-    // The stability guard on overlaps (README "Stability"): δ may not exceed
-    // max_overlap_fraction of the smaller semi-minor axis.
-    const double limit = params.stability.max_overlap_fraction;
-    double       worst = 0;
-    std::size_t  where = 0;
-    bool         wall  = false;
+    OverlapReport worst;
     for (std::size_t p = 0; p < pair_i.size(); ++p)
       if (pair_touching[p])
         {
@@ -440,41 +435,49 @@ namespace dem
           const double ratio =
             g.overlap /
             std::min(store.semi_minor[pair_i[p]], store.semi_minor[pair_j[p]]);
-          if (!(ratio <= worst))
-            {
-              worst = std::isnan(ratio) ? infinity : ratio;
-              where = p;
-            }
+          if (!(ratio <= worst.fraction))
+            worst = {std::isnan(ratio) ? infinity : ratio,
+                     store.id[pair_i[p]],
+                     store.id[pair_j[p]],
+                     false};
         }
     for (std::size_t c = 0; c < wall_pair_particle.size(); ++c)
       if (wall_pair_touching[c])
         {
-          ContactGeometry   g;
-          double            t;
-          const std::size_t i = wall_pair_particle[c];
+          ContactGeometry g;
+          double          t;
           wall_geometry(c, g, t);
-          const double ratio = g.overlap / store.semi_minor[i];
-          if (!(ratio <= worst))
-            {
-              worst = std::isnan(ratio) ? infinity : ratio;
-              where = c;
-              wall  = true;
-            }
+          const double ratio = g.overlap / store.semi_minor[wall_pair_particle[c]];
+          if (!(ratio <= worst.fraction))
+            worst = {std::isnan(ratio) ? infinity : ratio,
+                     store.id[wall_pair_particle[c]],
+                     wall_pair_wall[c],
+                     true};
         }
-    if (worst <= limit)
+    return worst;
+  }
+
+
+  void
+  System::check_overlaps() const
+  {
+    // The stability guard on overlaps (README "Stability"): δ may not exceed
+    // max_overlap_fraction of the smaller semi-minor axis.
+    const double limit = params.stability.max_overlap_fraction;
+    if (max_overlap_fraction <= limit)
       return;
+    const OverlapReport worst = largest_overlap();
     std::ostringstream what;
     what.precision(6);
-    if (wall)
-      what << "overlap of " << worst << " radii with wall "
-           << wall_pair_wall[where] << " ('"
-           << wall_list[wall_pair_wall[where]].name << "') segment "
-           << wall_pair_segment[where] << " (limit " << limit << ")";
+    if (worst.wall)
+      what << "overlap of " << worst.fraction << " radii between particle "
+           << worst.id_a << " and wall " << worst.id_b << " ('"
+           << wall_list[worst.id_b].name << "') (limit " << limit << ")";
     else
-      what << "overlap of " << worst << " radii between particles "
-           << store.id[pair_i[where]] << " and " << store.id[pair_j[where]]
-           << " (limit " << limit << ")";
-    fail_step(what.str(), wall ? wall_pair_particle[where] : pair_i[where]);
+      what << "overlap of " << worst.fraction << " radii between particles "
+           << worst.id_a << " and " << worst.id_b << " (limit " << limit
+           << ")";
+    fail_step(what.str(), store.index_by_id()[worst.id_a]);
   }
 
 
@@ -706,9 +709,11 @@ namespace dem
     ParticleStore    &s             = store;
     const std::size_t n_pairs       = pair_i.size();
     std::size_t       too_deep_pair = n_pairs;
+    double            max_fraction  = 0;
 
     // Particle pairs (§2.3–2.4); each pair writes only its own slots.
-#pragma omp parallel for schedule(static) if (n_pairs > parallel_threshold)
+#pragma omp parallel for schedule(static) if (n_pairs > parallel_threshold) \
+  reduction(max : max_fraction)
     for (std::size_t p = 0; p < n_pairs; ++p)
       {
         const std::uint32_t i = pair_i[p];
@@ -849,7 +854,8 @@ namespace dem
             wall_pair_fy[c]           = 0;
             continue;
           }
-        wall_pair_touching[c]    = 1;
+        wall_pair_touching[c] = 1;
+        max_fraction = std::max(max_fraction, g.overlap / s.semi_minor[i]);
         const PairProperties &pp = wall_properties(i, w);
         const NormalResponse  nr =
           Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp);
@@ -891,6 +897,7 @@ namespace dem
         if (wall.record_contacts)
           wall.contacts.push_back({k, t, g.point, f, s.id[i]});
       }
+    max_overlap_fraction = max_fraction;
   }
 
 

@@ -213,6 +213,17 @@ namespace dem
     double
     unbalanced_force_ratio() const;
 
+    /// The deepest contact, as a fraction of the smaller semi-minor axis.
+    struct OverlapReport
+    {
+      double fraction = 0;
+      /// Persistent ids; for a wall contact id_b is the wall index.
+      std::uint32_t id_a = 0, id_b = 0;
+      bool          wall = false;
+    };
+    OverlapReport
+    largest_overlap() const;
+
     /// Particle–particle contacts in touch.
     std::size_t
     n_contacts() const;
@@ -393,6 +404,8 @@ namespace dem
     std::vector<double>            reference_x, reference_y;
     std::vector<std::vector<Vec2>> wall_reference_points;
     double                         max_displacement_sq = 0;
+    /// Largest overlap fraction of the last force evaluation.
+    double max_overlap_fraction = 0;
   };
 } // namespace dem
 

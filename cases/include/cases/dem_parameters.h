@@ -1,0 +1,54 @@
+#ifndef cases_dem_parameters_h
+#define cases_dem_parameters_h
+
+#include <dem/material.h>
+#include <dem/system.h>
+#include <dem/wall.h>
+
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace cases
+{
+  // The .prm subsections shared by every command that runs the DEM
+  // (deal.II ParameterHandler, one declare/parse pair per subsection as in
+  // step-44). The parsed values are plain dem:: structs: the DEM itself
+  // never sees deal.II.
+
+  /// `subsection contact`: the normal, damping and tangential laws.
+  void
+  declare_contact_parameters(dealii::ParameterHandler &prm);
+  dem::ContactParameters
+  parse_contact_parameters(dealii::ParameterHandler &prm);
+
+  /// `subsection material <k>` for k = 0 … n−1.
+  void
+  declare_material_parameters(dealii::ParameterHandler &prm,
+                              unsigned int              n,
+                              const dem::Material      &defaults = {});
+  std::vector<dem::Material>
+  parse_material_parameters(dealii::ParameterHandler &prm, unsigned int n);
+
+  /// `subsection wall <k>` for k = 0 … n−1: polylines.
+  void
+  declare_wall_parameters(dealii::ParameterHandler &prm, unsigned int n);
+  std::vector<dem::Wall>
+  parse_wall_parameters(dealii::ParameterHandler &prm,
+                        unsigned int              n,
+                        unsigned int              n_materials);
+
+  /// `subsection numerics`: neighbour list, stability guard.
+  void
+  declare_numerics_parameters(dealii::ParameterHandler &prm);
+  /// Fills the numerics fields of `system`.
+  void
+  parse_numerics_parameters(dealii::ParameterHandler &prm,
+                            dem::SystemParameters    &system);
+} // namespace cases
+
+#endif

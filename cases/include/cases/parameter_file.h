@@ -1,0 +1,84 @@
+#ifndef cases_parameter_file_h
+#define cases_parameter_file_h
+
+#include <dem/vec2.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace cases
+{
+  /**
+   * What a first pass over a .prm file finds before the entries are
+   * declared: how many numbered subsections (`material 0`, `material 1`, …)
+   * of each kind it holds. It also rejects what deal.II's parser would
+   * accept silently: an entry set twice in the same subsection, numbered
+   * subsections with a gap, binary garbage.
+   */
+  struct ParameterFileScan
+  {
+    /// Count of `<kind> <k>` subsections per kind, at the top level.
+    std::map<std::string, unsigned int> numbered;
+
+    unsigned int
+    count(const std::string &kind) const
+    {
+      const auto it = numbered.find(kind);
+      return it == numbered.end() ? 0 : it->second;
+    }
+  };
+
+  /// Scans the file; throws dem::Error naming the file and line.
+  ParameterFileScan
+  scan_parameter_file(const std::string &path);
+
+  /**
+   * Parses the file into `prm` (entries declared beforehand). Unknown
+   * entries, values that do not match their pattern and malformed lines
+   * become a dem::Error that names the file, the line and what is allowed.
+   */
+  void
+  parse_parameter_file(dealii::ParameterHandler &prm, const std::string &path);
+
+  /// The entries in the form users write them (every parameter as used).
+  std::string
+  parameters_as_text(const dealii::ParameterHandler &prm);
+
+  /// `auto` → 0, otherwise a number in [min, max]; errors name the entry.
+  double
+  parse_auto_or_number(const std::string &text,
+                       const std::string &entry,
+                       double             min,
+                       double             max);
+
+  /// "x, y" → a vector; errors name the entry.
+  dem::Vec2
+  parse_vector(const std::string &text, const std::string &entry);
+
+  /// "x0,y0 ; x1,y1 ; …" → points; errors name the entry.
+  std::vector<dem::Vec2>
+  parse_points(const std::string &text, const std::string &entry);
+
+  /// A comma-separated list of numbers, each in [min, max].
+  std::vector<double>
+  parse_number_list(const std::string &text,
+                    const std::string &entry,
+                    double             min,
+                    double             max);
+
+  /// The directory of a file path ("" → ".").
+  std::string
+  directory_of(const std::string &path);
+
+  /// `path` as given if absolute, else relative to `directory`.
+  std::string
+  resolve_path(const std::string &path, const std::string &directory);
+} // namespace cases
+
+#endif

@@ -1,0 +1,49 @@
+#ifndef cases_run_support_h
+#define cases_run_support_h
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace cases
+{
+  /**
+   * A one-line progress report on standard error — phase, simulated time,
+   * percentage and ETA — redrawn at most twice a second, and only when
+   * standard error is a terminal.
+   */
+  class Progress
+  {
+  public:
+    Progress(std::string phase, double begin, double end);
+    ~Progress();
+
+    void
+    update(double time);
+
+    /// Clears the line.
+    void
+    finish();
+
+  private:
+    std::string                           phase;
+    double                                begin, end;
+    bool                                  active;
+    std::chrono::steady_clock::time_point start, last;
+  };
+
+  /**
+   * Runs `plots/<script>` with Debian's python3 (the interpreter found at
+   * configure time) and the given arguments. A failing plot is reported on
+   * standard error; the run's results stand without it. Returns success.
+   */
+  bool
+  run_plot(const std::string              &script,
+           const std::vector<std::string> &arguments);
+
+  /// Whether plots are made (false if DEMFEM_NO_PLOTS is set, e.g. in tests).
+  bool
+  plots_enabled();
+} // namespace cases
+
+#endif

@@ -1,0 +1,292 @@
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <cases/parameter_file.h>
+#include <dem/exceptions.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace cases
+{
+  namespace
+  {
+    std::string
+    trim(const std::string &s)
+    {
+      const auto begin = s.find_first_not_of(" \t\r");
+      if (begin == std::string::npos)
+        return "";
+      const auto end = s.find_last_not_of(" \t\r");
+      return s.substr(begin, end - begin + 1);
+    }
+
+    std::string
+    lower(std::string s)
+    {
+      for (char &c : s)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      return s;
+    }
+
+    /// Strict parse of one floating-point number (no trailing text).
+    bool
+    parse_double(const std::string &text, double &value)
+    {
+      const std::string t = trim(text);
+      if (t.empty())
+        return false;
+      char *end = nullptr;
+      value     = std::strtod(t.c_str(), &end);
+      return end == t.c_str() + t.size();
+    }
+
+    std::vector<std::string>
+    split(const std::string &s, const char separator)
+    {
+      std::vector<std::string> parts;
+      std::string              part;
+      std::istringstream       in(s);
+      while (std::getline(in, part, separator))
+        parts.push_back(trim(part));
+      if (!s.empty() && s.back() == separator)
+        parts.emplace_back();
+      return parts;
+    }
+  } // namespace
+
+
+  ParameterFileScan
+  scan_parameter_file(const std::string &path)
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+      throw dem::Error("parameter file '" + path + "' cannot be opened");
+    ParameterFileScan                         scan;
+    std::map<std::string, std::set<unsigned>> indices;
+    std::vector<std::string>                  stack;
+    std::map<std::string, unsigned>           seen; // path/entry → line
+    std::string                               line;
+    unsigned                                  number = 0;
+    while (std::getline(in, line))
+      {
+        ++number;
+        const std::string where = path + ":" + std::to_string(number);
+        for (const char c : line)
+          if ((static_cast<unsigned char>(c) < 32 && c != '\t' && c != '\r') ||
+              c == 127)
+            throw dem::Error(where + ": the line holds a control character "
+                                     "(binary data in a parameter file?)");
+        std::string content = line.substr(0, line.find('#'));
+        content             = trim(content);
+        if (content.empty())
+          continue;
+        // A trailing backslash continues the line (deal.II syntax).
+        while (!content.empty() && content.back() == '\\' &&
+               std::getline(in, line))
+          {
+            ++number;
+            content.pop_back();
+            content += " " + trim(line.substr(0, line.find('#')));
+          }
+        std::istringstream words(content);
+        std::string        keyword;
+        words >> keyword;
+        const std::string key = lower(keyword);
+        if (key == "subsection")
+          {
+            std::string name;
+            std::getline(words, name);
+            name = trim(name);
+            if (stack.empty())
+              {
+                const auto space = name.find_last_of(' ');
+                if (space != std::string::npos)
+                  {
+                    const std::string kind  = trim(name.substr(0, space));
+                    const std::string index = name.substr(space + 1);
+                    if (!index.empty() &&
+                        index.find_first_not_of("0123456789") ==
+                          std::string::npos &&
+                        index.size() < 7)
+                      indices[kind].insert(
+                        static_cast<unsigned>(std::stoul(index)));
+                  }
+              }
+            stack.push_back(name);
+          }
+        else if (key == "end")
+          {
+            if (stack.empty())
+              throw dem::Error(where + ": 'end' without an open subsection");
+            stack.pop_back();
+          }
+        else if (key == "set")
+          {
+            std::string rest;
+            std::getline(words, rest);
+            const auto equal = rest.find('=');
+            if (equal == std::string::npos)
+              throw dem::Error(where + ": 'set' needs the form 'set name = "
+                                       "value'");
+            std::string entry;
+            for (const std::string &s : stack)
+              entry += s + "/";
+            entry += trim(rest.substr(0, equal));
+            const auto previous = seen.find(entry);
+            if (previous != seen.end())
+              throw dem::Error(where + ": entry '" + entry +
+                               "' is set twice (first on line " +
+                               std::to_string(previous->second) + ")");
+            seen[entry] = number;
+          }
+        else if (key == "include")
+          throw dem::Error(where + ": 'include' is not supported; put every "
+                                   "entry in one file");
+      }
+    if (!stack.empty())
+      throw dem::Error(path + ": subsection '" + stack.back() +
+                       "' is not closed with 'end'");
+    for (const auto &[kind, set] : indices)
+      {
+        unsigned expected = 0;
+        for (const unsigned k : set)
+          {
+            if (k != expected)
+              throw dem::Error(path + ": subsection '" + kind + " " +
+                               std::to_string(k) + "' is given but '" + kind +
+                               " " + std::to_string(expected) +
+                               "' is missing (number them from 0 without "
+                               "gaps)");
+            ++expected;
+          }
+        scan.numbered[kind] = expected;
+      }
+    return scan;
+  }
+
+
+  void
+  parse_parameter_file(dealii::ParameterHandler &prm, const std::string &path)
+  {
+    try
+      {
+        prm.parse_input(path, "", /*skip_undefined=*/false, true);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        std::ostringstream info;
+        e.print_info(info);
+        std::string message = trim(info.str());
+        // deal.II's messages are multi-line; keep them readable in one block.
+        throw dem::Error("parameter file '" + path + "': " + message);
+      }
+  }
+
+
+  std::string
+  parameters_as_text(const dealii::ParameterHandler &prm)
+  {
+    std::ostringstream out;
+    prm.print_parameters(out, dealii::ParameterHandler::ShortPRM);
+    return out.str();
+  }
+
+
+  double
+  parse_auto_or_number(const std::string &text,
+                       const std::string &entry,
+                       const double       min,
+                       const double       max)
+  {
+    if (lower(trim(text)) == "auto")
+      return 0;
+    double value;
+    if (!parse_double(text, value) || !std::isfinite(value) || value < min ||
+        value > max)
+      {
+        std::ostringstream message;
+        message << "entry '" << entry << "' = '" << trim(text)
+                << "': expected 'auto' or a number in [" << min << ", " << max
+                << "]";
+        throw dem::Error(message.str());
+      }
+    return value;
+  }
+
+
+  dem::Vec2
+  parse_vector(const std::string &text, const std::string &entry)
+  {
+    const std::vector<std::string> parts = split(text, ',');
+    dem::Vec2                      v;
+    if (parts.size() != 2 || !parse_double(parts[0], v.x) ||
+        !parse_double(parts[1], v.y) || !std::isfinite(v.x) ||
+        !std::isfinite(v.y))
+      throw dem::Error("entry '" + entry + "' = '" + trim(text) +
+                       "': expected two finite numbers 'x, y'");
+    return v;
+  }
+
+
+  std::vector<dem::Vec2>
+  parse_points(const std::string &text, const std::string &entry)
+  {
+    std::vector<dem::Vec2> points;
+    for (const std::string &part : split(text, ';'))
+      {
+        if (part.empty())
+          throw dem::Error("entry '" + entry + "' = '" + trim(text) +
+                           "': expected points 'x0,y0 ; x1,y1 ; ...'");
+        points.push_back(parse_vector(part, entry));
+      }
+    return points;
+  }
+
+
+  std::vector<double>
+  parse_number_list(const std::string &text,
+                    const std::string &entry,
+                    const double       min,
+                    const double       max)
+  {
+    std::vector<double> values;
+    if (trim(text).empty())
+      return values;
+    for (const std::string &part : split(text, ','))
+      {
+        double value;
+        if (!parse_double(part, value) || !std::isfinite(value) ||
+            value < min || value > max)
+          {
+            std::ostringstream message;
+            message << "entry '" << entry << "' = '" << trim(text)
+                    << "': expected a comma-separated list of numbers in ["
+                    << min << ", " << max << "]";
+            throw dem::Error(message.str());
+          }
+        values.push_back(value);
+      }
+    return values;
+  }
+
+
+  std::string
+  directory_of(const std::string &path)
+  {
+    const auto slash = path.find_last_of('/');
+    return slash == std::string::npos ? "." : path.substr(0, slash);
+  }
+
+
+  std::string
+  resolve_path(const std::string &path, const std::string &directory)
+  {
+    if (path.empty() || path.front() == '/')
+      return path;
+    return directory + "/" + path;
+  }
+} // namespace cases
