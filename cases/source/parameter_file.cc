@@ -180,9 +180,17 @@ namespace cases
       {
         std::ostringstream info;
         e.print_info(info);
-        std::string message = trim(info.str());
-        // deal.II's messages are multi-line; keep them readable in one block.
-        throw dem::Error("parameter file '" + path + "': " + message);
+        // deal.II's messages span several indented lines: make them one.
+        std::string message;
+        for (const char c : info.str())
+          if (c == '\n' || c == ' ' || c == '\t')
+            {
+              if (!message.empty() && message.back() != ' ')
+                message += ' ';
+            }
+          else
+            message += c;
+        throw dem::Error("parameter file '" + path + "': " + trim(message));
       }
   }
 
