@@ -1,0 +1,32 @@
+#ifndef fem_body_state_h
+#define fem_body_state_h
+
+#include <vector>
+
+namespace fem
+{
+  /**
+   * The state of an elastic body for checkpoints. Vectors hold one entry per
+   * DOF in a global order that does not depend on the number of MPI ranks
+   * (the order of a serial DOF enumeration, cell by cell).
+   */
+  struct BodyState
+  {
+    double              time = 0.;
+    std::vector<double> displacement;
+    std::vector<double> velocity;
+    std::vector<double> acceleration;
+    /// The external load vector the current state is in equilibrium with
+    /// (needed for the trapezoidal work integrals).
+    std::vector<double> load;
+    /// The point-load part of `load`.
+    std::vector<double> point_load;
+    /// Per-DOF offsets of prescribed displacements (ElasticBody::
+    /// add_dirichlet_boundary() with keep_current_shape).
+    std::vector<double> dirichlet_offset;
+    double              external_work   = 0.;
+    double              point_load_work = 0.;
+  };
+} // namespace fem
+
+#endif

@@ -1,0 +1,1680 @@
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/distributed/shared_tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/generic_linear_algebra.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
+#include <deal.II/lac/trilinos_vector.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+
+#include <fem/elastic_body.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <utility>
+
+namespace fem
+{
+  using namespace dealii;
+
+  namespace LA
+  {
+    using namespace dealii::LinearAlgebraTrilinos;
+  }
+
+  namespace
+  {
+    /// Lagrange basis polynomial a over the nodes ξ_0..ξ_p, at ξ.
+    double
+    lagrange(const std::vector<double> &nodes,
+             const unsigned int         a,
+             const double               xi)
+    {
+      double value = 1.;
+      for (unsigned int b = 0; b < nodes.size(); ++b)
+        if (b != a)
+          value *= (xi - nodes[b]) / (nodes[a] - nodes[b]);
+      return value;
+    }
+
+    /// Plane-strain stress σ = λ tr(ε) I + 2μ ε (in-plane part).
+    template <int dim>
+    SymmetricTensor<2, dim>
+    stress(const ElasticMaterial &material, const SymmetricTensor<2, dim> &eps)
+    {
+      return material.lame_lambda() * trace(eps) *
+               unit_symmetric_tensor<dim>() +
+             2. * material.shear_modulus() * eps;
+    }
+
+    void
+    sum_in_place(std::vector<double> &values, const MPI_Comm comm)
+    {
+      if (Utilities::MPI::n_mpi_processes(comm) > 1)
+        {
+          const int ierr = MPI_Allreduce(MPI_IN_PLACE,
+                                         values.data(),
+                                         static_cast<int>(values.size()),
+                                         MPI_DOUBLE,
+                                         MPI_SUM,
+                                         comm);
+          AssertThrowMPI(ierr);
+        }
+    }
+
+    /// σ_xx, σ_yy, σ_xy, σ_zz and von Mises stress for DataOut.
+    template <int dim>
+    class StressPostprocessor : public DataPostprocessor<dim>
+    {
+    public:
+      explicit StressPostprocessor(const ElasticBodyParameters &parameters)
+        : parameters(parameters)
+      {}
+
+      std::vector<std::string>
+      get_names() const override
+      {
+        return {"sigma_xx", "sigma_yy", "sigma_xy", "sigma_zz", "von_mises"};
+      }
+
+      std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      get_data_component_interpretation() const override
+      {
+        return std::vector<
+          DataComponentInterpretation::DataComponentInterpretation>(
+          5, DataComponentInterpretation::component_is_scalar);
+      }
+
+      UpdateFlags
+      get_needed_update_flags() const override
+      {
+        return update_gradients;
+      }
+
+      void
+      evaluate_vector_field(
+        const DataPostprocessorInputs::Vector<dim> &inputs,
+        std::vector<Vector<double>> &computed_quantities) const override
+      {
+        const auto             cell = inputs.template get_cell<dim>();
+        const ElasticMaterial &material =
+          parameters.materials.at(cell->material_id());
+        for (unsigned int q = 0; q < computed_quantities.size(); ++q)
+          {
+            SymmetricTensor<2, dim> eps;
+            for (unsigned int i = 0; i < dim; ++i)
+              for (unsigned int j = i; j < dim; ++j)
+                eps[i][j] = 0.5 * (inputs.solution_gradients[q][i][j] +
+                                   inputs.solution_gradients[q][j][i]);
+            const SymmetricTensor<2, dim> s = stress(material, eps);
+            const double s_zz = material.lame_lambda() * trace(eps);
+            const double s_xx = s[0][0], s_yy = s[1][1], s_xy = s[0][1];
+            computed_quantities[q](0) = s_xx;
+            computed_quantities[q](1) = s_yy;
+            computed_quantities[q](2) = s_xy;
+            computed_quantities[q](3) = s_zz;
+            computed_quantities[q](4) =
+              std::sqrt(0.5 * ((s_xx - s_yy) * (s_xx - s_yy) +
+                               (s_yy - s_zz) * (s_yy - s_zz) +
+                               (s_zz - s_xx) * (s_zz - s_xx)) +
+                        3. * s_xy * s_xy);
+          }
+      }
+
+    private:
+      const ElasticBodyParameters &parameters;
+    };
+  } // namespace
+
+
+
+  // @sect3{The implementation class}
+
+  template <int dim>
+  class ElasticBody<dim>::Impl
+  {
+  public:
+    Impl(const Triangulation<dim>    &triangulation,
+         const ElasticBodyParameters &parameters,
+         const MPI_Comm               mpi_communicator);
+
+    struct DirichletGroup
+    {
+      bool active = true;
+      /// Indices within the locally owned DOFs.
+      std::vector<unsigned int> local_dofs;
+      ComponentMask             components;
+      double                    value = 0.;
+    };
+
+    struct PolylineNode
+    {
+      std::array<types::global_dof_index, dim> dofs;
+      /// Index within the locally owned DOFs, or −1.
+      std::array<int, dim> local;
+    };
+
+    struct Polyline
+    {
+      BoundaryPolyline<dim>     data;
+      std::vector<PolylineNode> nodes;
+    };
+
+    struct BoundaryMean
+    {
+      types::boundary_id boundary_id;
+      unsigned int       component;
+      double             length;
+    };
+
+    void
+    setup_system();
+    void
+    assemble_system();
+    void
+    assemble_boundary_loads();
+    void
+    make_canonical_order();
+
+    const ElasticMaterial &
+    material(const typename Triangulation<dim>::cell_iterator &cell) const;
+
+    std::vector<unsigned int>
+    owned_boundary_dofs(const types::boundary_id boundary_id,
+                        const ComponentMask     &components) const;
+
+    void
+    invalidate_constraints();
+    void
+    collect_constrained_dofs();
+    void
+    factorize(const double dt);
+    void
+    assemble_load(LA::MPI::Vector &load) const;
+    void
+    compute_residual() const;
+    void
+    update_ghosts() const;
+    void
+    update_polylines();
+    /// M with the rows of the prescribed DOFs replaced by I, factorised:
+    /// solves M x = b with x = 0 there (b must vanish there).
+    struct MassSolver
+    {
+      explicit MassSolver(const Impl &impl);
+      void
+      solve(LA::MPI::Vector &x, const LA::MPI::Vector &b);
+
+      LA::MPI::SparseMatrix          matrix;
+      SolverControl                  control;
+      TrilinosWrappers::SolverDirect direct;
+    };
+
+    void
+    to_canonical(const LA::MPI::Vector &v, std::vector<double> &out) const;
+    void
+    from_canonical(const std::vector<double> &in, LA::MPI::Vector &v) const;
+    void
+    to_canonical(const std::vector<double> &v, std::vector<double> &out) const;
+    void
+    from_canonical(const std::vector<double> &in, std::vector<double> &v) const;
+
+    template <typename Evaluator>
+    auto
+    evaluate_at(const Point<dim> &point, const Evaluator &evaluator) const;
+
+    MPI_Comm                  mpi_communicator;
+    ElasticBodyParameters     parameters;
+    const Triangulation<dim> &triangulation;
+    FESystem<dim>             fe;
+    MappingQ<dim>             mapping;
+    DoFHandler<dim>           dof_handler;
+    QGauss<dim>               quadrature;
+    QGauss<dim - 1>           face_quadrature;
+
+    IndexSet                             locally_owned_dofs;
+    IndexSet                             locally_relevant_dofs;
+    unsigned int                         n_owned = 0;
+    std::vector<Point<dim>>              owned_support_points;
+    std::vector<unsigned int>            owned_components;
+    std::vector<types::global_dof_index> canonical_of_owned;
+
+    LA::MPI::SparseMatrix mass_matrix;
+    LA::MPI::SparseMatrix stiffness_matrix;
+    LA::MPI::SparseMatrix effective_matrix;
+
+    LA::MPI::Vector         displacement, velocity, acceleration;
+    LA::MPI::Vector         load, next_load, rhs, increment, scratch;
+    LA::MPI::Vector         dirichlet_offset;
+    mutable LA::MPI::Vector residual;
+    mutable LA::MPI::Vector ghosted_displacement, ghosted_velocity;
+    mutable bool            ghosts_valid   = false;
+    mutable bool            residual_valid = false;
+
+    /// Unit boundary loads: key (boundary id, kind), kind < dim: traction
+    /// component, kind = dim: pressure. Value: vector and coefficient.
+    std::map<std::pair<types::boundary_id, unsigned int>,
+             std::pair<LA::MPI::Vector, double>>
+      boundary_loads;
+
+    std::vector<double> point_load, previous_point_load;
+
+    std::vector<DirichletGroup> dirichlet_groups;
+    /// Locally owned constrained DOFs and the group that prescribes each.
+    std::vector<unsigned int>                       constrained_local;
+    std::vector<unsigned int>                       constrained_group;
+    std::vector<double>                             prescribed_increment;
+    bool                                            needs_factorization = true;
+    double                                          factorized_dt       = 0.;
+    double                                          diagonal_scale      = 1.;
+    unsigned int                                    n_factorizations    = 0;
+    SolverControl                                   solver_control;
+    std::unique_ptr<TrilinosWrappers::SolverDirect> solver;
+
+    std::vector<Polyline>     polylines;
+    std::vector<BoundaryMean> boundary_means;
+
+    double time            = 0.;
+    double external_work   = 0.;
+    double point_load_work = 0.;
+
+    std::map<std::string, std::vector<std::pair<double, std::string>>>
+                                                  pvd_records;
+    std::map<std::string, std::vector<XDMFEntry>> xdmf_records;
+  };
+
+
+
+  template <int dim>
+  ElasticBody<dim>::Impl::Impl(const Triangulation<dim>    &triangulation,
+                               const ElasticBodyParameters &parameters,
+                               const MPI_Comm               mpi_communicator)
+    : mpi_communicator(mpi_communicator)
+    , parameters(parameters)
+    , triangulation(triangulation)
+    , fe(FE_Q<dim>(parameters.degree), dim)
+    , mapping(parameters.mapping_degree)
+    , dof_handler(triangulation)
+    , quadrature(parameters.degree + 1)
+    , face_quadrature(parameters.degree + 1)
+  {
+    AssertThrow(dim == 2, ExcMessage("fem::ElasticBody is plane strain, 2D"));
+    AssertThrow(parameters.degree >= 1, ExcMessage("need degree >= 1"));
+    AssertThrow(Utilities::MPI::n_mpi_processes(mpi_communicator) == 1 ||
+                  dynamic_cast<const parallel::shared::Triangulation<dim> *>(
+                    &triangulation) != nullptr,
+                ExcMessage("fem::ElasticBody on more than one rank needs a "
+                           "parallel::shared::Triangulation"));
+    AssertThrow(!triangulation.has_hanging_nodes(),
+                ExcMessage("fem::ElasticBody needs a conforming mesh"));
+    AssertThrow(parameters.rayleigh_mass >= 0. &&
+                  parameters.rayleigh_stiffness >= 0.,
+                ExcMessage("Rayleigh coefficients must be >= 0"));
+    for (const auto &cell : triangulation.active_cell_iterators())
+      {
+        const auto it = parameters.materials.find(cell->material_id());
+        AssertThrow(it != parameters.materials.end(),
+                    ExcMessage("no material for material id " +
+                               std::to_string(cell->material_id())));
+        const ElasticMaterial &m = it->second;
+        AssertThrow(m.young_modulus > 0. && m.density > 0. &&
+                      m.poisson_ratio > -1. && m.poisson_ratio < 0.5,
+                    ExcMessage("material " +
+                               std::to_string(cell->material_id()) +
+                               ": need E > 0, ρ > 0, −1 < ν < 0.5"));
+      }
+
+    setup_system();
+    assemble_system();
+    assemble_boundary_loads();
+    make_canonical_order();
+  }
+
+
+
+  template <int dim>
+  const ElasticMaterial &
+  ElasticBody<dim>::Impl::material(
+    const typename Triangulation<dim>::cell_iterator &cell) const
+  {
+    return parameters.materials.at(cell->material_id());
+  }
+
+
+
+  // @sect4{Setup: DOFs, sparsity, vectors}
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::setup_system()
+  {
+    dof_handler.distribute_dofs(fe);
+    locally_owned_dofs = dof_handler.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
+    n_owned = locally_owned_dofs.n_elements();
+    AssertThrow(locally_owned_dofs.is_contiguous(),
+                ExcMessage("expected contiguous locally owned DOFs"));
+
+    TrilinosWrappers::SparsityPattern sparsity(locally_owned_dofs,
+                                               locally_owned_dofs,
+                                               locally_relevant_dofs,
+                                               mpi_communicator);
+    DoFTools::make_sparsity_pattern(dof_handler,
+                                    sparsity,
+                                    AffineConstraints<double>(),
+                                    false,
+                                    Utilities::MPI::this_mpi_process(
+                                      mpi_communicator));
+    sparsity.compress();
+    mass_matrix.reinit(sparsity);
+    stiffness_matrix.reinit(sparsity);
+    effective_matrix.reinit(sparsity);
+
+    for (LA::MPI::Vector *v : {&displacement,
+                               &velocity,
+                               &acceleration,
+                               &load,
+                               &next_load,
+                               &rhs,
+                               &increment,
+                               &scratch,
+                               &dirichlet_offset,
+                               &residual})
+      v->reinit(locally_owned_dofs, mpi_communicator);
+    ghosted_displacement.reinit(locally_owned_dofs,
+                                locally_relevant_dofs,
+                                mpi_communicator);
+    ghosted_velocity.reinit(locally_owned_dofs,
+                            locally_relevant_dofs,
+                            mpi_communicator);
+    point_load.assign(n_owned, 0.);
+    previous_point_load.assign(n_owned, 0.);
+
+    // Support point and component of every locally owned DOF.
+    owned_support_points.resize(n_owned);
+    owned_components.resize(n_owned);
+    const Quadrature<dim> support_quadrature(fe.get_unit_support_points());
+    FEValues<dim>         fe_values(mapping,
+                            fe,
+                            support_quadrature,
+                            update_quadrature_points);
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          cell->get_dof_indices(dofs);
+          for (unsigned int i = 0; i < dofs.size(); ++i)
+            if (locally_owned_dofs.is_element(dofs[i]))
+              {
+                const unsigned int k =
+                  locally_owned_dofs.index_within_set(dofs[i]);
+                owned_support_points[k] = fe_values.quadrature_point(i);
+                owned_components[k]     = fe.system_to_component_index(i).first;
+              }
+        }
+  }
+
+
+
+  // @sect4{Mass and stiffness matrices}
+
+  // K_ij = ∫ λ div φ_i div φ_j + 2μ ε(φ_i) : ε(φ_j),  M_ij = ∫ ρ φ_i · φ_j
+  // (plane strain, DESIGN.md §2.7). Both are assembled once.
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::assemble_system()
+  {
+    FEValues<dim>      fe_values(mapping,
+                            fe,
+                            quadrature,
+                            update_values | update_gradients |
+                              update_JxW_values);
+    const unsigned int dofs_per_cell = fe.n_dofs_per_cell();
+    FullMatrix<double> cell_mass(dofs_per_cell, dofs_per_cell);
+    FullMatrix<double> cell_stiffness(dofs_per_cell, dofs_per_cell);
+    std::vector<types::global_dof_index> dofs(dofs_per_cell);
+    std::vector<SymmetricTensor<2, dim>> eps(dofs_per_cell);
+    std::vector<double>                  div(dofs_per_cell);
+    const FEValuesExtractors::Vector     u(0);
+    AffineConstraints<double>            no_constraints;
+    no_constraints.close();
+
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          cell_mass                     = 0.;
+          cell_stiffness                = 0.;
+          const ElasticMaterial &m      = material(cell);
+          const double           lambda = m.lame_lambda();
+          const double           mu     = m.shear_modulus();
+          for (const unsigned int q : fe_values.quadrature_point_indices())
+            {
+              const double JxW = fe_values.JxW(q);
+              for (unsigned int i = 0; i < dofs_per_cell; ++i)
+                {
+                  eps[i] = fe_values[u].symmetric_gradient(i, q);
+                  div[i] = trace(eps[i]);
+                }
+              for (unsigned int i = 0; i < dofs_per_cell; ++i)
+                {
+                  const unsigned int ci = fe.system_to_component_index(i).first;
+                  for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                    {
+                      cell_stiffness(i, j) += (lambda * div[i] * div[j] +
+                                               2. * mu * (eps[i] * eps[j])) *
+                                              JxW;
+                      if (fe.system_to_component_index(j).first == ci)
+                        cell_mass(i, j) += m.density *
+                                           fe_values.shape_value(i, q) *
+                                           fe_values.shape_value(j, q) * JxW;
+                    }
+                }
+            }
+          cell->get_dof_indices(dofs);
+          no_constraints.distribute_local_to_global(cell_mass,
+                                                    dofs,
+                                                    mass_matrix);
+          no_constraints.distribute_local_to_global(cell_stiffness,
+                                                    dofs,
+                                                    stiffness_matrix);
+        }
+    mass_matrix.compress(VectorOperation::add);
+    stiffness_matrix.compress(VectorOperation::add);
+  }
+
+
+
+  // @sect4{Unit boundary loads}
+
+  // For every boundary id: f_i = ∫ −n·φ_i ds (unit pressure on the reference
+  // normal) and f_i = ∫ φ_i,c ds (unit traction in direction c). Loads are
+  // then combinations of these vectors: no assembly during the steps.
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::assemble_boundary_loads()
+  {
+    FEFaceValues<dim>                    fe_face_values(mapping,
+                                     fe,
+                                     face_quadrature,
+                                     update_values | update_normal_vectors |
+                                       update_JxW_values);
+    const unsigned int                   dofs_per_cell = fe.n_dofs_per_cell();
+    std::vector<types::global_dof_index> dofs(dofs_per_cell);
+
+    for (const types::boundary_id b : triangulation.get_boundary_ids())
+      for (unsigned int kind = 0; kind <= dim; ++kind)
+        boundary_loads[{b, kind}].first.reinit(locally_owned_dofs,
+                                               mpi_communicator);
+
+    std::vector<Vector<double>> cell_load(dim + 1,
+                                          Vector<double>(dofs_per_cell));
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const unsigned int f : cell->face_indices())
+          if (cell->face(f)->at_boundary())
+            {
+              fe_face_values.reinit(cell, f);
+              for (auto &v : cell_load)
+                v = 0.;
+              for (const unsigned int q :
+                   fe_face_values.quadrature_point_indices())
+                for (unsigned int i = 0; i < dofs_per_cell; ++i)
+                  {
+                    const unsigned int c =
+                      fe.system_to_component_index(i).first;
+                    const double phi_JxW =
+                      fe_face_values.shape_value(i, q) * fe_face_values.JxW(q);
+                    cell_load[c](i) += phi_JxW;
+                    cell_load[dim](i) -=
+                      fe_face_values.normal_vector(q)[c] * phi_JxW;
+                  }
+              cell->get_dof_indices(dofs);
+              for (unsigned int kind = 0; kind <= dim; ++kind)
+                boundary_loads[{cell->face(f)->boundary_id(), kind}].first.add(
+                  dofs, cell_load[kind]);
+            }
+    for (auto &entry : boundary_loads)
+      entry.second.first.compress(VectorOperation::add);
+  }
+
+
+
+  // @sect4{A rank-independent order of the DOFs}
+
+  // The order in which a serial enumeration cell by cell meets the DOFs; the
+  // cells and their local DOFs come in the same order on every partition.
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::make_canonical_order()
+  {
+    std::vector<types::global_dof_index> canonical(dof_handler.n_dofs(),
+                                                   numbers::invalid_dof_index);
+    types::global_dof_index              next = 0;
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        cell->get_dof_indices(dofs);
+        for (const types::global_dof_index i : dofs)
+          if (canonical[i] == numbers::invalid_dof_index)
+            canonical[i] = next++;
+      }
+    AssertThrow(next == dof_handler.n_dofs(), ExcInternalError());
+    canonical_of_owned.resize(n_owned);
+    for (unsigned int k = 0; k < n_owned; ++k)
+      canonical_of_owned[k] = canonical[locally_owned_dofs.nth_index_in_set(k)];
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::to_canonical(const LA::MPI::Vector &v,
+                                       std::vector<double>   &out) const
+  {
+    out.assign(dof_handler.n_dofs(), 0.);
+    const double *values = v.begin();
+    for (unsigned int k = 0; k < n_owned; ++k)
+      out[canonical_of_owned[k]] = values[k];
+    sum_in_place(out, mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::to_canonical(const std::vector<double> &v,
+                                       std::vector<double>       &out) const
+  {
+    out.assign(dof_handler.n_dofs(), 0.);
+    for (unsigned int k = 0; k < n_owned; ++k)
+      out[canonical_of_owned[k]] = v[k];
+    sum_in_place(out, mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::from_canonical(const std::vector<double> &in,
+                                         LA::MPI::Vector           &v) const
+  {
+    AssertThrow(in.size() == dof_handler.n_dofs(),
+                ExcMessage("state vector has " + std::to_string(in.size()) +
+                           " entries, the body " +
+                           std::to_string(dof_handler.n_dofs()) + " DOFs"));
+    double *values = v.begin();
+    for (unsigned int k = 0; k < n_owned; ++k)
+      values[k] = in[canonical_of_owned[k]];
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::from_canonical(const std::vector<double> &in,
+                                         std::vector<double>       &v) const
+  {
+    AssertThrow(in.size() == dof_handler.n_dofs(),
+                ExcMessage("state vector size does not match the DOFs"));
+    v.resize(n_owned);
+    for (unsigned int k = 0; k < n_owned; ++k)
+      v[k] = in[canonical_of_owned[k]];
+  }
+
+
+
+  // @sect4{Prescribed displacements}
+
+  template <int dim>
+  std::vector<unsigned int>
+  ElasticBody<dim>::Impl::owned_boundary_dofs(
+    const types::boundary_id boundary_id,
+    const ComponentMask     &components) const
+  {
+    std::vector<unsigned int>            local;
+    std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      for (const unsigned int f : cell->face_indices())
+        if (cell->face(f)->at_boundary() &&
+            cell->face(f)->boundary_id() == boundary_id)
+          {
+            cell->face(f)->get_dof_indices(face_dofs);
+            for (unsigned int j = 0; j < face_dofs.size(); ++j)
+              if (components[fe.face_system_to_component_index(j, f).first] &&
+                  locally_owned_dofs.is_element(face_dofs[j]))
+                local.push_back(
+                  locally_owned_dofs.index_within_set(face_dofs[j]));
+          }
+    std::sort(local.begin(), local.end());
+    local.erase(std::unique(local.begin(), local.end()), local.end());
+    return local;
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::invalidate_constraints()
+  {
+    needs_factorization = true;
+    residual_valid      = false;
+    collect_constrained_dofs();
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::collect_constrained_dofs()
+  {
+    // A DOF in several groups takes the value of the last one.
+    std::map<unsigned int, unsigned int> group_of_dof;
+    for (unsigned int g = 0; g < dirichlet_groups.size(); ++g)
+      if (dirichlet_groups[g].active)
+        for (const unsigned int k : dirichlet_groups[g].local_dofs)
+          group_of_dof[k] = g;
+    constrained_local.clear();
+    constrained_group.clear();
+    for (const auto &[k, g] : group_of_dof)
+      {
+        constrained_local.push_back(k);
+        constrained_group.push_back(g);
+      }
+  }
+
+
+
+  // @sect4{The effective matrix}
+
+  // A = (1 + c1 α_K) K + (c0 + c1 α_M) M with the rows of the prescribed DOFs
+  // replaced by d·I (d = mean diagonal there), factorised with Amesos_Klu.
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::factorize(const double dt)
+  {
+    double c_k = 1., c_m = 0.;
+    if (parameters.integration == TimeIntegration::newmark)
+      {
+        const double beta = 0.25, gamma = 0.5;
+        const double c0 = 1. / (beta * dt * dt), c1 = gamma / (beta * dt);
+        c_k = 1. + c1 * parameters.rayleigh_stiffness;
+        c_m = c0 + c1 * parameters.rayleigh_mass;
+      }
+    effective_matrix.copy_from(stiffness_matrix);
+    effective_matrix *= c_k;
+    if (c_m != 0.)
+      effective_matrix.add(c_m, mass_matrix);
+
+    std::vector<types::global_dof_index> rows;
+    rows.reserve(constrained_local.size());
+    double diagonal_sum = 0.;
+    for (const unsigned int k : constrained_local)
+      {
+        rows.push_back(locally_owned_dofs.nth_index_in_set(k));
+        diagonal_sum += effective_matrix.diag_element(rows.back());
+      }
+    const double n_rows =
+      Utilities::MPI::sum(static_cast<double>(rows.size()), mpi_communicator);
+    diagonal_sum   = Utilities::MPI::sum(diagonal_sum, mpi_communicator);
+    diagonal_scale = n_rows > 0 ? diagonal_sum / n_rows : 1.;
+    effective_matrix.clear_rows(rows, diagonal_scale);
+
+    solver = std::make_unique<TrilinosWrappers::SolverDirect>(solver_control);
+    solver->initialize(effective_matrix);
+    factorized_dt       = dt;
+    needs_factorization = false;
+    ++n_factorizations;
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::assemble_load(LA::MPI::Vector &f) const
+  {
+    f = 0.;
+    for (const auto &entry : boundary_loads)
+      if (entry.second.second != 0.)
+        f.add(entry.second.second, entry.second.first);
+    double *values = f.begin();
+    for (unsigned int k = 0; k < n_owned; ++k)
+      values[k] += point_load[k];
+  }
+
+
+
+  // r = M a + C v + K u − f: at the prescribed DOFs, the support's force on
+  // the body.
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::compute_residual() const
+  {
+    if (residual_valid)
+      return;
+    LA::MPI::Vector tmp(displacement);
+    if (parameters.integration == TimeIntegration::newmark)
+      {
+        tmp.add(parameters.rayleigh_stiffness, velocity);
+        stiffness_matrix.vmult(residual, tmp);
+        tmp = acceleration;
+        tmp.add(parameters.rayleigh_mass, velocity);
+        mass_matrix.vmult_add(residual, tmp);
+      }
+    else
+      stiffness_matrix.vmult(residual, tmp);
+    residual.add(-1., load);
+    residual_valid = true;
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::update_ghosts() const
+  {
+    if (ghosts_valid)
+      return;
+    ghosted_displacement = displacement;
+    ghosted_velocity     = velocity;
+    ghosts_valid         = true;
+  }
+
+
+
+  // Every rank gets the positions and velocities of all polyline nodes: the
+  // owners fill in their entries and one all-reduce sums them.
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::update_polylines()
+  {
+    std::size_t n = 0;
+    for (const Polyline &p : polylines)
+      n += p.nodes.size();
+    std::vector<double> buffer(2 * dim * n, 0.);
+    const double       *u = displacement.begin();
+    const double       *v = velocity.begin();
+    std::size_t         i = 0;
+    for (const Polyline &p : polylines)
+      for (const PolylineNode &node : p.nodes)
+        {
+          for (unsigned int c = 0; c < dim; ++c)
+            if (node.local[c] >= 0)
+              {
+                buffer[i + c]       = u[node.local[c]];
+                buffer[i + dim + c] = v[node.local[c]];
+              }
+          i += 2 * dim;
+        }
+    sum_in_place(buffer, mpi_communicator);
+    i = 0;
+    for (Polyline &p : polylines)
+      for (unsigned int a = 0; a < p.nodes.size(); ++a)
+        {
+          for (unsigned int c = 0; c < dim; ++c)
+            {
+              p.data.points[a][c] =
+                p.data.reference_points[a][c] + buffer[i + c];
+              p.data.velocities[a][c] = buffer[i + dim + c];
+            }
+          i += 2 * dim;
+        }
+  }
+
+
+
+  template <int dim>
+  ElasticBody<dim>::Impl::MassSolver::MassSolver(const Impl &impl)
+    : direct(control)
+  {
+    matrix.copy_from(impl.mass_matrix);
+    std::vector<types::global_dof_index> rows;
+    for (const unsigned int k : impl.constrained_local)
+      rows.push_back(impl.locally_owned_dofs.nth_index_in_set(k));
+    matrix.clear_rows(rows, 1.);
+    direct.initialize(matrix);
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::MassSolver::solve(LA::MPI::Vector       &x,
+                                            const LA::MPI::Vector &b)
+  {
+    direct.solve(x, b);
+  }
+
+
+
+  // Find the cell around a point (the same on every rank: the mesh is
+  // shared), let its owner evaluate, and sum over the ranks.
+  template <int dim>
+  template <typename Evaluator>
+  auto
+  ElasticBody<dim>::Impl::evaluate_at(const Point<dim> &point,
+                                      const Evaluator  &evaluator) const
+  {
+    update_ghosts();
+    const auto found =
+      GridTools::find_active_cell_around_point(mapping, dof_handler, point);
+    AssertThrow(found.first.state() == IteratorState::valid,
+                ExcMessage("the point is not inside the body"));
+    using Result = decltype(evaluator(
+      std::declval<const FEValues<dim> &>(),
+      std::declval<const typename DoFHandler<dim>::active_cell_iterator &>()));
+    Result result;
+    if (found.first->is_locally_owned())
+      {
+        const Quadrature<dim> q(
+          GeometryInfo<dim>::project_to_unit_cell(found.second));
+        FEValues<dim> fe_values(mapping,
+                                fe,
+                                q,
+                                update_values | update_gradients);
+        fe_values.reinit(found.first);
+        result = evaluator(fe_values, found.first);
+      }
+    return Utilities::MPI::sum(result, mpi_communicator);
+  }
+
+
+
+  // @sect3{The public interface}
+
+  template <int dim>
+  ElasticBody<dim>::ElasticBody(const Triangulation<dim>    &triangulation,
+                                const ElasticBodyParameters &parameters,
+                                MPI_Comm                     mpi_communicator)
+    : impl(std::make_unique<Impl>(triangulation, parameters, mpi_communicator))
+  {}
+
+
+
+  template <int dim>
+  ElasticBody<dim>::~ElasticBody() = default;
+
+
+
+  template <int dim>
+  types::global_dof_index
+  ElasticBody<dim>::n_dofs() const
+  {
+    return impl->dof_handler.n_dofs();
+  }
+
+
+
+  template <int dim>
+  const ElasticBodyParameters &
+  ElasticBody<dim>::get_parameters() const
+  {
+    return impl->parameters;
+  }
+
+
+
+  template <int dim>
+  double
+  ElasticBody<dim>::time() const
+  {
+    return impl->time;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ElasticBody<dim>::n_factorizations() const
+  {
+    return impl->n_factorizations;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ElasticBody<dim>::add_dirichlet_boundary(const types::boundary_id boundary_id,
+                                           const ComponentMask     &components,
+                                           const double             value,
+                                           const bool keep_current_shape)
+  {
+    AssertThrow(components.size() == dim,
+                ExcMessage("need a mask of dim entries"));
+    typename Impl::DirichletGroup group;
+    group.local_dofs     = impl->owned_boundary_dofs(boundary_id, components);
+    group.components     = components;
+    group.value          = value;
+    double       *offset = impl->dirichlet_offset.begin();
+    const double *u      = impl->displacement.begin();
+    for (const unsigned int k : group.local_dofs)
+      offset[k] = keep_current_shape ? u[k] - value : 0.;
+    impl->dirichlet_groups.push_back(group);
+    impl->invalidate_constraints();
+    return impl->dirichlet_groups.size() - 1;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ElasticBody<dim>::add_dirichlet_vertex(const Point<dim>    &vertex,
+                                         const ComponentMask &components,
+                                         const double         value)
+  {
+    AssertThrow(components.size() == dim,
+                ExcMessage("need a mask of dim entries"));
+    const double tolerance = 1e-10 * GridTools::diameter(impl->triangulation);
+    typename Impl::DirichletGroup group;
+    for (unsigned int k = 0; k < impl->n_owned; ++k)
+      if (components[impl->owned_components[k]] &&
+          impl->owned_support_points[k].distance(vertex) < tolerance)
+        group.local_dofs.push_back(k);
+    const unsigned int n_found =
+      Utilities::MPI::sum(static_cast<unsigned int>(group.local_dofs.size()),
+                          impl->mpi_communicator);
+    AssertThrow(n_found == components.n_selected_components(),
+                ExcMessage("no mesh vertex at the given point"));
+    group.components = components;
+    group.value      = value;
+    double *offset   = impl->dirichlet_offset.begin();
+    for (const unsigned int k : group.local_dofs)
+      offset[k] = 0.;
+    impl->dirichlet_groups.push_back(group);
+    impl->invalidate_constraints();
+    return impl->dirichlet_groups.size() - 1;
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::remove_dirichlet(const unsigned int group)
+  {
+    AssertThrow(group < impl->dirichlet_groups.size() &&
+                  impl->dirichlet_groups[group].active,
+                ExcMessage("no such Dirichlet group"));
+    impl->dirichlet_groups[group].active = false;
+    double *offset                       = impl->dirichlet_offset.begin();
+    for (const unsigned int k : impl->dirichlet_groups[group].local_dofs)
+      offset[k] = 0.;
+    impl->invalidate_constraints();
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::set_dirichlet_value(const unsigned int group,
+                                        const double       value)
+  {
+    AssertThrow(group < impl->dirichlet_groups.size() &&
+                  impl->dirichlet_groups[group].active,
+                ExcMessage("no such Dirichlet group"));
+    impl->dirichlet_groups[group].value = value;
+  }
+
+
+
+  template <int dim>
+  double
+  ElasticBody<dim>::get_dirichlet_value(const unsigned int group) const
+  {
+    AssertThrow(group < impl->dirichlet_groups.size(),
+                ExcMessage("no such Dirichlet group"));
+    return impl->dirichlet_groups[group].value;
+  }
+
+
+
+  template <int dim>
+  Tensor<1, dim>
+  ElasticBody<dim>::reaction_force(const unsigned int group) const
+  {
+    AssertThrow(group < impl->dirichlet_groups.size(),
+                ExcMessage("no such Dirichlet group"));
+    impl->compute_residual();
+    Tensor<1, dim> force;
+    const double  *r = impl->residual.begin();
+    const auto    &g = impl->dirichlet_groups[group];
+    if (g.active)
+      for (const unsigned int k : g.local_dofs)
+        force[impl->owned_components[k]] += r[k];
+    return Utilities::MPI::sum(force, impl->mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::set_pressure(const types::boundary_id boundary_id,
+                                 const double             pressure)
+  {
+    const auto it = impl->boundary_loads.find({boundary_id, dim});
+    AssertThrow(it != impl->boundary_loads.end(),
+                ExcMessage("no boundary with id " +
+                           std::to_string(boundary_id)));
+    it->second.second = pressure;
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::set_traction(const types::boundary_id boundary_id,
+                                 const Tensor<1, dim>    &traction)
+  {
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        const auto it = impl->boundary_loads.find({boundary_id, c});
+        AssertThrow(it != impl->boundary_loads.end(),
+                    ExcMessage("no boundary with id " +
+                               std::to_string(boundary_id)));
+        it->second.second = traction[c];
+      }
+  }
+
+
+
+  // @sect4{Polylines and point loads (DESIGN.md §2.8)}
+
+  template <int dim>
+  unsigned int
+  ElasticBody<dim>::add_boundary_polyline(const types::boundary_id boundary_id,
+                                          const unsigned int       axis)
+  {
+    AssertThrow(axis < dim, ExcMessage("axis must be < dim"));
+    const FiniteElement<dim>          &base = impl->fe.base_element(0);
+    const unsigned int                 p    = impl->parameters.degree;
+    const std::vector<Point<dim - 1>> &unit_points =
+      base.get_unit_face_support_points();
+
+    // One entry per face: nodes sorted along the axis, with their ξ.
+    struct FaceElement
+    {
+      double                                   start;
+      std::vector<double>                      xi;
+      std::vector<Point<dim>>                  points;
+      std::vector<typename Impl::PolylineNode> nodes;
+    };
+    std::vector<FaceElement>             elements;
+    std::vector<types::global_dof_index> face_dofs(impl->fe.n_dofs_per_face());
+    for (const auto &cell : impl->dof_handler.active_cell_iterators())
+      for (const unsigned int f : cell->face_indices())
+        if (cell->face(f)->at_boundary() &&
+            cell->face(f)->boundary_id() == boundary_id)
+          {
+            const auto       face = cell->face(f);
+            const Point<dim> v0 = face->vertex(0), v1 = face->vertex(1);
+            const bool       reversed = v1[axis] < v0[axis];
+            face->get_dof_indices(face_dofs);
+            // Base face DOF b ↔ unit point s_b; order by ξ = s or 1 − s.
+            std::vector<std::pair<double, unsigned int>> order;
+            for (unsigned int b = 0; b <= p; ++b)
+              order.emplace_back(reversed ? 1. - unit_points[b][0] :
+                                            unit_points[b][0],
+                                 b);
+            std::sort(order.begin(), order.end());
+            FaceElement element;
+            element.start = std::min(v0[axis], v1[axis]);
+            for (const auto &[xi, b] : order)
+              {
+                typename Impl::PolylineNode node;
+                for (unsigned int j = 0; j < face_dofs.size(); ++j)
+                  {
+                    const auto ci =
+                      impl->fe.face_system_to_component_index(j, f);
+                    if (ci.second == b)
+                      node.dofs[ci.first] = face_dofs[j];
+                  }
+                for (unsigned int c = 0; c < dim; ++c)
+                  node.local[c] =
+                    impl->locally_owned_dofs.is_element(node.dofs[c]) ?
+                      static_cast<int>(
+                        impl->locally_owned_dofs.index_within_set(
+                          node.dofs[c])) :
+                      -1;
+                const double s = unit_points[b][0];
+                element.xi.push_back(xi);
+                element.points.push_back(v0 + s * (v1 - v0));
+                element.nodes.push_back(node);
+              }
+            elements.push_back(element);
+          }
+    AssertThrow(!elements.empty(),
+                ExcMessage("no faces with boundary id " +
+                           std::to_string(boundary_id)));
+    std::sort(elements.begin(),
+              elements.end(),
+              [](const FaceElement &a, const FaceElement &b) {
+                return a.start < b.start;
+              });
+
+    typename Impl::Polyline polyline;
+    polyline.data.degree              = p;
+    polyline.data.element_coordinates = elements.front().xi;
+    for (unsigned int e = 0; e < elements.size(); ++e)
+      {
+        const FaceElement &element = elements[e];
+        for (unsigned int a = 0; a <= p; ++a)
+          AssertThrow(std::abs(element.xi[a] -
+                               polyline.data.element_coordinates[a]) < 1e-12,
+                      ExcInternalError());
+        if (e > 0)
+          AssertThrow(polyline.nodes.back().dofs == element.nodes.front().dofs,
+                      ExcMessage("the faces with boundary id " +
+                                 std::to_string(boundary_id) +
+                                 " do not form one chain along the axis"));
+        for (unsigned int a = (e == 0 ? 0 : 1); a <= p; ++a)
+          {
+            polyline.nodes.push_back(element.nodes[a]);
+            polyline.data.reference_points.push_back(element.points[a]);
+          }
+      }
+    polyline.data.points = polyline.data.reference_points;
+    polyline.data.velocities.resize(polyline.nodes.size());
+    impl->polylines.push_back(polyline);
+    impl->update_polylines();
+    return impl->polylines.size() - 1;
+  }
+
+
+
+  template <int dim>
+  const BoundaryPolyline<dim> &
+  ElasticBody<dim>::boundary_polyline(const unsigned int polyline) const
+  {
+    AssertThrow(polyline < impl->polylines.size(),
+                ExcMessage("no such polyline"));
+    return impl->polylines[polyline].data;
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::clear_point_loads()
+  {
+    std::fill(impl->point_load.begin(), impl->point_load.end(), 0.);
+  }
+
+
+
+  // f_a = N_a(ξ) F: the virtual work of the nodal loads equals F·u(ξ).
+  template <int dim>
+  void
+  ElasticBody<dim>::add_point_load(const unsigned int    polyline,
+                                   const unsigned int    segment,
+                                   const double          t,
+                                   const Tensor<1, dim> &force)
+  {
+    AssertThrow(polyline < impl->polylines.size(),
+                ExcMessage("no such polyline"));
+    const auto &pl = impl->polylines[polyline];
+    AssertThrow(segment < pl.data.n_segments(),
+                ExcMessage("segment " + std::to_string(segment) +
+                           " out of range"));
+    const unsigned int         p  = pl.data.degree;
+    const unsigned int         e  = segment / p;
+    const unsigned int         j  = segment % p;
+    const std::vector<double> &xi = pl.data.element_coordinates;
+    const double x = xi[j] + std::clamp(t, 0., 1.) * (xi[j + 1] - xi[j]);
+    for (unsigned int a = 0; a <= p; ++a)
+      {
+        const double N    = lagrange(xi, a, x);
+        const auto  &node = pl.nodes[e * p + a];
+        for (unsigned int c = 0; c < dim; ++c)
+          if (node.local[c] >= 0)
+            impl->point_load[node.local[c]] += N * force[c];
+      }
+  }
+
+
+
+  template <int dim>
+  std::vector<Tensor<1, dim>>
+  ElasticBody<dim>::polyline_nodal_loads(const unsigned int polyline) const
+  {
+    AssertThrow(polyline < impl->polylines.size(),
+                ExcMessage("no such polyline"));
+    const auto         &pl = impl->polylines[polyline];
+    std::vector<double> buffer(dim * pl.nodes.size(), 0.);
+    for (unsigned int a = 0; a < pl.nodes.size(); ++a)
+      for (unsigned int c = 0; c < dim; ++c)
+        if (pl.nodes[a].local[c] >= 0)
+          buffer[dim * a + c] = impl->point_load[pl.nodes[a].local[c]];
+    sum_in_place(buffer, impl->mpi_communicator);
+    std::vector<Tensor<1, dim>> loads(pl.nodes.size());
+    for (unsigned int a = 0; a < pl.nodes.size(); ++a)
+      for (unsigned int c = 0; c < dim; ++c)
+        loads[a][c] = buffer[dim * a + c];
+    return loads;
+  }
+
+
+
+  // @sect4{Time stepping}
+
+  template <int dim>
+  void
+  ElasticBody<dim>::set_initial_condition(
+    const std::function<Tensor<1, dim>(const Point<dim> &)> &u0,
+    const std::function<Tensor<1, dim>(const Point<dim> &)> &v0)
+  {
+    Impl   &d = *impl;
+    double *u = d.displacement.begin();
+    double *v = d.velocity.begin();
+    for (unsigned int k = 0; k < d.n_owned; ++k)
+      {
+        u[k] = u0(d.owned_support_points[k])[d.owned_components[k]];
+        v[k] = v0(d.owned_support_points[k])[d.owned_components[k]];
+      }
+    // M a = f − K u − C v, a = 0 where the displacement is prescribed.
+    d.assemble_load(d.load);
+    d.previous_point_load = d.point_load;
+    d.acceleration        = 0.;
+    if (d.parameters.integration == TimeIntegration::newmark)
+      {
+        d.scratch = d.displacement;
+        d.scratch.add(d.parameters.rayleigh_stiffness, d.velocity);
+        d.stiffness_matrix.vmult(d.rhs, d.scratch);
+        d.mass_matrix.vmult(d.scratch, d.velocity);
+        d.rhs.add(d.parameters.rayleigh_mass, d.scratch);
+        d.rhs.sadd(-1., 1., d.load);
+        double *r = d.rhs.begin();
+        for (const unsigned int k : d.constrained_local)
+          r[k] = 0.;
+        typename Impl::MassSolver(d).solve(d.acceleration, d.rhs);
+      }
+    d.ghosts_valid   = false;
+    d.residual_valid = false;
+    d.update_polylines();
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::advance(const double dt)
+  {
+    AssertThrow(dt > 0., ExcMessage("time step must be > 0"));
+    Impl        &d       = *impl;
+    const bool   newmark = d.parameters.integration == TimeIntegration::newmark;
+    const double alpha_m = d.parameters.rayleigh_mass;
+    const double alpha_k = d.parameters.rayleigh_stiffness;
+    if (d.needs_factorization || (newmark && dt != d.factorized_dt))
+      d.factorize(dt);
+
+    d.assemble_load(d.next_load);
+
+    // Newmark constants (β = 1/4, γ = 1/2; DESIGN.md §2.7).
+    const double beta = 0.25, gamma = 0.5;
+    const double c0 = 1. / (beta * dt * dt), c1 = gamma / (beta * dt),
+                 c2 = 1. / (beta * dt), c3 = 1. / (2. * beta) - 1.,
+                 c4 = gamma / beta - 1., c5 = dt * (gamma / (2. * beta) - 1.);
+
+    // rhs = f − K (u − α_K (c4 v + c5 a)) + M ((c2 + α_M c4) v + (c3 + α_M c5)
+    // a)
+    d.scratch = d.displacement;
+    if (newmark && alpha_k != 0.)
+      {
+        d.scratch.add(-alpha_k * c4, d.velocity);
+        if (c5 != 0.)
+          d.scratch.add(-alpha_k * c5, d.acceleration);
+      }
+    d.stiffness_matrix.vmult(d.rhs, d.scratch);
+    d.rhs.sadd(-1., 1., d.next_load);
+    if (newmark)
+      {
+        d.scratch.equ(c2 + alpha_m * c4, d.velocity);
+        d.scratch.add(c3 + alpha_m * c5, d.acceleration);
+        d.mass_matrix.vmult_add(d.rhs, d.scratch);
+      }
+
+    // Prescribed increments Δu_D = offset + value − u_D.
+    double              *r          = d.rhs.begin();
+    const double        *u          = d.displacement.begin();
+    const double        *offset     = d.dirichlet_offset.begin();
+    std::vector<double> &prescribed = d.prescribed_increment;
+    prescribed.resize(d.constrained_local.size());
+    for (unsigned int i = 0; i < d.constrained_local.size(); ++i)
+      {
+        const unsigned int k = d.constrained_local[i];
+        prescribed[i] =
+          offset[k] + d.dirichlet_groups[d.constrained_group[i]].value - u[k];
+        r[k] = d.diagonal_scale * prescribed[i];
+      }
+    d.solver->solve(d.increment, d.rhs);
+    double *du = d.increment.begin();
+    for (unsigned int i = 0; i < d.constrained_local.size(); ++i)
+      du[d.constrained_local[i]] = prescribed[i];
+
+    // Work of the applied loads, trapezoidal in time.
+    {
+      const double *f_old = d.load.begin();
+      const double *f_new = d.next_load.begin();
+      double        w[2]  = {0., 0.};
+      for (unsigned int k = 0; k < d.n_owned; ++k)
+        {
+          w[0] += 0.5 * (f_old[k] + f_new[k]) * du[k];
+          w[1] += 0.5 * (d.previous_point_load[k] + d.point_load[k]) * du[k];
+        }
+      Utilities::MPI::sum(ArrayView<const double>(w, 2),
+                          d.mpi_communicator,
+                          ArrayView<double>(w, 2));
+      d.external_work += w[0];
+      d.point_load_work += w[1];
+    }
+
+    if (newmark)
+      {
+        // a_{n+1} = c0 Δu − c2 v_n − c3 a_n, v_{n+1} = c1 Δu − c4 v_n − c5 a_n
+        d.scratch.equ(c0, d.increment);
+        d.scratch.add(-c2, d.velocity, -c3, d.acceleration);
+        d.velocity.sadd(-c4, c1, d.increment);
+        if (c5 != 0.)
+          d.velocity.add(-c5, d.acceleration);
+        d.acceleration.swap(d.scratch);
+      }
+    else
+      {
+        d.velocity.equ(1. / dt, d.increment);
+        d.acceleration = 0.;
+      }
+    d.displacement.add(1., d.increment);
+    d.load.swap(d.next_load);
+    d.previous_point_load = d.point_load;
+    d.time += dt;
+    d.ghosts_valid   = false;
+    d.residual_valid = false;
+    d.update_polylines();
+  }
+
+
+
+  // @sect4{Results}
+
+  template <int dim>
+  double
+  ElasticBody<dim>::kinetic_energy() const
+  {
+    return 0.5 * impl->mass_matrix.matrix_norm_square(impl->velocity);
+  }
+
+
+
+  template <int dim>
+  double
+  ElasticBody<dim>::strain_energy() const
+  {
+    return 0.5 * impl->stiffness_matrix.matrix_norm_square(impl->displacement);
+  }
+
+
+
+  template <int dim>
+  double
+  ElasticBody<dim>::external_work() const
+  {
+    return impl->external_work;
+  }
+
+
+
+  template <int dim>
+  double
+  ElasticBody<dim>::point_load_work() const
+  {
+    return impl->point_load_work;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ElasticBody<dim>::add_boundary_mean(const types::boundary_id boundary_id,
+                                      const unsigned int       component)
+  {
+    AssertThrow(component < dim, ExcMessage("component must be < dim"));
+    const auto it = impl->boundary_loads.find({boundary_id, component});
+    AssertThrow(it != impl->boundary_loads.end(),
+                ExcMessage("no boundary with id " +
+                           std::to_string(boundary_id)));
+    // ∫ φ_i,c ds summed over i is the length of the boundary (Σ φ = 1).
+    const double length = Utilities::MPI::sum(
+      std::accumulate(it->second.first.begin(), it->second.first.end(), 0.),
+      impl->mpi_communicator);
+    impl->boundary_means.push_back({boundary_id, component, length});
+    return impl->boundary_means.size() - 1;
+  }
+
+
+
+  template <int dim>
+  double
+  ElasticBody<dim>::boundary_mean_displacement(const unsigned int mean) const
+  {
+    const auto &m = impl->boundary_means.at(mean);
+    return (impl->boundary_loads.at({m.boundary_id, m.component}).first *
+            impl->displacement) /
+           m.length;
+  }
+
+
+
+  template <int dim>
+  double
+  ElasticBody<dim>::boundary_mean_velocity(const unsigned int mean) const
+  {
+    const auto &m = impl->boundary_means.at(mean);
+    return (impl->boundary_loads.at({m.boundary_id, m.component}).first *
+            impl->velocity) /
+           m.length;
+  }
+
+
+
+  template <int dim>
+  Tensor<1, dim>
+  ElasticBody<dim>::displacement_at(const Point<dim> &point) const
+  {
+    return impl->evaluate_at(
+      point,
+      [this](const FEValues<dim> &fe_values,
+             const typename DoFHandler<dim>::active_cell_iterator &) {
+        std::vector<Vector<double>> values(1, Vector<double>(dim));
+        fe_values.get_function_values(impl->ghosted_displacement, values);
+        Tensor<1, dim> u;
+        for (unsigned int c = 0; c < dim; ++c)
+          u[c] = values[0](c);
+        return u;
+      });
+  }
+
+
+
+  template <int dim>
+  SymmetricTensor<2, dim>
+  ElasticBody<dim>::stress_at(const Point<dim> &point) const
+  {
+    return impl->evaluate_at(
+      point,
+      [this](const FEValues<dim>                                  &fe_values,
+             const typename DoFHandler<dim>::active_cell_iterator &cell) {
+        std::vector<SymmetricTensor<2, dim>> eps(1);
+        fe_values[FEValuesExtractors::Vector(0)]
+          .get_function_symmetric_gradients(impl->ghosted_displacement, eps);
+        return stress(impl->material(cell), eps[0]);
+      });
+  }
+
+
+
+  // Power iteration x ← M⁻¹ K x on the free DOFs; the Rayleigh quotient
+  // xᵀKx / xᵀMx is a lower bound of ω_max² that converges to it.
+  template <int dim>
+  double
+  ElasticBody<dim>::estimate_critical_time_step(
+    const unsigned int n_iterations) const
+  {
+    Impl           &d = *impl;
+    LA::MPI::Vector x(d.displacement), y(d.displacement);
+    double         *xv = x.begin();
+    for (unsigned int k = 0; k < d.n_owned; ++k)
+      {
+        // A deterministic, rank-independent start vector.
+        const double c = static_cast<double>(d.canonical_of_owned[k]);
+        xv[k]          = 1. + 0.5 * std::sin(12.9898 * c + 78.233);
+      }
+    typename Impl::MassSolver mass(d);
+    double                    omega2 = 0.;
+    for (unsigned int it = 0; it < n_iterations; ++it)
+      {
+        double *xp = x.begin();
+        for (const unsigned int k : d.constrained_local)
+          xp[k] = 0.;
+        x /= x.l2_norm();
+        omega2 = std::max(omega2,
+                          d.stiffness_matrix.matrix_norm_square(x) /
+                            d.mass_matrix.matrix_norm_square(x));
+        d.stiffness_matrix.vmult(y, x);
+        double *yp = y.begin();
+        for (const unsigned int k : d.constrained_local)
+          yp[k] = 0.;
+        mass.solve(x, y);
+      }
+    return 2. / std::sqrt(omega2);
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::write_output(const std::string &directory,
+                                 const std::string &basename,
+                                 const unsigned int step,
+                                 const double       time)
+  {
+    Impl &d = *impl;
+    if (Utilities::MPI::this_mpi_process(d.mpi_communicator) == 0)
+      std::filesystem::create_directories(directory);
+    MPI_Barrier(d.mpi_communicator);
+    d.update_ghosts();
+
+    DataOut<dim> data_out;
+    data_out.attach_dof_handler(d.dof_handler);
+    const std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      vector_field(dim,
+                   DataComponentInterpretation::component_is_part_of_vector);
+    data_out.add_data_vector(d.ghosted_displacement,
+                             std::vector<std::string>(dim, "displacement"),
+                             DataOut<dim>::type_dof_data,
+                             vector_field);
+    data_out.add_data_vector(d.ghosted_velocity,
+                             std::vector<std::string>(dim, "velocity"),
+                             DataOut<dim>::type_dof_data,
+                             vector_field);
+    const StressPostprocessor<dim> stress_postprocessor(d.parameters);
+    data_out.add_data_vector(d.ghosted_displacement, stress_postprocessor);
+    Vector<float> material_id(d.triangulation.n_active_cells());
+    Vector<float> subdomain(d.triangulation.n_active_cells());
+    for (const auto &cell : d.triangulation.active_cell_iterators())
+      {
+        material_id(cell->active_cell_index()) = cell->material_id();
+        subdomain(cell->active_cell_index())   = cell->subdomain_id();
+      }
+    data_out.add_data_vector(material_id, "material_id");
+    data_out.add_data_vector(subdomain, "subdomain");
+    data_out.build_patches(d.mapping, d.parameters.degree);
+
+    const std::string pvtu = data_out.write_vtu_with_pvtu_record(
+      directory + "/", basename, step, d.mpi_communicator, 6);
+    auto &pvd = d.pvd_records[basename];
+    pvd.emplace_back(time, pvtu);
+    if (Utilities::MPI::this_mpi_process(d.mpi_communicator) == 0)
+      {
+        std::ofstream out(directory + "/" + basename + ".pvd");
+        DataOutBase::write_pvd_record(out, pvd);
+      }
+
+    DataOutBase::DataOutFilter filter(
+      DataOutBase::DataOutFilterFlags(true, true));
+    data_out.write_filtered_data(filter);
+    const std::string h5 =
+      basename + "_" + Utilities::int_to_string(step, 6) + ".h5";
+    data_out.write_hdf5_parallel(filter,
+                                 directory + "/" + h5,
+                                 d.mpi_communicator);
+    auto &xdmf = d.xdmf_records[basename];
+    xdmf.push_back(
+      data_out.create_xdmf_entry(filter, h5, time, d.mpi_communicator));
+    data_out.write_xdmf_file(xdmf,
+                             directory + "/" + basename + ".xdmf",
+                             d.mpi_communicator);
+  }
+
+
+
+  // @sect4{Checkpoints}
+
+  template <int dim>
+  BodyState
+  ElasticBody<dim>::get_state() const
+  {
+    const Impl &d = *impl;
+    BodyState   state;
+    state.time = d.time;
+    d.to_canonical(d.displacement, state.displacement);
+    d.to_canonical(d.velocity, state.velocity);
+    d.to_canonical(d.acceleration, state.acceleration);
+    d.to_canonical(d.load, state.load);
+    d.to_canonical(d.previous_point_load, state.point_load);
+    d.to_canonical(d.dirichlet_offset, state.dirichlet_offset);
+    state.external_work   = d.external_work;
+    state.point_load_work = d.point_load_work;
+    return state;
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::set_state(const BodyState &state)
+  {
+    Impl &d = *impl;
+    d.from_canonical(state.displacement, d.displacement);
+    d.from_canonical(state.velocity, d.velocity);
+    d.from_canonical(state.acceleration, d.acceleration);
+    d.from_canonical(state.load, d.load);
+    d.from_canonical(state.point_load, d.previous_point_load);
+    d.from_canonical(state.dirichlet_offset, d.dirichlet_offset);
+    d.time            = state.time;
+    d.external_work   = state.external_work;
+    d.point_load_work = state.point_load_work;
+    d.ghosts_valid    = false;
+    d.residual_valid  = false;
+    d.update_polylines();
+  }
+
+
+
+  template class ElasticBody<2>;
+} // namespace fem

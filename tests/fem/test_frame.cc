@@ -1,0 +1,387 @@
+// The elastic frame's interface (DESIGN.md §2.7–2.8): mesh and ids, inner
+// face polylines, boundary-condition switching without refactorisation
+// per step, reactions and their sign, energy balance, checkpoints, output.
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/grid/tria.h>
+
+#include <fem/elastic_frame.h>
+#include <fem/frame_mesh.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+using namespace dealii;
+
+namespace
+{
+  using Vec = std::array<double, 2>;
+
+  // Coarser than the default (2 mm elements) to keep the suite fast.
+  fem::FrameParameters
+  coarse_frame()
+  {
+    fem::FrameParameters prm;
+    prm.max_inner_element_length = 0.002;
+    return prm;
+  }
+
+  double
+  max_difference(const std::vector<Vec> &a, const std::vector<Vec> &b)
+  {
+    double d = 0.;
+    for (unsigned int i = 0; i < a.size(); ++i)
+      d = std::max(d, std::hypot(a[i][0] - b[i][0], a[i][1] - b[i][1]));
+    return d;
+  }
+
+  // Some grain-like loads on all four inner faces.
+  void
+  add_loads(fem::ElasticFrame &frame, const double scale)
+  {
+    for (const fem::FrameFace face : {fem::FrameFace::bottom,
+                                      fem::FrameFace::top,
+                                      fem::FrameFace::left,
+                                      fem::FrameFace::right})
+      {
+        const unsigned int n = frame.inner_face_polyline(face).n_segments();
+        for (unsigned int k = 1; k < n; k += 7)
+          frame.add_point_load(face,
+                               k,
+                               0.3,
+                               {{scale * std::sin(k), scale * std::cos(k)}});
+      }
+  }
+
+  constexpr double L = 0.04, h = 0.08, t_p = 0.01, t_m = 0.001;
+} // namespace
+
+// Ids and geometry of the default mesh: the inner faces use 1 mm elements,
+// every boundary id has the expected total length, and cells carry the
+// platen or membrane id by position. Lengths are sums of exact edge
+// lengths: 1e-12 relative.
+TEST(Frame, MeshIdsAndElementLength)
+{
+  Triangulation<2>     tria;
+  fem::FrameParameters prm;
+  const double         element = fem::make_frame_mesh(tria, prm);
+  EXPECT_NEAR(element, 0.001, 1e-15);
+  EXPECT_EQ(tria.n_active_cells(), 2u * 42u * 10u + 2u * 80u);
+
+  std::map<types::boundary_id, double> length;
+  for (const auto &cell : tria.active_cell_iterators())
+    {
+      const Point<2> c         = cell->center();
+      const bool     in_platen = c[1] < 0. || c[1] > h;
+      EXPECT_EQ(cell->material_id(),
+                in_platen ? fem::frame_ids::platen : fem::frame_ids::membrane);
+      EXPECT_FALSE(c[0] > 0. && c[0] < L && c[1] > 0. && c[1] < h); // hole
+      for (const auto &face : cell->face_iterators())
+        if (face->at_boundary())
+          length[face->boundary_id()] += face->measure();
+    }
+  namespace id                                        = fem::frame_ids;
+  const std::map<types::boundary_id, double> expected = {{id::bottom_inner, L},
+                                                         {id::top_inner, L},
+                                                         {id::left_inner, h},
+                                                         {id::right_inner, h},
+                                                         {id::bottom,
+                                                          L + 2 * t_m},
+                                                         {id::top, L + 2 * t_m},
+                                                         {id::left_outer, h},
+                                                         {id::right_outer, h},
+                                                         {id::other, 4 * t_p}};
+  ASSERT_EQ(length.size(), expected.size());
+  for (const auto &[b, l] : expected)
+    EXPECT_NEAR(length[b], l, 1e-12 * l) << "boundary id " << b;
+
+  // A coarser bound: ⌈L / 0.003⌉ = 14 elements of 2.857 mm, ⌈h / 0.003⌉ = 27.
+  prm.max_inner_element_length = 0.003;
+  Triangulation<2> coarse;
+  EXPECT_NEAR(fem::make_frame_mesh(coarse, prm), h / 27., 1e-15);
+}
+
+// Polylines: support points in order along each face, from corner to corner,
+// one per element end plus p − 1 inside; for Q3 the interior points are the
+// Gauss–Lobatto points ξ = (1 ∓ 1/√5)/2 and face_coordinate() maps onto
+// them. Exact arithmetic on mesh coordinates: 1e-14.
+TEST(Frame, InnerFacePolylines)
+{
+  for (const unsigned int degree : {2u, 3u})
+    {
+      fem::FrameParameters prm = coarse_frame();
+      prm.degree               = degree;
+      fem::ElasticFrame frame(prm, MPI_COMM_SELF);
+      EXPECT_NEAR(frame.inner_element_length(), 0.002, 1e-15);
+
+      const std::map<fem::FrameFace, std::pair<Vec, Vec>> corners = {
+        {fem::FrameFace::bottom, {{{0., 0.}}, {{L, 0.}}}},
+        {fem::FrameFace::top, {{{0., h}}, {{L, h}}}},
+        {fem::FrameFace::left, {{{0., 0.}}, {{0., h}}}},
+        {fem::FrameFace::right, {{{L, 0.}}, {{L, h}}}}};
+      for (const auto &[face, ends] : corners)
+        {
+          const fem::FramePolyline p = frame.inner_face_polyline(face);
+          const unsigned int       axis =
+            (face == fem::FrameFace::bottom || face == fem::FrameFace::top) ?
+                    0 :
+                    1;
+          const double length = axis == 0 ? L : h;
+          EXPECT_EQ(p.degree, degree);
+          EXPECT_EQ(p.n_segments(), degree * std::lround(length / 0.002));
+          EXPECT_EQ(p.positions, p.reference_positions); // at rest
+          EXPECT_LT(max_difference({p.reference_positions.front()},
+                                   {ends.first}),
+                    1e-14);
+          EXPECT_LT(max_difference({p.reference_positions.back()},
+                                   {ends.second}),
+                    1e-14);
+          for (unsigned int k = 0; k < p.n_segments(); ++k)
+            {
+              EXPECT_GT(p.reference_positions[k + 1][axis],
+                        p.reference_positions[k][axis]);
+              EXPECT_EQ(p.reference_positions[k + 1][1 - axis],
+                        p.reference_positions[k][1 - axis]);
+            }
+        }
+
+      const fem::FramePolyline p =
+        frame.inner_face_polyline(fem::FrameFace::bottom);
+      ASSERT_EQ(p.element_coordinates.size(), degree + 1);
+      if (degree == 3)
+        {
+          const double g = 0.5 * (1. - 1. / std::sqrt(5.));
+          EXPECT_NEAR(p.element_coordinates[1], g, 1e-14);
+          EXPECT_NEAR(p.element_coordinates[2], 1. - g, 1e-14);
+          // The second point of element 1 sits at its Gauss–Lobatto point.
+          EXPECT_NEAR(p.reference_positions[4][0], 0.002 + 0.002 * g, 1e-14);
+          const fem::FaceCoordinate c = fem::face_coordinate(p, 4, 0.5);
+          EXPECT_EQ(c.element, 1u);
+          EXPECT_NEAR(c.xi, 0.5, 1e-14);
+        }
+      else
+        {
+          const fem::FaceCoordinate c = fem::face_coordinate(p, 5, 0.25);
+          EXPECT_EQ(c.element, 2u);
+          EXPECT_NEAR(c.xi, 0.625, 1e-14);
+        }
+    }
+}
+
+// Static top pressure p with cell pressure: the load cell (bottom) carries
+// +p (L + 2 t_m) upwards; switching the top to displacement control at its
+// current mean displacement and solving again changes nothing, and the top
+// reaction is then the pressure's resultant −p (L + 2 t_m). A steel membrane
+// keeps the frame well conditioned (see test_point_load.cc): forces to 1e-9.
+// The displacements agree to the solver's round-off relative to the largest
+// displacement u_max (the membranes' bulge): the residual ~ε‖K‖u_max acts
+// on the top platen's soft sway mode, ~1e-9 u_max (measured): 1e-8 u_max.
+TEST(Frame, SwitchToDisplacementControlKeepsTheState)
+{
+  fem::FrameParameters prm = coarse_frame();
+  prm.integration          = fem::TimeIntegration::quasi_static;
+  prm.membrane             = {2e11, 0.3, 7850.};
+  fem::ElasticFrame frame(prm, MPI_COMM_SELF);
+  const double      p = 2e5;
+  frame.set_top_pressure(p);
+  frame.set_cell_pressure(0.5 * p);
+  frame.advance(1.);
+  const double resultant = p * (L + 2 * t_m);
+  EXPECT_NEAR(frame.reaction_force(fem::FrameFace::bottom)[1],
+              resultant,
+              1e-9 * resultant);
+  EXPECT_NEAR(frame.reaction_force(fem::FrameFace::bottom)[0],
+              0.,
+              1e-9 * resultant);
+  EXPECT_EQ(frame.reaction_force(fem::FrameFace::top)[1], -resultant);
+
+  const double s = frame.top_displacement();
+  EXPECT_LT(s, 0.);
+  const auto before  = frame.inner_face_polyline(fem::FrameFace::top).positions;
+  const auto left    = frame.inner_face_polyline(fem::FrameFace::left);
+  const double u_max = max_difference(left.positions, left.reference_positions);
+  frame.switch_top_to_displacement_control();
+  EXPECT_EQ(frame.top_control(), fem::TopControl::displacement);
+  frame.advance(1.);
+  const auto after = frame.inner_face_polyline(fem::FrameFace::top).positions;
+  EXPECT_LT(max_difference(before, after), 1e-8 * u_max);
+  EXPECT_NEAR(frame.top_displacement(), s, 1e-12 * std::abs(s));
+  EXPECT_NEAR(frame.reaction_force(fem::FrameFace::top)[1],
+              -resultant,
+              1e-9 * resultant);
+  EXPECT_NEAR(frame.reaction_force(fem::FrameFace::bottom)[1],
+              resultant,
+              1e-9 * resultant);
+}
+
+// Displacement control with s(t) = s0 (1 − cos ωt), a new value every step:
+// one factorisation for all steps; a change of boundary-condition type
+// (switch) or of Δt refactorises once. The mean top displacement is the
+// prescribed value (1e-12); the Newmark velocity of the top follows
+// s0 ω sin ωt to O((ωΔt)²) = 1e-3 relative (2%: measured below 0.2%).
+TEST(Frame, FactorisedOncePerBoundaryConditionType)
+{
+  fem::FrameParameters prm = coarse_frame();
+  prm.initial_top_control  = fem::TopControl::displacement;
+  fem::ElasticFrame frame(prm, MPI_COMM_SELF);
+  const double      s0 = 1e-4, omega = 2. * M_PI * 50., dt = 2e-4;
+  add_loads(frame, 10.);
+  frame.set_cell_pressure(1e4);
+  for (unsigned int n = 1; n <= 25; ++n)
+    {
+      const double t = n * dt;
+      frame.set_top_displacement(s0 * (1. - std::cos(omega * t)));
+      frame.advance(dt);
+      EXPECT_NEAR(frame.top_displacement(),
+                  s0 * (1. - std::cos(omega * t)),
+                  1e-12 * s0);
+      if (n > 2)
+        {
+          EXPECT_NEAR(frame.top_velocity(),
+                      s0 * omega * std::sin(omega * t),
+                      0.02 * s0 * omega);
+        }
+    }
+  EXPECT_EQ(frame.n_factorizations(), 1u);
+
+  frame.switch_top_to_load_control();
+  frame.advance(dt);
+  frame.advance(dt);
+  EXPECT_EQ(frame.n_factorizations(), 2u);
+  frame.switch_top_to_displacement_control();
+  frame.set_top_displacement(frame.top_displacement());
+  frame.advance(dt);
+  EXPECT_EQ(frame.n_factorizations(), 3u);
+  frame.advance(0.5 * dt);
+  EXPECT_EQ(frame.n_factorizations(), 4u);
+}
+
+// Undamped frame under grain-like loads, top in load control: kinetic +
+// strain energy equals the work of the point loads (trapezoidal, exact for
+// Newmark) to round-off, 1e-9 relative; point_load_sum() returns the
+// forces added on a face.
+TEST(Frame, EnergyBalanceAndLoadSums)
+{
+  fem::ElasticFrame frame(coarse_frame(), MPI_COMM_SELF);
+  add_loads(frame, 50.);
+  const Vec sum = frame.point_load_sum(fem::FrameFace::left);
+  Vec       expected{{0., 0.}};
+  for (unsigned int k = 1;
+       k < frame.inner_face_polyline(fem::FrameFace::left).n_segments();
+       k += 7)
+    {
+      expected[0] += 50. * std::sin(k);
+      expected[1] += 50. * std::cos(k);
+    }
+  EXPECT_NEAR(sum[0], expected[0], 1e-12 * 50.);
+  EXPECT_NEAR(sum[1], expected[1], 1e-12 * 50.);
+
+  for (unsigned int n = 0; n < 40; ++n)
+    frame.advance(1e-6);
+  const double energy = frame.kinetic_energy() + frame.strain_energy();
+  std::cout << "energy " << energy << " J/m, point-load work "
+            << frame.point_load_work() << " J/m\n";
+  EXPECT_GT(frame.kinetic_energy(), 0.);
+  EXPECT_NEAR(energy, frame.point_load_work(), 1e-9 * energy);
+  EXPECT_EQ(frame.point_load_work(), frame.external_work());
+}
+
+// A checkpoint taken after a switch to displacement control restores the run
+// exactly: a fresh frame continued from the state gives the same polylines,
+// top displacement and reactions as the original (same rank count, same
+// operations: bitwise, tested to 1e-14).
+TEST(Frame, CheckpointRestoresTheRun)
+{
+  const auto run = [](fem::ElasticFrame &frame, const unsigned int n0) {
+    for (unsigned int n = n0; n < n0 + 5; ++n)
+      {
+        frame.clear_point_loads();
+        add_loads(frame, 20. + n);
+        if (frame.top_control() == fem::TopControl::displacement)
+          frame.set_top_displacement(-1e-6 * n);
+        frame.advance(1e-5);
+      }
+  };
+  fem::FrameParameters prm = coarse_frame();
+  prm.rayleigh_stiffness   = 1e-7;
+  fem::ElasticFrame frame(prm, MPI_COMM_SELF);
+  frame.set_cell_pressure(1e4);
+  frame.set_top_pressure(2e4);
+  run(frame, 0);
+  frame.switch_top_to_displacement_control();
+  run(frame, 5);
+  const fem::FrameState state = frame.get_state();
+  run(frame, 10);
+
+  fem::ElasticFrame restored(prm, MPI_COMM_SELF);
+  restored.set_state(state);
+  EXPECT_EQ(restored.top_control(), fem::TopControl::displacement);
+  EXPECT_EQ(restored.time(), state.body.time);
+  run(restored, 10);
+  for (const fem::FrameFace face :
+       {fem::FrameFace::bottom, fem::FrameFace::left})
+    {
+      const auto a = frame.inner_face_polyline(face);
+      const auto b = restored.inner_face_polyline(face);
+      EXPECT_LE(max_difference(a.positions, b.positions), 1e-14 * 1e-3);
+      EXPECT_LE(max_difference(a.velocities, b.velocities), 1e-14);
+    }
+  EXPECT_NEAR(restored.top_displacement(), frame.top_displacement(), 1e-20);
+  const Vec r1 = frame.reaction_force(fem::FrameFace::bottom);
+  const Vec r2 = restored.reaction_force(fem::FrameFace::bottom);
+  EXPECT_NEAR(r1[1], r2[1], 1e-12 * std::abs(r1[1]));
+  EXPECT_NEAR(frame.point_load_work(),
+              restored.point_load_work(),
+              1e-12 * std::abs(frame.point_load_work()));
+}
+
+// write_output: VTU pieces with a PVD record of every time written, and
+// HDF5 with an XDMF file listing each step.
+TEST(Frame, OutputFiles)
+{
+  const std::string dir =
+    std::string(DEMFEM_BINARY_DIR) + "/tests/fem/frame_output";
+  std::filesystem::remove_all(dir);
+  fem::ElasticFrame frame(coarse_frame(), MPI_COMM_SELF);
+  frame.set_cell_pressure(1e4);
+  frame.write_output(dir, 0, 0.);
+  frame.advance(1e-5);
+  frame.write_output(dir, 1, 1e-5);
+  for (const std::string name : {"frame.pvd",
+                                 "frame.xdmf",
+                                 "frame_000000.pvtu",
+                                 "frame_000001.pvtu",
+                                 "frame_000001.h5"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + name)) << name;
+
+  const auto read = [](const std::string &path) {
+    std::ifstream     in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  const std::string pvd = read(dir + "/frame.pvd");
+  EXPECT_NE(pvd.find("frame_000000.pvtu"), std::string::npos);
+  EXPECT_NE(pvd.find("frame_000001.pvtu"), std::string::npos);
+  const std::string xdmf = read(dir + "/frame.xdmf");
+  EXPECT_NE(xdmf.find("frame_000001.h5"), std::string::npos);
+  EXPECT_NE(xdmf.find("von_mises"), std::string::npos);
+  const std::string pvtu = read(dir + "/frame_000001.pvtu");
+  for (const std::string field :
+       {"displacement", "velocity", "sigma_xx", "von_mises", "material_id"})
+    EXPECT_NE(pvtu.find(field), std::string::npos) << field;
+}
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
