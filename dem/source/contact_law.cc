@@ -19,14 +19,15 @@ namespace dem
     pair.b_is_rigid             = b_is_rigid;
     pair.damping_ratio =
       damping_ratio_from_restitution(std::sqrt(a.restitution * b.restitution));
-    pair.friction         = std::sqrt(a.friction * b.friction);
-    const double nu       = 0.5 * (a.poisson_ratio + b.poisson_ratio);
-    pair.tangential_ratio = parameters.tangential_stiffness_ratio > 0 ?
-                              parameters.tangential_stiffness_ratio :
-                              2.0 * (1.0 - nu) / (2.0 - nu);
-    pair.linear_stiffness = parameters.linear_normal_stiffness > 0 ?
-                              parameters.linear_normal_stiffness :
-                              0.25 * M_PI * pair.effective_modulus;
+    pair.friction              = std::sqrt(a.friction * b.friction);
+    const double nu            = 0.5 * (a.poisson_ratio + b.poisson_ratio);
+    pair.tangential_ratio      = parameters.tangential_stiffness_ratio > 0 ?
+                                   parameters.tangential_stiffness_ratio :
+                                   2.0 * (1.0 - nu) / (2.0 - nu);
+    pair.sqrt_tangential_ratio = std::sqrt(pair.tangential_ratio);
+    pair.linear_stiffness      = parameters.linear_normal_stiffness > 0 ?
+                                   parameters.linear_normal_stiffness :
+                                   0.25 * M_PI * pair.effective_modulus;
     return pair;
   }
 } // namespace dem

@@ -18,7 +18,7 @@ namespace dem
     constexpr double infinity = std::numeric_limits<double>::infinity();
     /// Loops shorter than this run on one thread (fork/join costs more).
     constexpr std::size_t   parallel_threshold = 4096;
-    constexpr std::uint32_t j_side             = 0x80000000u;
+    constexpr std::uint32_t max_particles      = 0x80000000u;
 
     std::string
     to_string(const double value)
@@ -115,7 +115,7 @@ namespace dem
       validate(material_list[m], "material " + std::to_string(m));
     if (store.size() == 0)
       throw Error("the scene has no particles");
-    if (store.size() >= j_side)
+    if (store.size() >= max_particles)
       throw Error("too many particles (at most 2^31 - 1)");
 
     smallest_radius = infinity;
@@ -318,8 +318,8 @@ namespace dem
     // then drift. The half-step velocities feed the dashpots.
     double max_step_ratio_sq = 0;
     double max_disp_sq       = 0;
-#pragma omp parallel for schedule(static) \
-  reduction(max                           \
+#pragma omp parallel for schedule(static) if (n > parallel_threshold) \
+  reduction(max                                                       \
             : max_step_ratio_sq, max_disp_sq)
     for (std::size_t i = 0; i < n; ++i)
       {
@@ -447,7 +447,8 @@ namespace dem
           ContactGeometry g;
           double          t;
           wall_geometry(c, g, t);
-          const double ratio = g.overlap / store.semi_minor[wall_pair_particle[c]];
+          const double ratio =
+            g.overlap / store.semi_minor[wall_pair_particle[c]];
           if (!(ratio <= worst.fraction))
             worst = {std::isnan(ratio) ? infinity : ratio,
                      store.id[wall_pair_particle[c]],
@@ -467,7 +468,7 @@ namespace dem
     if (max_overlap_fraction <= limit)
       return;
     const OverlapReport worst = largest_overlap();
-    std::ostringstream what;
+    std::ostringstream  what;
     what.precision(6);
     if (worst.wall)
       what << "overlap of " << worst.fraction << " radii between particle "
@@ -475,8 +476,7 @@ namespace dem
            << wall_list[worst.id_b].name << "') (limit " << limit << ")";
     else
       what << "overlap of " << worst.fraction << " radii between particles "
-           << worst.id_a << " and " << worst.id_b << " (limit " << limit
-           << ")";
+           << worst.id_a << " and " << worst.id_b << " (limit " << limit << ")";
     fail_step(what.str(), store.index_by_id()[worst.id_a]);
   }
 
@@ -589,16 +589,22 @@ namespace dem
       e = ellipse_of(store, i);
     // Parameter along segment q of the particle's projection: the centre for
     // a disk, the support point for an ellipse.
-    auto parameter =
+    GeometryStatus line_status = GeometryStatus::ok;
+    auto           parameter =
       [&](const Vec2 &p0, const Vec2 &p1, ContactGeometry &line) {
         if (disk)
           return dot(c - p0, p1 - p0) / norm_squared(p1 - p0);
         double s;
-        ellipse_segment_contact(e, p0, p1, line, s);
+        line_status = ellipse_segment_contact(e, p0, p1, line, s);
         return s;
       };
     ContactGeometry line;
     t = parameter(a, b, line);
+    if (line_status == GeometryStatus::too_deep && t > 0 && t < 1)
+      {
+        too_deep = true;
+        return false;
+      }
     Vec2 vertex;
     if (t > 0 && t < 1)
       {
@@ -692,7 +698,8 @@ namespace dem
     what << "the contact geometry of ";
     if (wall)
       what << "particle " << store.id[wall_pair_particle[p]] << " and wall "
-           << wall_pair_wall[p] << " segment " << wall_pair_segment[p];
+           << wall_pair_wall[p] << " ('" << wall_list[wall_pair_wall[p]].name
+           << "') segment " << wall_pair_segment[p];
     else
       what << "particles " << store.id[pair_i[p]] << " and "
            << store.id[pair_j[p]];
@@ -711,115 +718,125 @@ namespace dem
     std::size_t       too_deep_pair = n_pairs;
     double            max_fraction  = 0;
 
-    // Particle pairs (§2.3–2.4); each pair writes only its own slots.
-#pragma omp parallel for schedule(static) if (n_pairs > parallel_threshold) \
-  reduction(max : max_fraction)
-    for (std::size_t p = 0; p < n_pairs; ++p)
+    // Particle pairs (§2.3–2.4), by owner: the pairs of particle i (i is
+    // their first member) are contiguous, so i's share is summed here and
+    // j's share is stored per pair for the gather below. Each thread writes
+    // only its own particles' sums and its own pairs' slots.
+    const std::size_t n = s.size();
+#pragma omp parallel for schedule(static) if (n > parallel_threshold) \
+  reduction(max                                                       \
+            : max_fraction)
+    for (std::size_t i = 0; i < n; ++i)
       {
-        const std::uint32_t i = pair_i[p];
-        const std::uint32_t j = pair_j[p];
-        ContactGeometry     g;
-        bool                touching;
-        if (s.shape[i] == Shape::disk && s.shape[j] == Shape::disk)
+        double fx_i = 0, fy_i = 0, torque_i = 0;
+        for (std::uint32_t p = pair_start[i]; p < pair_start[i + 1]; ++p)
           {
-            const double dx  = s.x[j] - s.x[i];
-            const double dy  = s.y[j] - s.y[i];
-            const double d2  = dx * dx + dy * dy;
-            const double sum = s.radius[i] + s.radius[j];
-            touching         = d2 < sum * sum;
-            if (touching)
+            const std::uint32_t j = pair_j[p];
+            ContactGeometry     g;
+            bool                touching;
+            if (s.shape[i] == Shape::disk && s.shape[j] == Shape::disk)
               {
-                const double d   = std::sqrt(d2);
-                const double inv = 1.0 / d;
-                g.normal         = {dx * inv, dy * inv};
-                g.overlap        = sum - d;
-                g.radius_a       = s.radius[i];
-                g.radius_b       = s.radius[j];
-                const double arm = s.radius[i] - 0.5 * g.overlap;
-                g.point          = {s.x[i] + arm * g.normal.x,
-                                    s.y[i] + arm * g.normal.y};
+                const double dx  = s.x[j] - s.x[i];
+                const double dy  = s.y[j] - s.y[i];
+                const double d2  = dx * dx + dy * dy;
+                const double sum = s.radius[i] + s.radius[j];
+                touching         = d2 < sum * sum;
+                if (touching)
+                  {
+                    const double d   = std::sqrt(d2);
+                    const double inv = 1.0 / d;
+                    g.normal         = {dx * inv, dy * inv};
+                    g.overlap        = sum - d;
+                    g.radius_a       = s.radius[i];
+                    g.radius_b       = s.radius[j];
+                    const double arm = s.radius[i] - 0.5 * g.overlap;
+                    g.point          = {s.x[i] + arm * g.normal.x,
+                                        s.y[i] + arm * g.normal.y};
+                  }
               }
-          }
-        else
-          {
-            bool deep = false;
-            touching  = pair_geometry(p, g, pair_angle[p], deep);
-            if (deep)
+            else
+              {
+                bool deep = false;
+                touching  = pair_geometry(p, g, pair_angle[p], deep);
+                if (deep)
+                  {
 #pragma omp critical(dem_too_deep)
-              too_deep_pair = std::min(too_deep_pair, p);
-          }
+                    too_deep_pair = std::min<std::size_t>(too_deep_pair, p);
+                  }
+              }
 
-        if (!touching)
-          {
-            pair_touching[p]     = 0;
-            pair_displacement[p] = 0;
-            pair_fx[p]           = 0;
-            pair_fy[p]           = 0;
-            pair_torque_i[p]     = 0;
-            pair_torque_j[p]     = 0;
-            continue;
+            if (!touching)
+              {
+                pair_touching[p]     = 0;
+                pair_displacement[p] = 0;
+                pair_fx[p]           = 0;
+                pair_fy[p]           = 0;
+                pair_torque_j[p]     = 0;
+                continue;
+              }
+            pair_touching[p] = 1;
+            max_fraction =
+              std::max(max_fraction,
+                       g.overlap / std::min(s.semi_minor[i], s.semi_minor[j]));
+            const PairProperties &pp = pair_properties(i, j);
+            const NormalResponse  nr =
+              Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp);
+            const double m   = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
+            const Vec2   r_i = {g.point.x - s.x[i], g.point.y - s.y[i]};
+            const Vec2   r_j = {g.point.x - s.x[j], g.point.y - s.y[j]};
+            // v_rel = v_j + ω_j ẑ×r_j − v_i − ω_i ẑ×r_i
+            const Vec2   v_rel = {s.vx[j] - s.omega[j] * r_j.y - s.vx[i] +
+                                    s.omega[i] * r_i.y,
+                                  s.vy[j] + s.omega[j] * r_j.x - s.vy[i] -
+                                    s.omega[i] * r_i.x};
+            const Vec2   t     = perp(g.normal);
+            const double v_n   = dot(v_rel, g.normal);
+            const double v_t   = dot(v_rel, t);
+            const double c_n   = Damping::coefficient(nr.stiffness, m, pp);
+            double       f_n   = nr.force - c_n * v_n;
+            f_n                = f_n > 0 ? f_n : 0.0; // no pulling (§2.3)
+            double f_t         = 0;
+            if (pp.friction > 0)
+              f_t = Tangential::force(pair_displacement[p],
+                                      v_t,
+                                      dt_spring,
+                                      f_n,
+                                      nr.stiffness,
+                                      c_n,
+                                      pp);
+            else
+              pair_displacement[p] = 0;
+            const Vec2 f     = f_n * g.normal + f_t * t; // on j
+            pair_fx[p]       = f.x;
+            pair_fy[p]       = f.y;
+            pair_torque_j[p] = cross(r_j, f);
+            fx_i -= f.x;
+            fy_i -= f.y;
+            torque_i -= cross(r_i, f);
           }
-        pair_touching[p]         = 1;
-        const PairProperties &pp = pair_properties(i, j);
-        const NormalResponse  nr =
-          Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp);
-        const double m   = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
-        const Vec2   r_i = {g.point.x - s.x[i], g.point.y - s.y[i]};
-        const Vec2   r_j = {g.point.x - s.x[j], g.point.y - s.y[j]};
-        // v_rel = v_j + ω_j ẑ×r_j − v_i − ω_i ẑ×r_i
-        const Vec2   v_rel = {s.vx[j] - s.omega[j] * r_j.y - s.vx[i] +
-                                s.omega[i] * r_i.y,
-                              s.vy[j] + s.omega[j] * r_j.x - s.vy[i] -
-                                s.omega[i] * r_i.x};
-        const Vec2   t     = perp(g.normal);
-        const double v_n   = dot(v_rel, g.normal);
-        const double v_t   = dot(v_rel, t);
-        double f_n = nr.force - Damping::coefficient(nr.stiffness, m, pp) * v_n;
-        f_n        = f_n > 0 ? f_n : 0.0; // no pulling (§2.3)
-        double f_t = 0;
-        if (pp.friction > 0)
-          f_t = Tangential::force(
-            pair_displacement[p], v_t, dt_spring, f_n, nr.stiffness, m, pp);
-        else
-          pair_displacement[p] = 0;
-        const Vec2 f     = f_n * g.normal + f_t * t; // on j
-        pair_fx[p]       = f.x;
-        pair_fy[p]       = f.y;
-        pair_torque_i[p] = -cross(r_i, f);
-        pair_torque_j[p] = cross(r_j, f);
+        s.fx[i]     = fx_i;
+        s.fy[i]     = fy_i;
+        s.torque[i] = torque_i;
       }
 
     if (too_deep_pair < n_pairs)
       fail_too_deep(too_deep_pair, false);
 
-    // Gather per particle over its fixed pair list.
-    const std::size_t n = s.size();
+      // Gather the j shares over each particle's fixed list of pairs.
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t k = 0; k < n; ++k)
       {
         double fx = 0, fy = 0, torque = 0;
-        for (std::uint32_t e = particle_pair_offsets[k];
-             e < particle_pair_offsets[k + 1];
-             ++e)
+        for (std::uint32_t e = j_pair_start[k]; e < j_pair_start[k + 1]; ++e)
           {
-            const std::uint32_t entry = particle_pairs[e];
-            const std::uint32_t p     = entry & ~j_side;
-            if (entry & j_side)
-              {
-                fx += pair_fx[p];
-                fy += pair_fy[p];
-                torque += pair_torque_j[p];
-              }
-            else
-              {
-                fx -= pair_fx[p];
-                fy -= pair_fy[p];
-                torque += pair_torque_i[p];
-              }
+            const std::uint32_t p = j_pairs[e];
+            fx += pair_fx[p];
+            fy += pair_fy[p];
+            torque += pair_torque_j[p];
           }
-        s.fx[k]     = fx;
-        s.fy[k]     = fy;
-        s.torque[k] = torque;
+        s.fx[k] += fx;
+        s.fy[k] += fy;
+        s.torque[k] += torque;
       }
 
     // Particle–wall contacts, in candidate order (few, serial).
@@ -869,16 +886,17 @@ namespace dem
         const Vec2   tt    = perp(g.normal);
         const double v_n   = dot(v_rel, g.normal);
         const double v_t   = dot(v_rel, tt);
-        double f_n = nr.force - Damping::coefficient(nr.stiffness, m, pp) * v_n;
-        f_n        = f_n > 0 ? f_n : 0.0;
-        double f_t = 0;
+        const double c_n   = Damping::coefficient(nr.stiffness, m, pp);
+        double       f_n   = nr.force - c_n * v_n;
+        f_n                = f_n > 0 ? f_n : 0.0;
+        double f_t         = 0;
         if (wall.tangential && pp.friction > 0)
           f_t = Tangential::force(wall_pair_displacement[c],
                                   v_t,
                                   dt_spring,
                                   f_n,
                                   nr.stiffness,
-                                  m,
+                                  c_n,
                                   pp);
         else
           wall_pair_displacement[c] = 0;
@@ -1102,7 +1120,6 @@ namespace dem
     pair_touching.assign(n_pairs, 0);
     pair_fx.assign(n_pairs, 0.0);
     pair_fy.assign(n_pairs, 0.0);
-    pair_torque_i.assign(n_pairs, 0.0);
     pair_torque_j.assign(n_pairs, 0.0);
     if (!saved.empty())
       {
@@ -1244,24 +1261,26 @@ namespace dem
   void
   System::build_pair_index()
   {
+    // The pairs are ordered by their first member: pair_start[i] is where
+    // particle i's pairs begin. j_pairs lists, per particle, the pairs in
+    // which it is the second member, in pair order.
     const std::size_t n = store.size();
-    particle_pair_offsets.assign(n + 1, 0);
+    pair_start.assign(n + 1, 0);
+    j_pair_start.assign(n + 1, 0);
     for (std::size_t p = 0; p < pair_i.size(); ++p)
       {
-        ++particle_pair_offsets[pair_i[p] + 1];
-        ++particle_pair_offsets[pair_j[p] + 1];
+        ++pair_start[pair_i[p] + 1];
+        ++j_pair_start[pair_j[p] + 1];
       }
-    std::partial_sum(particle_pair_offsets.begin(),
-                     particle_pair_offsets.end(),
-                     particle_pair_offsets.begin());
-    particle_pairs.resize(2 * pair_i.size());
-    std::vector<std::uint32_t> fill(particle_pair_offsets.begin(),
-                                    particle_pair_offsets.end() - 1);
+    std::partial_sum(pair_start.begin(), pair_start.end(), pair_start.begin());
+    std::partial_sum(j_pair_start.begin(),
+                     j_pair_start.end(),
+                     j_pair_start.begin());
+    j_pairs.resize(pair_i.size());
+    std::vector<std::uint32_t> fill(j_pair_start.begin(),
+                                    j_pair_start.end() - 1);
     for (std::uint32_t p = 0; p < pair_i.size(); ++p)
-      {
-        particle_pairs[fill[pair_i[p]]++] = p;
-        particle_pairs[fill[pair_j[p]]++] = p | j_side;
-      }
+      j_pairs[fill[pair_j[p]]++] = p;
   }
 
 
@@ -1458,7 +1477,6 @@ namespace dem
     const std::size_t n_pairs = pair_i.size();
     pair_fx.assign(n_pairs, 0.0);
     pair_fy.assign(n_pairs, 0.0);
-    pair_torque_i.assign(n_pairs, 0.0);
     pair_torque_j.assign(n_pairs, 0.0);
     const std::size_t n_wall_pairs = wall_pair_particle.size();
     wall_pair_fx.assign(n_wall_pairs, 0.0);

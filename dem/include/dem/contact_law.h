@@ -24,8 +24,9 @@ namespace dem
     double damping_ratio = 0;
     /// Coulomb friction coefficient μ of the pair.
     double friction = 0;
-    /// k_t / k_n.
-    double tangential_ratio = 1;
+    /// k_t / k_n, and its square root (the dashpot ratio η_t / C_N).
+    double tangential_ratio      = 1;
+    double sqrt_tangential_ratio = 1;
     /// k_n of the `linear` law in N/m per m of thickness.
     double linear_stiffness = 0;
     /// True if body b is a rigid boundary (infinite E).

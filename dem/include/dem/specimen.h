@@ -47,7 +47,7 @@ namespace dem
    * exactly tangent to the disks of the rows above and below, i.e. its
    * distance to the point (r, 2r) of its own frame is r.
    *
-   * b/r = 1.1125631865630831… (the paper rounds it to 1.112; its tangency
+   * b/r = 1.11256318656308307… (the paper rounds it to 1.112; its tangency
    * angle β = 13.12°). It is found once by bisection on b ∈ [r, 2r] to the
    * last bit, each step measuring the point–ellipse distance with Eberly's
    * bisection on the foot-point equation; the result is cached.

@@ -388,9 +388,10 @@ namespace dem
     std::vector<double>        pair_angle;        // warm-start normal angle
     std::vector<std::uint8_t>  pair_touching;
     std::vector<double>        pair_fx, pair_fy; // force on j
-    std::vector<double>        pair_torque_i, pair_torque_j;
-    // Per particle, the pairs it belongs to (CSR); the top bit marks j.
-    std::vector<std::uint32_t> particle_pair_offsets, particle_pairs;
+    std::vector<double>        pair_torque_j;    // torque on j
+    // Pairs of particle i: [pair_start[i], pair_start[i+1]); pairs where a
+    // particle is the second member: j_pairs[j_pair_start[k] ...].
+    std::vector<std::uint32_t> pair_start, j_pair_start, j_pairs;
 
     // Candidate particle–segment pairs.
     std::vector<std::uint32_t> wall_pair_particle, wall_pair_wall,

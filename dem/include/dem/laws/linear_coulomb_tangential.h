@@ -10,9 +10,9 @@ namespace dem
   /**
    * Tangential spring with history, dashpot and Coulomb cap (DESIGN.md §2.4,
    * Cundall & Strack): ξ += v_t Δt, F_t = −k_t ξ − η_t v_t with
-   * k_t = α K and η_t = 2 ζ sqrt(k_t m*); if |F_t| > μ F_N the force is
-   * capped and ξ reset so that the spring alone gives the capped force less
-   * the dashpot, ξ = −(F_t + η_t v_t)/k_t.
+   * k_t = α K and η_t = 2 ζ sqrt(k_t m*) = sqrt(α) C_N; if |F_t| > μ F_N the
+   * force is capped and ξ reset so that the spring alone gives the capped
+   * force less the dashpot, ξ = −(F_t + η_t v_t)/k_t.
    */
   struct LinearCoulombTangential
   {
@@ -20,20 +20,20 @@ namespace dem
     static constexpr const char *description =
       "spring k_t = ratio * K with history, dashpot, Coulomb cap";
 
-    /// Returns F_t (force on body b along t = ẑ × n) and updates ξ.
+    /// Returns F_t (force on body b along t = ẑ × n) and updates ξ;
+    /// `normal_damping` is the normal dashpot coefficient C_N of the contact.
     static double
     force(double               &displacement,
           const double          tangential_velocity,
           const double          dt,
           const double          normal_force,
           const double          normal_stiffness,
-          const double          effective_mass,
+          const double          normal_damping,
           const PairProperties &pair)
     {
       displacement += tangential_velocity * dt;
       const double stiffness = pair.tangential_ratio * normal_stiffness;
-      const double dashpot =
-        2.0 * pair.damping_ratio * std::sqrt(stiffness * effective_mass);
+      const double dashpot   = pair.sqrt_tangential_ratio * normal_damping;
       double f = -stiffness * displacement - dashpot * tangential_velocity;
       const double limit = pair.friction * normal_force;
       if (std::abs(f) > limit)

@@ -29,15 +29,15 @@ namespace dem
              const double          radius_b,
              const PairProperties &pair)
     {
-      const double r1       = std::min(radius_a, radius_b);
-      const double kappa2   = 1.0 / std::max(radius_a, radius_b);
-      const double num      = overlap * (2.0 - overlap * kappa2);
-      const double den      = 2.0 * (r1 * kappa2 + 1.0 - overlap * kappa2);
-      const double t1       = std::min(num / den, r1);
-      const double half_sq  = t1 * (2.0 * r1 - t1); // b²
-      const double dnum     = 2.0 - 2.0 * overlap * kappa2;
-      const double dden     = -2.0 * kappa2;
-      const double dt1      = (dnum * den - num * dden) / (den * den);
+      const double r1      = std::min(radius_a, radius_b);
+      const double kappa2  = 1.0 / std::max(radius_a, radius_b);
+      const double num     = overlap * (2.0 - overlap * kappa2);
+      const double inv_den = 0.5 / (r1 * kappa2 + 1.0 - overlap * kappa2);
+      const double t1      = std::min(num * inv_den, r1);
+      const double half_sq = t1 * (2.0 * r1 - t1); // b²
+      // d t1/dδ = (dnum − t1 dden)/den with dnum = 2 − 2δκ2, dden = −2κ2.
+      const double dt1 =
+        (2.0 - 2.0 * overlap * kappa2 + 2.0 * t1 * kappa2) * inv_den;
       const double dhalf_sq = dt1 * (2.0 * r1 - 2.0 * t1);
       // π E* / (4 R*) with 1/R* = 1/R1 + 1/R2.
       const double scale =

@@ -1,0 +1,88 @@
+#ifndef dem_servo_h
+#define dem_servo_h
+
+#include <dem/vec2.h>
+#include <dem/wall.h>
+
+#include <vector>
+
+namespace dem
+{
+  /// Settings of a wall servo (DESIGN.md §2.7).
+  struct ServoParameters
+  {
+    /// α in G = α/(K_c Δt); at most 0.8.
+    double gain_factor = 0.5;
+    /// Velocity clamp in m/s (> 0).
+    double max_velocity = 0.1;
+    /// Number of steps the measured force is averaged over (≥ 1).
+    unsigned int window = 5;
+  };
+
+  /**
+   * Stress control of a rigid wall, as PFC's wall servo (DESIGN.md §2.7):
+   * the wall moves along its outward normal n with
+   *   v = clamp(G (F − F_target), ±v_max),  G = α / (K_c Δt),
+   * where F = (force of the grains on the wall)·n, averaged over the last
+   * `window` steps, and K_c is the summed normal contact stiffness on the
+   * wall. One step then corrects about α of the force error. With no
+   * contact the wall approaches at v_max.
+   */
+  class WallServo
+  {
+  public:
+    WallServo() = default;
+    WallServo(Vec2 outward_normal, const ServoParameters &parameters);
+
+    /// Records the wall's current force; call once per step.
+    void
+    measure(const Wall &wall);
+
+    /// The wall velocity for the next step of length dt.
+    Vec2
+    velocity(const Wall &wall, double target_force, double dt) const;
+
+    /// Window-averaged normal force (compression positive).
+    double
+    averaged_force() const;
+
+    const Vec2 &
+    outward_normal() const
+    {
+      return normal;
+    }
+
+    /// State for checkpoints.
+    std::vector<double>
+    samples() const
+    {
+      return history;
+    }
+
+    std::size_t
+    next_sample() const
+    {
+      return next;
+    }
+
+    std::size_t
+    filled_samples() const
+    {
+      return filled;
+    }
+
+    void
+    restore(const std::vector<double> &samples,
+            std::size_t                next_sample,
+            std::size_t                filled_samples);
+
+  private:
+    Vec2                normal{0, 1};
+    ServoParameters     settings;
+    std::vector<double> history;
+    std::size_t         next   = 0;
+    std::size_t         filled = 0;
+  };
+} // namespace dem
+
+#endif
