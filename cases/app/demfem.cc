@@ -5,6 +5,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <cases/scene.h>
+#include <cases/triaxial.h>
 #include <dem/exceptions.h>
 
 #include <cstring>
@@ -18,6 +19,11 @@ namespace
     R"(demfem: coupled DEM-FEM model of the dynamic triaxial section
 
 usage:
+  demfem run FILE.prm [--output DIR]     the dynamic triaxial test at one
+                                          amplitude: settle, consolidate, cycle
+  demfem sweep FILE.prm [--output DIR]   the amplitudes of the file, then the
+                                          backbone and the Hardin-Drnevich fit
+                                          (mpirun -np K spreads the amplitudes)
   demfem scene FILE.prm [--output DIR]   a free DEM scene (particles file, walls)
   demfem <command> --print-parameters     every entry of <command> with its
                                           documentation, unit and range
@@ -84,6 +90,23 @@ main(int argc, char **argv)
           if (file.empty())
             return fail("demfem scene needs a parameter file");
           cases::run_scene(cases::read_scene_parameters(file, output));
+          return 0;
+        }
+      if (command == "run" || command == "sweep")
+        {
+          if (print_parameters)
+            {
+              cases::print_triaxial_parameters(std::cout);
+              return 0;
+            }
+          if (file.empty())
+            return fail("demfem " + command + " needs a parameter file");
+          const cases::TriaxialParameters parameters =
+            cases::read_triaxial_parameters(file, command == "sweep", output);
+          if (command == "run")
+            cases::run_triaxial(parameters);
+          else
+            cases::run_sweep(parameters);
           return 0;
         }
       return fail("unknown command '" + command + "' (see demfem --help)");

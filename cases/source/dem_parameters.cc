@@ -98,32 +98,39 @@ namespace cases
                               const dem::Material &defaults)
   {
     for (unsigned int k = 0; k < n; ++k)
-      {
-        prm.enter_subsection("material " + std::to_string(k));
-        prm.declare_entry("density",
-                          number(defaults.density),
-                          Double(1e-12),
-                          "Density rho in kg/m^3 (> 0).");
-        prm.declare_entry("young modulus",
-                          number(defaults.young_modulus),
-                          Double(1e-12),
-                          "Young's modulus E in Pa (> 0).");
-        prm.declare_entry("poisson ratio",
-                          number(defaults.poisson_ratio),
-                          Double(-0.999999, 0.499999),
-                          "Poisson's ratio nu in (-1, 0.5).");
-        prm.declare_entry("friction",
-                          number(defaults.friction),
-                          Double(0),
-                          "Coulomb friction coefficient mu (>= 0); pairs use "
-                          "the geometric mean of their two materials.");
-        prm.declare_entry("restitution",
-                          number(defaults.restitution),
-                          Double(1e-6, 1),
-                          "Coefficient of restitution e in (0, 1]; pairs use "
-                          "the geometric mean.");
-        prm.leave_subsection();
-      }
+      declare_material(prm, k, defaults);
+  }
+
+
+  void
+  declare_material(ParameterHandler    &prm,
+                   const unsigned int   k,
+                   const dem::Material &defaults)
+  {
+    prm.enter_subsection("material " + std::to_string(k));
+    prm.declare_entry("density",
+                      number(defaults.density),
+                      Double(1e-12),
+                      "Density rho in kg/m^3 (> 0).");
+    prm.declare_entry("young modulus",
+                      number(defaults.young_modulus),
+                      Double(1e-12),
+                      "Young's modulus E in Pa (> 0).");
+    prm.declare_entry("poisson ratio",
+                      number(defaults.poisson_ratio),
+                      Double(-0.999999, 0.499999),
+                      "Poisson's ratio nu in (-1, 0.5).");
+    prm.declare_entry("friction",
+                      number(defaults.friction),
+                      Double(0),
+                      "Coulomb friction coefficient mu (>= 0); pairs use "
+                      "the geometric mean of their two materials.");
+    prm.declare_entry("restitution",
+                      number(defaults.restitution),
+                      Double(1e-6, 1),
+                      "Coefficient of restitution e in (0, 1]; pairs use "
+                      "the geometric mean.");
+    prm.leave_subsection();
   }
 
 

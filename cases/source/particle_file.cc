@@ -161,26 +161,34 @@ namespace cases
   }
 
 
-  void
-  check_initial_overlaps(const dem::System &system,
-                         const std::string &path,
-                         const double       tolerance)
+  dem::System
+  make_system(dem::ParticleStore                particles,
+              const std::vector<dem::Material> &materials,
+              const std::vector<dem::Wall>     &walls,
+              dem::SystemParameters             parameters,
+              const std::string                &path,
+              const double                      tolerance)
   {
-    const dem::System::OverlapReport worst = system.largest_overlap();
-    if (worst.fraction <= tolerance)
-      return;
-    std::ostringstream message;
-    message.precision(4);
-    message << path << ": particles overlap at the start by " << worst.fraction
-            << " of the smaller radius (allowed: " << tolerance << "): ";
-    // Particle k (id) is on line k + 2 of the file.
-    if (worst.wall)
-      message << "particle on line " << worst.id_a + 2 << " and wall "
-              << worst.id_b;
-    else
-      message << "particles on lines " << worst.id_a + 2 << " and "
-              << worst.id_b + 2;
-    throw dem::Error(message.str());
+    parameters.initial_overlap_tolerance = tolerance;
+    try
+      {
+        return dem::System(std::move(particles), materials, walls, parameters);
+      }
+    catch (const dem::InitialOverlapError &e)
+      {
+        std::ostringstream message;
+        message.precision(4);
+        message << path << ": particles overlap at the start by " << e.fraction
+                << " of the smaller radius (allowed: " << tolerance << "): ";
+        // Particle k (id) is on line k + 2 of the file.
+        if (e.wall)
+          message << "particle on line " << e.id_a + 2 << " and wall "
+                  << e.id_b;
+        else
+          message << "particles on lines " << e.id_a + 2 << " and "
+                  << e.id_b + 2;
+        throw dem::Error(message.str());
+      }
   }
 
 

@@ -124,10 +124,12 @@ namespace cases
     // file is written.
     dem::ParticleStore particles =
       read_particle_file(p.particles_file, p.materials);
-    dem::System system(std::move(particles), p.materials, p.walls, p.system);
-    check_initial_overlaps(system,
-                           p.particles_file,
-                           p.initial_overlap_tolerance);
+    dem::System system = make_system(std::move(particles),
+                                     p.materials,
+                                     p.walls,
+                                     p.system,
+                                     p.particles_file,
+                                     p.initial_overlap_tolerance);
     prepare_output_directory(p.output_directory);
 
     const std::string dir = p.output_directory + "/";

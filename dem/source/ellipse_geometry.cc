@@ -170,7 +170,7 @@ namespace dem
     step_from(const F &f, const Sample &x, const double step)
     {
       if (!(std::abs(step) <= 1e-3))
-        return f(x.phi + step);
+        return f.at(x.phi + step, rotate(x.n, std::cos(step), std::sin(step)));
       const double s2 = step * step;
       const double c  = 1.0 - s2 * (0.5 - s2 * (1.0 / 24.0));
       const double s  = step * (1.0 - s2 * (1.0 / 6.0 - s2 * (1.0 / 120.0)));
@@ -218,7 +218,7 @@ namespace dem
      * cell where g' changes sign from − to + and keep the lowest minimum.
      */
     template <class F>
-    Sample
+    [[gnu::noinline]] Sample
     cold_solve(const F &f, const int n_grid, const Sample &first)
     {
       std::array<double, max_grid> g;
@@ -272,9 +272,14 @@ namespace dem
      */
     template <class F>
     bool
-    warm_solve(const F &f, const double phi0, const double h, Sample &x)
+    warm_solve(const F      &f,
+               const Sample &start,
+               const double  h,
+               const double  tolerance,
+               Sample       &x)
     {
-      x         = f(phi0);
+      // φ is counted from the start (every move is a step_from()).
+      x         = start;
       double lo = -infinity;
       double hi = infinity;
       for (int i = 0;; ++i)
@@ -288,7 +293,7 @@ namespace dem
           if (i == max_warm_newton || !(x.d2g > 0.0))
             break;
           const double step = -x.dg / x.d2g;
-          if (std::abs(step) <= angle_tolerance)
+          if (std::abs(step) <= tolerance)
             return true;
           const double next = x.phi + step;
           if (std::abs(step) > h || !(next > lo && next < hi))
@@ -306,7 +311,7 @@ namespace dem
       const int    max_walk  = static_cast<int>(two_pi / h) + 1;
       for (int k = 0; k < max_walk; ++k)
         {
-          const Sample y = f(x.phi + direction * h);
+          const Sample y = step_from(f, x, direction * h);
           if (direction * y.dg >= 0.0)
             {
               const Sample &start = y.g <= x.g ? y : x;
@@ -334,6 +339,23 @@ namespace dem
      * The common-normal solve for ellipse A and body B (an ellipse or a
      * disk), and the contact record it gives (DESIGN.md §2.2).
      */
+    /// How a warm start is used: the exact mode of the angle interface, or
+    /// the fast mode of the stepper (warm_normal interface).
+    struct WarmMode
+    {
+      /// A warm normal that is already a separating axis ends the call.
+      bool early_out;
+      /// Newton stops when its step falls below this (rad).
+      double tolerance;
+    };
+    constexpr WarmMode exact_mode{false, angle_tolerance};
+    /// The stepper's mode: an angle error of 1e-10 rad changes the overlap by
+    /// ~R·1e-20 (g is stationary) and the force direction by 1e-10.
+    constexpr WarmMode stepper_mode{true, 1e-10};
+    /// Newton steps below this (rad) are taken to first order by the stepper
+    /// (the error, ~step², stays below 1e-12 rad).
+    constexpr double tracking_step = 1e-6;
+
     template <class ShapeB>
     GeometryStatus
     common_normal_contact(const Ellipse   &a,
@@ -342,33 +364,83 @@ namespace dem
                           const double     scale_b,
                           const double     min_semi_axis,
                           const bool       b_is_vertex,
-                          const double     warm_angle,
+                          const Vec2      &warm_normal,
+                          const WarmMode  &mode,
                           ContactGeometry &out,
-                          double          &normal_angle)
+                          bool            &warm_kept)
     {
       const EllipseShape   body_a(a);
-      const double         aspect_a = std::max(a.a, a.b) / std::min(a.a, a.b);
-      const Vec2           d        = body_b.center - a.center;
-      const double         distance = norm(d);
-      PairFunction<ShapeB> f{
-        body_a,
-        body_b,
-        d,
-        8.0 * epsilon * (distance + std::max(a.a, a.b) * aspect_a + scale_b)};
+      const Vec2           d = body_b.center - a.center;
+      PairFunction<ShapeB> f{body_a, body_b, d, 0.0};
+      // A warm normal of length 2 is a separating axis from a cold start:
+      // it serves the separation test only (no Newton from it).
+      const double length_sq = norm_squared(warm_normal);
+      const bool   axis_only = length_sq > 2.0;
+      bool         warm      = length_sq > 0.0 && !axis_only;
+      warm_kept              = false;
+      Sample start;
+      if (length_sq > 0.0)
+        {
+          start = f.at(0.0, axis_only ? 0.5 * warm_normal : warm_normal);
+          if (mode.early_out && start.g < 0.0)
+            {
+              // The stored normal still separates the bodies: no contact,
+              // and it stays. Only the overlap (an upper bound of −gap) is
+              // valid in `out`.
+              out.normal  = start.n;
+              out.overlap = start.g;
+              warm_kept   = true;
+              return GeometryStatus::separated;
+            }
+          if (mode.early_out && warm && start.d2g > 0.0)
+            {
+              // Tracking: between two steps the minimiser moves by ~1e-6
+              // rad, so one Newton step from the last normal is within
+              // ~step² of it. Its result follows from the start's terms to
+              // first order: g_min = g + g' step/2, and the support points
+              // move by R t step (ds/dφ = R t for a support function).
+              const double step = -start.dg / start.d2g;
+              if (std::abs(step) <= tracking_step)
+                {
+                  const Vec2 t = perp(start.n);
+                  out.normal   = rotate(start.n, 1.0 - 0.5 * step * step, step);
+                  out.overlap  = start.g + 0.5 * start.dg * step;
+                  const Vec2 offset_a =
+                    body_a.offset(start.a) + (start.a.radius * step) * t;
+                  const Vec2 offset_b =
+                    body_b.offset(start.b) + (start.b.radius * step) * t;
+                  out.point    = a.center + 0.5 * (offset_a + d - offset_b);
+                  out.radius_a = start.a.radius;
+                  out.radius_b = b_is_vertex ? infinity : start.b.radius;
+                  warm_kept    = true;
+                  return out.overlap > max_relative_overlap * min_semi_axis ?
+                           GeometryStatus::too_deep :
+                           GeometryStatus::ok;
+                }
+            }
+        }
+
+      const double aspect_a = std::max(a.a, a.b) / std::min(a.a, a.b);
+      const double distance = norm(d);
+      f.gradient_noise =
+        8.0 * epsilon * (distance + std::max(a.a, a.b) * aspect_a + scale_b);
       const int    n_grid = grid_size(std::max(aspect, aspect_a));
       const double h      = two_pi / n_grid;
 
       Sample x;
       bool   separated = false;
       bool   warm_ok   = false;
-      if (std::isfinite(warm_angle))
-        warm_ok = warm_solve(f, wrap_angle(warm_angle), h, x);
+      if (warm)
+        {
+          // The start's g' may lie below the now-known noise level.
+          warm_ok = warm_solve(f, start, h, mode.tolerance, x);
+        }
       if (!warm_ok)
         {
           const Sample centre_line =
             distance > 0.0 ? f.at(std::atan2(d.y, d.x), (1.0 / distance) * d) :
                              f.at(0.0, {1.0, 0.0});
-          if (centre_line.g < 0.0 && !std::isfinite(warm_angle))
+          if (centre_line.g < 0.0 && !warm)
             {
               // A separating axis: no contact (§2.2 early-out).
               x         = centre_line;
@@ -386,10 +458,15 @@ namespace dem
       out.radius_b = b_is_vertex ? infinity : x.b.radius;
       if (separated)
         {
-          normal_angle = nan;
+          // The stepper keeps the axis for its next separation test.
+          if (mode.early_out)
+            {
+              out.normal = 2.0 * x.n;
+              warm_kept  = true;
+            }
           return GeometryStatus::separated;
         }
-      normal_angle = wrap_angle(x.phi);
+      warm_kept = true;
       return x.g > max_relative_overlap * min_semi_axis ?
                GeometryStatus::too_deep :
                GeometryStatus::ok;
@@ -471,6 +548,97 @@ namespace dem
 
 
 
+  namespace
+  {
+    /// The three common-normal contacts with a warm normal and a mode.
+    GeometryStatus
+    ellipse_ellipse(const Ellipse   &a,
+                    const Ellipse   &b,
+                    const Vec2      &warm_normal,
+                    const WarmMode  &mode,
+                    ContactGeometry &out,
+                    bool            &warm_kept)
+    {
+      const double min_semi_axis = std::min({a.a, a.b, b.a, b.b});
+      if (a.a == a.b && b.a == b.b)
+        {
+          // Two circles: exactly the disk–disk result (§2.2).
+          out       = disk_disk_contact(a.center, a.a, b.center, b.a);
+          warm_kept = true;
+          return status_of(out.overlap, min_semi_axis);
+        }
+      const double       aspect_b = std::max(b.a, b.b) / std::min(b.a, b.b);
+      const EllipseShape shape_b(b);
+      return common_normal_contact(a,
+                                   shape_b,
+                                   aspect_b,
+                                   std::max(b.a, b.b) * aspect_b,
+                                   min_semi_axis,
+                                   false,
+                                   warm_normal,
+                                   mode,
+                                   out,
+                                   warm_kept);
+    }
+
+    GeometryStatus
+    ellipse_disk(const Ellipse   &ellipse,
+                 const Vec2      &center,
+                 const double     radius,
+                 const bool       vertex,
+                 const Vec2      &warm_normal,
+                 const WarmMode  &mode,
+                 ContactGeometry &out,
+                 bool            &warm_kept)
+    {
+      const double min_semi_axis = vertex ?
+                                     std::min(ellipse.a, ellipse.b) :
+                                     std::min({ellipse.a, ellipse.b, radius});
+      if (ellipse.a == ellipse.b)
+        {
+          out = disk_disk_contact(ellipse.center, ellipse.a, center, radius);
+          if (vertex)
+            out.radius_b = infinity;
+          warm_kept = true;
+          return status_of(out.overlap, min_semi_axis);
+        }
+      return common_normal_contact(ellipse,
+                                   DiskShape{center, radius},
+                                   1.0,
+                                   radius,
+                                   min_semi_axis,
+                                   vertex,
+                                   warm_normal,
+                                   mode,
+                                   out,
+                                   warm_kept);
+    }
+
+    /// The angle interface: exact mode, warm start and result as angles.
+    template <typename Solve>
+    GeometryStatus
+    by_angle(const double warm_angle, double &normal_angle, Solve &&solve)
+    {
+      const Vec2           warm   = std::isfinite(warm_angle) ?
+                                      Vec2{std::cos(warm_angle), std::sin(warm_angle)} :
+                                      Vec2{0.0, 0.0};
+      ContactGeometry     *out    = nullptr;
+      bool                 kept   = false;
+      const GeometryStatus status = solve(warm, out, kept);
+      normal_angle = kept ? std::atan2(out->normal.y, out->normal.x) : nan;
+      return status;
+    }
+
+    /// The warm-normal interface: the stepper's fast mode.
+    inline void
+    keep(const bool kept, const ContactGeometry &out, Vec2 &warm_normal)
+    {
+      warm_normal = kept ? out.normal : Vec2{0.0, 0.0};
+    }
+  } // namespace
+
+
+
   GeometryStatus
   ellipse_ellipse_contact(const Ellipse   &a,
                           const Ellipse   &b,
@@ -478,25 +646,27 @@ namespace dem
                           ContactGeometry &out,
                           double          &normal_angle)
   {
-    const double min_semi_axis = std::min({a.a, a.b, b.a, b.b});
-    if (a.a == a.b && b.a == b.b)
-      {
-        // Two circles: exactly the disk–disk result (§2.2).
-        out          = disk_disk_contact(a.center, a.a, b.center, b.a);
-        normal_angle = std::atan2(out.normal.y, out.normal.x);
-        return status_of(out.overlap, min_semi_axis);
-      }
-    const double       aspect_b = std::max(b.a, b.b) / std::min(b.a, b.b);
-    const EllipseShape shape_b(b);
-    return common_normal_contact(a,
-                                 shape_b,
-                                 aspect_b,
-                                 std::max(b.a, b.b) * aspect_b,
-                                 min_semi_axis,
-                                 false,
-                                 warm_angle,
-                                 out,
-                                 normal_angle);
+    return by_angle(warm_angle,
+                    normal_angle,
+                    [&](const Vec2 &w, ContactGeometry *&o, bool &kept) {
+                      o = &out;
+                      return ellipse_ellipse(a, b, w, exact_mode, out, kept);
+                    });
+  }
+
+
+
+  GeometryStatus
+  ellipse_ellipse_contact(const Ellipse   &a,
+                          const Ellipse   &b,
+                          Vec2            &warm_normal,
+                          ContactGeometry &out)
+  {
+    bool                 kept;
+    const GeometryStatus status =
+      ellipse_ellipse(a, b, warm_normal, stepper_mode, out, kept);
+    keep(kept, out, warm_normal);
+    return status;
   }
 
 
@@ -509,22 +679,30 @@ namespace dem
                        ContactGeometry &out,
                        double          &normal_angle)
   {
-    const double min_semi_axis = std::min({ellipse.a, ellipse.b, radius});
-    if (ellipse.a == ellipse.b)
-      {
-        out = disk_disk_contact(ellipse.center, ellipse.a, center, radius);
-        normal_angle = std::atan2(out.normal.y, out.normal.x);
-        return status_of(out.overlap, min_semi_axis);
-      }
-    return common_normal_contact(ellipse,
-                                 DiskShape{center, radius},
-                                 1.0,
-                                 radius,
-                                 min_semi_axis,
-                                 false,
-                                 warm_angle,
-                                 out,
-                                 normal_angle);
+    return by_angle(
+      warm_angle,
+      normal_angle,
+      [&](const Vec2 &w, ContactGeometry *&o, bool &kept) {
+        o = &out;
+        return ellipse_disk(
+          ellipse, center, radius, false, w, exact_mode, out, kept);
+      });
+  }
+
+
+
+  GeometryStatus
+  ellipse_disk_contact(const Ellipse   &ellipse,
+                       const Vec2      &center,
+                       const double     radius,
+                       Vec2            &warm_normal,
+                       ContactGeometry &out)
+  {
+    bool                 kept;
+    const GeometryStatus status = ellipse_disk(
+      ellipse, center, radius, false, warm_normal, stepper_mode, out, kept);
+    keep(kept, out, warm_normal);
+    return status;
   }
 
 
@@ -536,23 +714,28 @@ namespace dem
                         ContactGeometry &out,
                         double          &normal_angle)
   {
-    const double min_semi_axis = std::min(ellipse.a, ellipse.b);
-    if (ellipse.a == ellipse.b)
-      {
-        out          = disk_disk_contact(ellipse.center, ellipse.a, point, 0.0);
-        out.radius_b = infinity;
-        normal_angle = std::atan2(out.normal.y, out.normal.x);
-        return status_of(out.overlap, min_semi_axis);
-      }
-    return common_normal_contact(ellipse,
-                                 DiskShape{point, 0.0},
-                                 1.0,
-                                 0.0,
-                                 min_semi_axis,
-                                 true,
-                                 warm_angle,
-                                 out,
-                                 normal_angle);
+    return by_angle(warm_angle,
+                    normal_angle,
+                    [&](const Vec2 &w, ContactGeometry *&o, bool &kept) {
+                      o = &out;
+                      return ellipse_disk(
+                        ellipse, point, 0.0, true, w, exact_mode, out, kept);
+                    });
+  }
+
+
+
+  GeometryStatus
+  ellipse_point_contact(const Ellipse   &ellipse,
+                        const Vec2      &point,
+                        Vec2            &warm_normal,
+                        ContactGeometry &out)
+  {
+    bool                 kept;
+    const GeometryStatus status = ellipse_disk(
+      ellipse, point, 0.0, true, warm_normal, stepper_mode, out, kept);
+    keep(kept, out, warm_normal);
+    return status;
   }
 
 

@@ -70,7 +70,7 @@ namespace dem
     {
       std::uint64_t key;
       double        displacement;
-      double        angle;
+      Vec2          normal;
 
       bool
       operator<(const SavedHistory &other) const
@@ -84,7 +84,7 @@ namespace dem
                  const std::uint64_t              key)
     {
       const auto it =
-        std::lower_bound(saved.begin(), saved.end(), SavedHistory{key, 0, 0});
+        std::lower_bound(saved.begin(), saved.end(), SavedHistory{key, 0, {}});
       return (it != saved.end() && it->key == key) ? &*it : nullptr;
     }
 
@@ -226,7 +226,26 @@ namespace dem
 
     rebuild_neighbors();
     (this->*force_function)(0.0);
-    check_overlaps();
+    const OverlapReport initial = largest_overlap();
+    if (initial.fraction > params.initial_overlap_tolerance)
+      {
+        std::ostringstream message;
+        message.precision(4);
+        message << "the initial state has an overlap of " << initial.fraction
+                << " radii between ";
+        if (initial.wall)
+          message << "particle " << initial.id_a << " and wall " << initial.id_b
+                  << " ('" << wall_list[initial.id_b].name << "')";
+        else
+          message << "particles " << initial.id_a << " and " << initial.id_b;
+        message << " (allowed: " << params.initial_overlap_tolerance
+                << " of the smaller radius)";
+        throw InitialOverlapError(message.str(),
+                                  initial.id_a,
+                                  initial.id_b,
+                                  initial.wall,
+                                  initial.fraction);
+      }
   }
 
 
@@ -281,26 +300,41 @@ namespace dem
       }
     const double reference_overlap =
       params.reference_overlap_fraction * smallest_radius;
+    // Only the materials the particles use (a wall material may be far
+    // stiffer, but only its pairs with particles matter).
+    const std::size_t n_materials = material_list.size();
+    std::vector<bool> used(n_materials, false);
+    for (const std::uint32_t m : store.material)
+      used[m] = true;
     limits.spring = infinity;
-    for (const PairProperties &pair : pair_table)
+    for (std::size_t a = 0; a < n_materials; ++a)
       {
-        const double k = normal_function(reference_overlap,
-                                         smallest_radius,
-                                         smallest_radius,
-                                         pair)
-                           .stiffness;
-        if (k > 0)
-          limits.spring =
-            std::min(limits.spring, spring_time_step(0.5 * min_mass, k));
-      }
-    for (const PairProperties &pair : wall_pair_table)
-      {
-        const double k =
-          normal_function(reference_overlap, smallest_radius, infinity, pair)
-            .stiffness;
-        if (k > 0)
-          limits.spring =
-            std::min(limits.spring, spring_time_step(min_mass, k));
+        if (!used[a])
+          continue;
+        for (std::size_t b = 0; b < n_materials; ++b)
+          if (used[b])
+            {
+              const double k = normal_function(reference_overlap,
+                                               smallest_radius,
+                                               smallest_radius,
+                                               pair_table[a * n_materials + b])
+                                 .stiffness;
+              if (k > 0)
+                limits.spring =
+                  std::min(limits.spring, spring_time_step(0.5 * min_mass, k));
+            }
+        for (std::size_t w = 0; w < wall_list.size(); ++w)
+          {
+            const double k =
+              normal_function(reference_overlap,
+                              smallest_radius,
+                              infinity,
+                              wall_pair_table[a * wall_list.size() + w])
+                .stiffness;
+            if (k > 0)
+              limits.spring =
+                std::min(limits.spring, spring_time_step(min_mass, k));
+          }
       }
   }
 
@@ -493,20 +527,13 @@ namespace dem
       e.axis   = {s.axis_x[i], s.axis_y[i]};
       return e;
     }
-
-    /// The angle turned by π into (−π, π].
-    double
-    opposite_angle(const double angle)
-    {
-      return angle > 0 ? angle - M_PI : angle + M_PI;
-    }
   } // namespace
 
 
   bool
   System::pair_geometry(const std::size_t p,
                         ContactGeometry  &g,
-                        double           &angle,
+                        Vec2             &normal,
                         bool             &too_deep) const
   {
     // §2.2: disks analytically, ellipses by the common-normal method,
@@ -524,28 +551,30 @@ namespace dem
                               store.radius[j]);
         return g.overlap > 0;
       }
-    else if (a == Shape::ellipse && b == Shape::ellipse)
-      status = ellipse_ellipse_contact(
-        ellipse_of(store, i), ellipse_of(store, j), angle, g, angle);
+    // Bounding circles apart: no contact, the warm normal stays.
+    const double dx = store.x[j] - store.x[i], dy = store.y[j] - store.y[i];
+    const double reach = store.radius[i] + store.radius[j];
+    if (dx * dx + dy * dy >= reach * reach)
+      return false;
+    if (a == Shape::ellipse && b == Shape::ellipse)
+      status = ellipse_ellipse_contact(ellipse_of(store, i),
+                                       ellipse_of(store, j),
+                                       normal,
+                                       g);
     else if (a == Shape::ellipse)
-      status = ellipse_disk_contact(ellipse_of(store, i),
-                                    store.position(j),
-                                    store.radius[j],
-                                    angle,
-                                    g,
-                                    angle);
+      status = ellipse_disk_contact(
+        ellipse_of(store, i), store.position(j), store.radius[j], normal, g);
     else
       {
         // The solver's normal points from the ellipse j to the disk i.
-        double reversed = std::isnan(angle) ? angle : opposite_angle(angle);
-        status          = ellipse_disk_contact(ellipse_of(store, j),
+        Vec2 reversed = -normal;
+        status        = ellipse_disk_contact(ellipse_of(store, j),
                                       store.position(i),
                                       store.radius[i],
                                       reversed,
-                                      g,
-                                      reversed);
-        angle    = std::isnan(reversed) ? reversed : opposite_angle(reversed);
-        g.normal = -g.normal;
+                                      g);
+        normal        = -reversed;
+        g.normal      = -g.normal;
         std::swap(g.radius_a, g.radius_b);
       }
     if (status == GeometryStatus::too_deep)
@@ -560,9 +589,9 @@ namespace dem
   bool
   System::pair_geometry(const std::size_t p, ContactGeometry &g) const
   {
-    double angle    = pair_angle[p];
-    bool   too_deep = false;
-    return pair_geometry(p, g, angle, too_deep);
+    Vec2 normal   = pair_normal[p];
+    bool too_deep = false;
+    return pair_geometry(p, g, normal, too_deep);
   }
 
 
@@ -572,7 +601,7 @@ namespace dem
                         const std::size_t k,
                         ContactGeometry  &g,
                         double           &t,
-                        double           &angle,
+                        Vec2             &normal,
                         bool             &too_deep) const
   {
     // §2.2: closest point on the segment (ellipse: its support point in the
@@ -663,8 +692,7 @@ namespace dem
         g.radius_b = infinity;
         return true;
       }
-    const GeometryStatus status =
-      ellipse_point_contact(e, vertex, angle, g, angle);
+    const GeometryStatus status = ellipse_point_contact(e, vertex, normal, g);
     if (status == GeometryStatus::too_deep)
       {
         too_deep = true;
@@ -679,14 +707,14 @@ namespace dem
                         ContactGeometry  &g,
                         double           &t) const
   {
-    double angle    = wall_pair_angle[c];
-    bool   too_deep = false;
+    Vec2 normal   = wall_pair_normal[c];
+    bool too_deep = false;
     return wall_geometry(wall_pair_particle[c],
                          wall_list[wall_pair_wall[c]],
                          wall_pair_segment[c],
                          g,
                          t,
-                         angle,
+                         normal,
                          too_deep);
   }
 
@@ -757,7 +785,7 @@ namespace dem
             else
               {
                 bool deep = false;
-                touching  = pair_geometry(p, g, pair_angle[p], deep);
+                touching  = pair_geometry(p, g, pair_normal[p], deep);
                 if (deep)
                   {
 #pragma omp critical(dem_too_deep)
@@ -810,6 +838,7 @@ namespace dem
             pair_fx[p]       = f.x;
             pair_fy[p]       = f.y;
             pair_torque_j[p] = cross(r_j, f);
+            pair_point[p]    = g.point;
             fx_i -= f.x;
             fy_i -= f.y;
             torque_i -= cross(r_i, f);
@@ -860,7 +889,7 @@ namespace dem
         double              t;
         bool                deep = false;
         const bool          touching =
-          wall_geometry(i, wall, k, g, t, wall_pair_angle[c], deep);
+          wall_geometry(i, wall, k, g, t, wall_pair_normal[c], deep);
         if (deep)
           fail_too_deep(c, true);
         if (!touching)
@@ -986,12 +1015,11 @@ namespace dem
     for (std::size_t p = 0; p < pair_i.size(); ++p)
       if (pair_touching[p])
         {
-          const std::uint32_t a     = store.id[pair_i[p]];
-          const std::uint32_t b     = store.id[pair_j[p]];
-          double              angle = pair_angle[p];
-          if (a > b && !std::isnan(angle))
-            angle += M_PI;
-          saved.push_back({pair_key(a, b), pair_displacement[p], angle});
+          const std::uint32_t a = store.id[pair_i[p]];
+          const std::uint32_t b = store.id[pair_j[p]];
+          saved.push_back({pair_key(a, b),
+                           pair_displacement[p],
+                           a > b ? -pair_normal[p] : pair_normal[p]});
         }
     std::sort(saved.begin(), saved.end());
     std::vector<SavedHistory> saved_walls;
@@ -1001,7 +1029,7 @@ namespace dem
                                              wall_pair_wall[c],
                                              wall_pair_segment[c]),
                                wall_pair_displacement[c],
-                               wall_pair_angle[c]});
+                               wall_pair_normal[c]});
     std::sort(saved_walls.begin(), saved_walls.end());
 
     // 2. The cell grid over the particles' bounding box; a cell holds the
@@ -1116,11 +1144,12 @@ namespace dem
 
     // 4. History transfer.
     pair_displacement.assign(n_pairs, 0.0);
-    pair_angle.assign(n_pairs, std::numeric_limits<double>::quiet_NaN());
+    pair_normal.assign(n_pairs, Vec2{});
     pair_touching.assign(n_pairs, 0);
     pair_fx.assign(n_pairs, 0.0);
     pair_fy.assign(n_pairs, 0.0);
     pair_torque_j.assign(n_pairs, 0.0);
+    pair_point.assign(n_pairs, Vec2{});
     if (!saved.empty())
       {
 #pragma omp parallel for schedule(static) if (n_pairs > parallel_threshold)
@@ -1131,9 +1160,8 @@ namespace dem
             if (const SavedHistory *h = find_history(saved, pair_key(a, b)))
               {
                 pair_displacement[p] = h->displacement;
-                pair_angle[p] =
-                  (a > b && !std::isnan(h->angle)) ? h->angle - M_PI : h->angle;
-                pair_touching[p] = 1;
+                pair_normal[p]       = a > b ? -h->normal : h->normal;
+                pair_touching[p]     = 1;
               }
           }
       }
@@ -1229,8 +1257,7 @@ namespace dem
           }
       }
     wall_pair_displacement.assign(n_wall_pairs, 0.0);
-    wall_pair_angle.assign(n_wall_pairs,
-                           std::numeric_limits<double>::quiet_NaN());
+    wall_pair_normal.assign(n_wall_pairs, Vec2{});
     wall_pair_touching.assign(n_wall_pairs, 0);
     wall_pair_fx.assign(n_wall_pairs, 0.0);
     wall_pair_fy.assign(n_wall_pairs, 0.0);
@@ -1244,7 +1271,7 @@ namespace dem
                                        wall_pair_segment[c])))
         {
           wall_pair_displacement[c] = h->displacement;
-          wall_pair_angle[c]        = h->angle;
+          wall_pair_normal[c]       = h->normal;
           wall_pair_touching[c]     = 1;
         }
 
@@ -1402,12 +1429,10 @@ namespace dem
     for (std::size_t p = 0; p < pair_i.size(); ++p)
       if (pair_touching[p])
         {
-          ContactGeometry g;
-          pair_geometry(p, g);
           result.push_back({store.id[pair_i[p]],
                             store.id[pair_j[p]],
                             {pair_fx[p], pair_fy[p]},
-                            g.point});
+                            pair_point[p]});
         }
     return result;
   }
@@ -1432,13 +1457,13 @@ namespace dem
     state.pair_i                 = pair_i;
     state.pair_j                 = pair_j;
     state.pair_displacement      = pair_displacement;
-    state.pair_angle             = pair_angle;
+    state.pair_normal            = pair_normal;
     state.pair_touching          = pair_touching;
     state.wall_pair_particle     = wall_pair_particle;
     state.wall_pair_wall         = wall_pair_wall;
     state.wall_pair_segment      = wall_pair_segment;
     state.wall_pair_displacement = wall_pair_displacement;
-    state.wall_pair_angle        = wall_pair_angle;
+    state.wall_pair_normal       = wall_pair_normal;
     state.wall_pair_touching     = wall_pair_touching;
     return state;
   }
@@ -1466,18 +1491,19 @@ namespace dem
     pair_i                    = state.pair_i;
     pair_j                    = state.pair_j;
     pair_displacement         = state.pair_displacement;
-    pair_angle                = state.pair_angle;
+    pair_normal               = state.pair_normal;
     pair_touching             = state.pair_touching;
     wall_pair_particle        = state.wall_pair_particle;
     wall_pair_wall            = state.wall_pair_wall;
     wall_pair_segment         = state.wall_pair_segment;
     wall_pair_displacement    = state.wall_pair_displacement;
-    wall_pair_angle           = state.wall_pair_angle;
+    wall_pair_normal          = state.wall_pair_normal;
     wall_pair_touching        = state.wall_pair_touching;
     const std::size_t n_pairs = pair_i.size();
     pair_fx.assign(n_pairs, 0.0);
     pair_fy.assign(n_pairs, 0.0);
     pair_torque_j.assign(n_pairs, 0.0);
+    pair_point.assign(n_pairs, Vec2{});
     const std::size_t n_wall_pairs = wall_pair_particle.size();
     wall_pair_fx.assign(n_wall_pairs, 0.0);
     wall_pair_fy.assign(n_wall_pairs, 0.0);

@@ -31,6 +31,12 @@ namespace cases
   declare_material_parameters(dealii::ParameterHandler &prm,
                               unsigned int              n,
                               const dem::Material      &defaults = {});
+
+  /// `subsection material <k>` for one k, with the given defaults.
+  void
+  declare_material(dealii::ParameterHandler &prm,
+                   unsigned int              k,
+                   const dem::Material      &defaults);
   std::vector<dem::Material>
   parse_material_parameters(dealii::ParameterHandler &prm, unsigned int n);
 

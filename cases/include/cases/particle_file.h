@@ -32,14 +32,16 @@ namespace cases
   write_particle_file(std::ostream &out, const dem::ParticleStore &particles);
 
   /**
-   * Throws dem::Error naming the particles (and their lines in `path`) if
-   * two particles, or a particle and a wall, overlap by more than
-   * `tolerance` of the smaller radius at the start.
+   * The System of a particles file: an initial overlap beyond `tolerance`
+   * of the smaller radius becomes a dem::Error naming the lines of `path`.
    */
-  void
-  check_initial_overlaps(const dem::System &system,
-                         const std::string &path,
-                         double             tolerance);
+  dem::System
+  make_system(dem::ParticleStore                particles,
+              const std::vector<dem::Material> &materials,
+              const std::vector<dem::Wall>     &walls,
+              dem::SystemParameters             parameters,
+              const std::string                &path,
+              double                            tolerance);
 
   /// One row per particle, by id: time,id,x,y,theta,vx,vy,omega,fx,fy,torque.
   inline constexpr const char *particle_history_header =

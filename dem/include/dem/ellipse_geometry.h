@@ -121,6 +121,21 @@ namespace dem
                           double          &normal_angle);
 
   /**
+   * The same as the function above for the stepper: the warm start is the
+   * last normal itself (zero: a new contact), updated in place, so that no
+   * trigonometric function is evaluated in the common case. Two differences
+   * make it fast: a warm normal that still separates the bodies ends the
+   * call at once (status `separated`, the normal kept), and Newton stops
+   * when its step is below 1e-10 rad (the overlap then errs by ~R·1e-20, the
+   * force direction by 1e-10).
+   */
+  GeometryStatus
+  ellipse_ellipse_contact(const Ellipse   &a,
+                          const Ellipse   &b,
+                          Vec2            &warm_normal,
+                          ContactGeometry &out);
+
+  /**
    * Ellipse–disk contact: the common-normal method of
    * ellipse_ellipse_contact() with h_disk(n) = c·n + r. The normal points
    * from the ellipse to the disk; radius_b = r. A circular ellipse gives
@@ -134,6 +149,14 @@ namespace dem
                        double           warm_angle,
                        ContactGeometry &out,
                        double          &normal_angle);
+
+  /// The stepper's form, as for ellipse_ellipse_contact().
+  GeometryStatus
+  ellipse_disk_contact(const Ellipse   &ellipse,
+                       const Vec2      &center,
+                       double           radius,
+                       Vec2            &warm_normal,
+                       ContactGeometry &out);
 
   /**
    * Ellipse against a point (a boundary vertex, DESIGN.md §2.2): the disk of
@@ -149,6 +172,13 @@ namespace dem
                         double           warm_angle,
                         ContactGeometry &out,
                         double          &normal_angle);
+
+  /// The stepper's form, as for ellipse_ellipse_contact().
+  GeometryStatus
+  ellipse_point_contact(const Ellipse   &ellipse,
+                        const Vec2      &point,
+                        Vec2            &warm_normal,
+                        ContactGeometry &out);
 
   /**
    * Ellipse against the line through the boundary segment p0→p1 (DESIGN.md

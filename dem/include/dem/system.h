@@ -40,6 +40,9 @@ namespace dem
     /// Spatial sort of the particles every this many neighbour rebuilds
     /// (0: never).
     unsigned int      sort_interval = 10;
+    /// Largest overlap of the initial state, as a fraction of the smaller
+    /// radius; more makes the constructor throw InitialOverlapError.
+    double            initial_overlap_tolerance = 0.1;
     ContactParameters contact;
     StabilityLimits   stability;
   };
@@ -100,11 +103,13 @@ namespace dem
     std::uint64_t                  n_rebuilds = 0;
     std::vector<double>            reference_x, reference_y;
     std::vector<std::uint32_t>     pair_i, pair_j;
-    std::vector<double>            pair_displacement, pair_angle;
+    std::vector<double>            pair_displacement;
+    std::vector<Vec2>              pair_normal;
     std::vector<std::uint8_t>      pair_touching;
     std::vector<std::uint32_t>     wall_pair_particle, wall_pair_wall,
       wall_pair_segment;
-    std::vector<double>       wall_pair_displacement, wall_pair_angle;
+    std::vector<double>       wall_pair_displacement;
+    std::vector<Vec2>         wall_pair_normal;
     std::vector<std::uint8_t> wall_pair_touching;
   };
 
@@ -316,13 +321,13 @@ namespace dem
     [[noreturn]] void
     fail_step(const std::string &what, std::size_t particle) const;
 
-    /// Geometry of candidate pair p, warm-started from `angle` (the normal
-    /// angle from i to j, NaN for none), which it updates; false if not in
+    /// Geometry of candidate pair p, warm-started from `normal` (the last
+    /// normal from i to j, zero for none), which it updates; false if not in
     /// touch or if the pair is too deep (then `too_deep` is set).
     bool
     pair_geometry(std::size_t      p,
                   ContactGeometry &g,
-                  double          &angle,
+                  Vec2            &normal,
                   bool            &too_deep) const;
 
     /// The same without changing the stored warm start (for diagnostics).
@@ -337,7 +342,7 @@ namespace dem
                   std::size_t      segment,
                   ContactGeometry &g,
                   double          &t,
-                  double          &angle,
+                  Vec2            &normal,
                   bool            &too_deep) const;
 
     bool
@@ -385,10 +390,11 @@ namespace dem
     // Verlet list of candidate particle pairs (store indices).
     std::vector<std::uint32_t> pair_i, pair_j;
     std::vector<double>        pair_displacement; // ξ
-    std::vector<double>        pair_angle;        // warm-start normal angle
+    std::vector<Vec2>          pair_normal; // warm-start normal, zero: none
     std::vector<std::uint8_t>  pair_touching;
     std::vector<double>        pair_fx, pair_fy; // force on j
     std::vector<double>        pair_torque_j;    // torque on j
+    std::vector<Vec2>          pair_point;       // contact point
     // Pairs of particle i: [pair_start[i], pair_start[i+1]); pairs where a
     // particle is the second member: j_pairs[j_pair_start[k] ...].
     std::vector<std::uint32_t> pair_start, j_pair_start, j_pairs;
@@ -396,7 +402,8 @@ namespace dem
     // Candidate particle–segment pairs.
     std::vector<std::uint32_t> wall_pair_particle, wall_pair_wall,
       wall_pair_segment;
-    std::vector<double>       wall_pair_displacement, wall_pair_angle;
+    std::vector<double>       wall_pair_displacement;
+    std::vector<Vec2>         wall_pair_normal;
     std::vector<std::uint8_t> wall_pair_touching;
     std::vector<double>       wall_pair_fx, wall_pair_fy; // on the particle
     std::vector<double>       wall_pair_px, wall_pair_py; // contact point

@@ -1,0 +1,177 @@
+#ifndef cases_specimen_boundary_h
+#define cases_specimen_boundary_h
+
+#include <dem/servo.h>
+#include <dem/system.h>
+#include <dem/wall.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cases
+{
+  /// The phases of the dynamic triaxial protocol (DESIGN.md §2.6).
+  enum class Phase
+  {
+    settle,
+    consolidate,
+    cyclic
+  };
+
+  /// `settle`, `consolidate` or `cyclic` (the history.csv column).
+  const char *
+  phase_name(Phase phase);
+
+  /// What the boundary must do during the coming step.
+  struct LoadTargets
+  {
+    Phase phase = Phase::settle;
+    /// Cell pressure p on the sides (and on the top while consolidating).
+    double pressure = 0;
+    /// Cyclic phase: where the top face must be at the end of the step.
+    double top_position = 0;
+  };
+
+  /**
+   * What the protocol reads from the boundary (compression positive, per
+   * unit thickness): the positions of the four faces the grains touch and
+   * the forces the grains exert on them.
+   */
+  struct BoundaryMeasurement
+  {
+    /// y of the bottom and top faces, x of the left and right faces.
+    double bottom = 0, top = 0, left = 0, right = 0;
+    /// Grain force on the bottom face (downward), top face (upward), left
+    /// face (leftward) and right face (rightward), in N/m.
+    double bottom_force = 0, top_force = 0, left_force = 0, right_force = 0;
+    /// The axial force a load cell under the bottom reads: the FE reaction
+    /// for the elastic frame, the grain force for a rigid wall.
+    double load_cell_force = 0;
+
+    double
+    width() const
+    {
+      return right - left;
+    }
+
+    double
+    height() const
+    {
+      return top - bottom;
+    }
+  };
+
+  /**
+   * The boundary of the specimen as the protocol sees it: rigid
+   * servo-controlled walls or the elastic FE frame. Both present themselves
+   * to the DEM as walls (segments); the protocol drives either through this
+   * interface, so the same code runs both.
+   */
+  class SpecimenBoundary
+  {
+  public:
+    virtual ~SpecimenBoundary() = default;
+
+    /// An independent copy (a sweep runs every amplitude from one
+    /// consolidated state).
+    virtual std::unique_ptr<SpecimenBoundary>
+    clone() const = 0;
+
+    /// `rigid` or `elastic`.
+    virtual std::string
+    name() const = 0;
+
+    /// Sets the motion of the walls for the coming DEM step.
+    virtual void
+    before_step(dem::System &system, const LoadTargets &targets) = 0;
+
+    /// Takes note of the forces of the step just done.
+    virtual void
+    after_step(dem::System &system) = 0;
+
+    virtual BoundaryMeasurement
+    measure(const dem::System &system) const = 0;
+
+    /// Rate of work of the boundary on the grains, in W/m.
+    virtual double
+    power(const dem::System &system) const = 0;
+
+    /// Elastic energy stored in the boundary (0 for rigid walls), J/m.
+    virtual double
+    stored_energy() const
+    {
+      return 0;
+    }
+
+    /// Writes fields for ParaView (the FE frame), if any.
+    virtual void
+    write_fields(const std::string & /*directory*/,
+                 unsigned int /*index*/,
+                 double /*time*/)
+    {}
+  };
+
+  /// Indices of the four walls of the rigid box.
+  namespace rigid_walls
+  {
+    constexpr unsigned int bottom = 0, top = 1, left = 2, right = 3;
+  }
+
+  /**
+   * Four rigid walls: the bottom is fixed; the sides are servo-controlled to
+   * hold p; the top is servo-controlled at p while consolidating and follows
+   * the prescribed displacement in the cyclic phase (DESIGN.md §2.7).
+   */
+  class RigidBoundary : public SpecimenBoundary
+  {
+  public:
+    /// The servos of the walls made by box_walls().
+    explicit RigidBoundary(const dem::ServoParameters &servo);
+
+    std::unique_ptr<SpecimenBoundary>
+    clone() const override
+    {
+      return std::make_unique<RigidBoundary>(*this);
+    }
+
+    std::string
+    name() const override
+    {
+      return "rigid";
+    }
+
+    /// The walls to hand to the dem::System (in rigid_walls order).
+    static std::vector<dem::Wall>
+    box_walls(double        width,
+              double        height,
+              double        margin,
+              std::uint32_t material,
+              bool          platen_friction,
+              bool          side_friction);
+
+    void
+    before_step(dem::System &system, const LoadTargets &targets) override;
+
+    void
+    after_step(dem::System &system) override;
+
+    BoundaryMeasurement
+    measure(const dem::System &system) const override;
+
+    double
+    power(const dem::System &system) const override;
+
+    /// The servos of the top, left and right walls (checkpoints).
+    std::vector<dem::WallServo> &
+    servos()
+    {
+      return servo;
+    }
+
+  private:
+    std::vector<dem::WallServo> servo; // top, left, right
+  };
+} // namespace cases
+
+#endif

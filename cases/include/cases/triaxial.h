@@ -1,0 +1,143 @@
+#ifndef cases_triaxial_h
+#define cases_triaxial_h
+
+#include <cases/analysis.h>
+#include <cases/specimen_boundary.h>
+#include <cases/triaxial_parameters.h>
+#include <dem/system.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cases
+{
+  /**
+   * One row of history.csv (compression positive, per unit thickness).
+   * Strains and the top displacement are measured from the consolidated
+   * specimen (L0, h0) in the cyclic phase, and from the initial specimen
+   * before it.
+   */
+  struct HistoryRow
+  {
+    double time  = 0;
+    Phase  phase = Phase::settle;
+    /// s: downward displacement of the top face (m).
+    double top_displacement = 0;
+    /// ε1 = s / h0.
+    double axial_strain = 0;
+    /// Load-cell force / L(t): the bottom wall (rigid) or the FE reaction at
+    /// the fixed face (elastic), in Pa.
+    double axial_stress = 0;
+    /// ε3 = −(L − L0)/L0.
+    double lateral_strain = 0;
+    /// ε_v = 1 − L h/(L0 h0).
+    double volumetric_strain = 0;
+    /// Mean side-face stress (F_left + F_right)/(2 h(t)).
+    double confining_stress    = 0;
+    double deviator_stress     = 0; // σ_axial − σ_confining
+    double top_axial_stress    = 0; // grain force on the top face / L
+    double bottom_grain_stress = 0; // grain force on the bottom face / L
+    double shear_strain        = 0; // γ = ε1 − ε3 (45° plane)
+    double shear_stress        = 0; // τ = σ_d / 2
+    /// Love–Weber stress of the grains, σ = Σ f ⊗ l / (L h).
+    double love_mean_stress     = 0;
+    double love_deviator_stress = 0;
+    double kinetic_energy       = 0;
+    double elastic_energy       = 0;
+    /// Energy stored in the boundary (the FE frame), J/m.
+    double boundary_energy = 0;
+    /// Work of the boundary on the grains minus the change of energy.
+    double dissipated_work        = 0;
+    double unbalanced_force_ratio = 0;
+    double width                  = 0;
+    double height                 = 0;
+  };
+
+  /// The header of history.csv: it starts with the interface columns
+  /// `time,phase,top_displacement,axial_strain,axial_stress,lateral_strain,
+  /// volumetric_strain,confining_stress`.
+  std::string
+  history_header();
+
+  void
+  write_history(const std::string &path, const std::vector<HistoryRow> &rows);
+
+  /**
+   * The specimen with its boundary at some point of the protocol. It can be
+   * copied: a sweep runs every amplitude from one consolidated state.
+   */
+  struct SpecimenState
+  {
+    SpecimenState(dem::System system, std::unique_ptr<SpecimenBoundary> b);
+    SpecimenState(const SpecimenState &other);
+
+    dem::System                       system;
+    std::unique_ptr<SpecimenBoundary> boundary;
+    std::vector<HistoryRow>           history;
+    /// L0, h0 and the top position the strains are measured from.
+    double reference_width = 0, reference_height = 0, reference_top = 0;
+    /// Work of the boundary on the grains since the start (J/m).
+    double input_work = 0;
+    /// Grain energy (kinetic + elastic + potential) at the start.
+    double initial_energy = 0;
+    /// Consolidation end (the start of the cyclic phase).
+    double consolidation_time = 0;
+  };
+
+  /// The specimen and its boundary as the parameters describe them.
+  SpecimenState
+  build_specimen(const TriaxialParameters &parameters);
+
+  /// Advances one DEM step with the boundary doing what `targets` ask.
+  void
+  advance(SpecimenState &state, const LoadTargets &targets);
+
+  /// A history row of the current state.
+  HistoryRow
+  measure(const SpecimenState &state, Phase phase);
+
+  /**
+   * Settling under gravity, then consolidation to p until the criteria of
+   * ConsolidationParameters hold (a dem::Error after the time limit). Writes
+   * the consolidated snapshot into `directory` when snapshots are on.
+   */
+  void
+  settle_and_consolidate(SpecimenState            &state,
+                         const TriaxialParameters &parameters,
+                         const std::string        &directory);
+
+  /// Results of one amplitude.
+  struct CyclicResult
+  {
+    double                  amplitude = 0;
+    std::vector<LoopResult> loops;
+    BackbonePoint           backbone;
+    double                  wall_seconds = 0;
+  };
+
+  /**
+   * The cyclic phase of one amplitude from `state` (a copy is advanced),
+   * with its outputs in `directory`: history.csv, loops.csv, run.json,
+   * parameters.prm, loops.png and the peak-load picture.
+   */
+  CyclicResult
+  run_cyclic(SpecimenState             state,
+             double                    amplitude,
+             const TriaxialParameters &parameters,
+             const std::string        &directory);
+
+  /// `demfem run`: one amplitude, everything in the output directory.
+  void
+  run_triaxial(const TriaxialParameters &parameters);
+
+  /**
+   * `demfem sweep`: one consolidation, then every amplitude (in parallel,
+   * and over the MPI ranks), then backbone.csv, model.json and the plots.
+   * Returns the backbone.
+   */
+  std::vector<BackbonePoint>
+  run_sweep(const TriaxialParameters &parameters);
+} // namespace cases
+
+#endif

@@ -1,0 +1,140 @@
+#ifndef cases_triaxial_parameters_h
+#define cases_triaxial_parameters_h
+
+#include <dem/material.h>
+#include <dem/servo.h>
+#include <dem/system.h>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace cases
+{
+  /// The specimen (DESIGN.md §2.1, §2.6 item 1).
+  struct SpecimenParameters
+  {
+    /// `lattice`: the paper's Fig. 1 arrangement; `random`: polydisperse.
+    std::string arrangement = "lattice";
+    /// Lattice: disk radius r; random: the largest radius.
+    double particle_radius = 1e-3;
+    /// Width L and height h in particle diameters (2r).
+    double width  = 20;
+    double height = 40;
+    /// Lattice: fraction of horizontal site pairs turned into ellipses
+    /// (≤ 0.5); random: fraction of the particles that are ellipses.
+    double ellipse_fraction          = 0.25;
+    bool   ellipses_in_boundary_rows = false;
+    /// Random: smallest radius as a fraction of the largest.
+    double min_radius_ratio = 0.6;
+    /// Random: a/b of the ellipses.
+    double   aspect_ratio     = 2.0;
+    unsigned seed             = 1;
+    unsigned disk_material    = 0;
+    unsigned ellipse_material = 1;
+  };
+
+  /// The boundary model and the walls (DESIGN.md §2.7).
+  struct BoundaryParameters
+  {
+    /// `rigid` (servo-controlled walls) or `elastic` (the FE frame).
+    std::string boundary      = "rigid";
+    unsigned    wall_material = 2;
+    /// Friction on the top and bottom walls (the paper: yes).
+    bool platen_friction = true;
+    /// Friction on the side walls (the paper: no, normal only).
+    bool side_friction = false;
+    /// Servo of the rigid walls; max_velocity 0 means auto.
+    dem::ServoParameters servo;
+  };
+
+  /// Settling under gravity and consolidation to the confining pressure.
+  struct ConsolidationParameters
+  {
+    /// p in Pa (≥ 0).
+    double confining_pressure = 1e5;
+    /// Settling ends when the unbalanced-force ratio falls below this, or
+    /// after settling_time.
+    double settling_time = 0.02;
+    /// Consolidation ends when the wall stresses are within stress_tolerance
+    /// of p, the unbalanced-force ratio is below unbalanced_force_ratio and
+    /// the kinetic energy over the elastic energy is below
+    /// kinetic_energy_ratio; it fails after time_limit.
+    double unbalanced_force_ratio = 0.01;
+    double kinetic_energy_ratio   = 1e-3;
+    double stress_tolerance       = 0.01;
+    double time_limit             = 1.0;
+  };
+
+  /// Cyclic loading s(t) = s0 (1 + sin(ωt + φ0)) (DESIGN.md §2.6 item 3).
+  struct CyclicParameters
+  {
+    /// s0 of `demfem run`, in m.
+    double amplitude = 1e-5;
+    /// The s0 of `demfem sweep`, in m.
+    std::vector<double> amplitudes;
+    /// f = ω/2π in Hz.
+    double frequency = 10;
+    /// φ0 in rad; −π/2 starts from rest.
+    double   phase             = -1.5707963267948966;
+    unsigned cycles            = 4;
+    unsigned samples_per_cycle = 200;
+    /// `mean_of_last_half` or `last_cycle`: the loop of a run that goes into
+    /// the backbone.
+    std::string representative_loop = "mean_of_last_half";
+    /// Parallel runs of a sweep (0: one per core).
+    unsigned parallel_runs = 0;
+  };
+
+  /// Everything `demfem run`, `sweep` and `compare` read.
+  struct TriaxialParameters
+  {
+    std::string                parameter_file;
+    std::string                output_directory;
+    SpecimenParameters         specimen;
+    BoundaryParameters         boundary;
+    ConsolidationParameters    consolidation;
+    CyclicParameters           cyclic;
+    dem::SystemParameters      system;
+    std::vector<dem::Material> materials;
+    /// Poisson ratio of the assumed-γ form (1+ν)ε of the analysis.
+    double analysis_poisson_ratio = 0.5;
+    bool   snapshots              = true;
+    /// Every parameter as used, in .prm form.
+    std::string parameters_text;
+
+    /// Lattice radius or largest random radius.
+    double
+    radius() const
+    {
+      return specimen.particle_radius;
+    }
+
+    double
+    angular_frequency() const;
+
+    double
+    period() const
+    {
+      return 1.0 / cyclic.frequency;
+    }
+  };
+
+  /**
+   * Reads and checks a triaxial parameter file. `sweep` requires a
+   * non-empty amplitude list. Every value is checked here (s0 > 0, ω > 0,
+   * p ≥ 0, L and h whole multiples of the diameter for the lattice, …), so
+   * that a bad file stops before anything runs. `output_directory` overrides
+   * the file's entry when not empty.
+   */
+  TriaxialParameters
+  read_triaxial_parameters(const std::string &parameter_file,
+                           bool               sweep,
+                           const std::string &output_directory = "");
+
+  /// Every entry with its documentation, unit and range.
+  void
+  print_triaxial_parameters(std::ostream &out);
+} // namespace cases
+
+#endif

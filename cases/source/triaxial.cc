@@ -1,0 +1,686 @@
+#include <cases/atomic_file.h>
+#include <cases/particle_file.h>
+#include <cases/run_support.h>
+#include <cases/triaxial.h>
+#include <dem/exceptions.h>
+#include <dem/specimen.h>
+
+#include <mpi.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace cases
+{
+  namespace
+  {
+    std::mutex output_mutex;
+
+    /// A line on standard output, whole even with parallel runs.
+    void
+    say(const std::string &line)
+    {
+      std::lock_guard<std::mutex> lock(output_mutex);
+      std::cout << line << std::endl;
+    }
+
+    std::string
+    format(const double value)
+    {
+      std::ostringstream s;
+      s.precision(4);
+      s << value;
+      return s.str();
+    }
+
+    std::string
+    json_number(const double value)
+    {
+      std::ostringstream s;
+      s.precision(17);
+      s << value;
+      return std::isfinite(value) ? s.str() : "null";
+    }
+
+    /// Grain energy: kinetic + elastic + potential.
+    double
+    grain_energy(const dem::System &system)
+    {
+      return system.energies().total();
+    }
+
+    void
+    write_parameters(const std::string &directory, const TriaxialParameters &p)
+    {
+      AtomicFile file(directory + "/parameters.prm");
+      file.stream() << p.parameters_text;
+      file.commit();
+    }
+
+    void
+    picture(const dem::System &system,
+            const std::string &directory,
+            const std::string &name,
+            const std::string &title)
+    {
+      const std::string base = directory + "/" + name;
+      write_snapshot(base + ".csv", system);
+      write_boundary(directory + "/boundary_" + name + ".csv", system.walls());
+      run_plot("plot_specimen.py",
+               {base + ".csv",
+                "--boundary",
+                directory + "/boundary_" + name + ".csv",
+                "--output",
+                base + ".png",
+                "--title",
+                title});
+    }
+  } // namespace
+
+
+  std::string
+  history_header()
+  {
+    return "time,phase,top_displacement,axial_strain,axial_stress,"
+           "lateral_strain,volumetric_strain,confining_stress,"
+           "deviator_stress,top_axial_stress,bottom_grain_stress,"
+           "shear_strain,shear_stress,love_mean_stress,love_deviator_stress,"
+           "kinetic_energy,elastic_energy,boundary_energy,dissipated_work,"
+           "unbalanced_force_ratio,width,height";
+  }
+
+
+  void
+  write_history(const std::string &path, const std::vector<HistoryRow> &rows)
+  {
+    AtomicFile    file(path);
+    std::ostream &out = file.stream();
+    out << history_header() << '\n';
+    for (const HistoryRow &r : rows)
+      out << r.time << ',' << phase_name(r.phase) << ',' << r.top_displacement
+          << ',' << r.axial_strain << ',' << r.axial_stress << ','
+          << r.lateral_strain << ',' << r.volumetric_strain << ','
+          << r.confining_stress << ',' << r.deviator_stress << ','
+          << r.top_axial_stress << ',' << r.bottom_grain_stress << ','
+          << r.shear_strain << ',' << r.shear_stress << ','
+          << r.love_mean_stress << ',' << r.love_deviator_stress << ','
+          << r.kinetic_energy << ',' << r.elastic_energy << ','
+          << r.boundary_energy << ',' << r.dissipated_work << ','
+          << r.unbalanced_force_ratio << ',' << r.width << ',' << r.height
+          << '\n';
+    file.commit();
+  }
+
+
+  SpecimenState::SpecimenState(dem::System                       s,
+                               std::unique_ptr<SpecimenBoundary> b)
+    : system(std::move(s))
+    , boundary(std::move(b))
+  {}
+
+
+  SpecimenState::SpecimenState(const SpecimenState &other)
+    : system(other.system)
+    , boundary(other.boundary->clone())
+    , history(other.history)
+    , reference_width(other.reference_width)
+    , reference_height(other.reference_height)
+    , reference_top(other.reference_top)
+    , input_work(other.input_work)
+    , initial_energy(other.initial_energy)
+    , consolidation_time(other.consolidation_time)
+  {}
+
+
+  SpecimenState
+  build_specimen(const TriaxialParameters &p)
+  {
+    const SpecimenParameters &sp = p.specimen;
+    const double              r  = sp.particle_radius;
+    const double              L  = 2 * r * sp.width;
+    const double              h  = 2 * r * sp.height;
+    dem::ParticleStore        particles;
+    double                    top = h;
+    if (sp.arrangement == "lattice")
+      {
+        // §2.1: the Fig. 1 arrangement fills [0, L] × [0, h] exactly.
+        dem::RegularArrangementParameters lattice;
+        lattice.radius                    = r;
+        lattice.columns                   = static_cast<unsigned>(sp.width);
+        lattice.rows                      = static_cast<unsigned>(sp.height);
+        lattice.ellipse_fraction          = sp.ellipse_fraction;
+        lattice.ellipses_in_boundary_rows = sp.ellipses_in_boundary_rows;
+        lattice.seed                      = sp.seed;
+        lattice.disk_material             = sp.disk_material;
+        lattice.ellipse_material          = sp.ellipse_material;
+        lattice.disk_density    = p.materials[sp.disk_material].density;
+        lattice.ellipse_density = p.materials[sp.ellipse_material].density;
+        particles               = dem::make_regular_arrangement(lattice);
+      }
+    else
+      {
+        dem::RandomPackingParameters random;
+        random.width            = L;
+        random.height           = h;
+        random.max_radius       = r;
+        random.min_radius       = r * sp.min_radius_ratio;
+        random.ellipse_fraction = sp.ellipse_fraction;
+        random.aspect_ratio     = sp.aspect_ratio;
+        random.seed             = sp.seed;
+        random.disk_material    = sp.disk_material;
+        random.ellipse_material = sp.ellipse_material;
+        random.disk_density     = p.materials[sp.disk_material].density;
+        random.ellipse_density  = p.materials[sp.ellipse_material].density;
+        particles               = dem::make_random_packing(random);
+        top                     = h + r;
+      }
+
+    if (p.boundary.boundary != "rigid")
+      throw dem::Error("boundary = " + p.boundary.boundary +
+                       " is not available in this build (allowed: rigid)");
+    // The walls reach 4 r beyond the corners (they move by far less).
+    dem::System          system(std::move(particles),
+                       p.materials,
+                       RigidBoundary::box_walls(L,
+                                                top,
+                                                4 * r,
+                                                p.boundary.wall_material,
+                                                p.boundary.platen_friction,
+                                                p.boundary.side_friction),
+                       p.system);
+    dem::ServoParameters servo = p.boundary.servo;
+    if (servo.max_velocity == 0) // auto: 1e-3 r per step
+      servo.max_velocity = 1e-3 * r / system.time_step();
+    auto                      boundary = std::make_unique<RigidBoundary>(servo);
+    SpecimenState             state(std::move(system), std::move(boundary));
+    const BoundaryMeasurement m = state.boundary->measure(state.system);
+    state.reference_width       = m.width();
+    state.reference_height      = m.height();
+    state.reference_top         = m.top;
+    state.initial_energy        = grain_energy(state.system);
+    return state;
+  }
+
+
+  void
+  advance(SpecimenState &state, const LoadTargets &targets)
+  {
+    state.boundary->before_step(state.system, targets);
+    state.system.step();
+    state.boundary->after_step(state.system);
+    state.input_work +=
+      state.boundary->power(state.system) * state.system.time_step();
+  }
+
+
+  HistoryRow
+  measure(const SpecimenState &state, const Phase phase)
+  {
+    const dem::System        &system = state.system;
+    const BoundaryMeasurement m      = state.boundary->measure(system);
+    const dem::Energies       e      = system.energies();
+    HistoryRow                r;
+    r.time                = system.time();
+    r.phase               = phase;
+    r.width               = m.width();
+    r.height              = m.height();
+    r.top_displacement    = state.reference_top - m.top;
+    r.axial_strain        = r.top_displacement / state.reference_height;
+    r.axial_stress        = m.load_cell_force / r.width;
+    r.top_axial_stress    = m.top_force / r.width;
+    r.bottom_grain_stress = m.bottom_force / r.width;
+    r.lateral_strain =
+      -(r.width - state.reference_width) / state.reference_width;
+    r.volumetric_strain =
+      1.0 -
+      r.width * r.height / (state.reference_width * state.reference_height);
+    r.confining_stress = 0.5 * (m.left_force + m.right_force) / r.height;
+    r.deviator_stress  = r.axial_stress - r.confining_stress;
+    r.shear_strain     = r.axial_strain - r.lateral_strain;
+    r.shear_stress     = 0.5 * r.deviator_stress;
+    const std::array<double, 4> love = system.contact_stress_sum();
+    const double                area = r.width * r.height;
+    r.love_mean_stress               = 0.5 * (love[0] + love[3]) / area;
+    r.love_deviator_stress           = (love[3] - love[0]) / area;
+    r.kinetic_energy                 = e.kinetic();
+    r.elastic_energy                 = e.elastic;
+    r.boundary_energy                = state.boundary->stored_energy();
+    r.dissipated_work =
+      state.input_work - (e.total() - state.initial_energy) - r.boundary_energy;
+    r.unbalanced_force_ratio = system.unbalanced_force_ratio();
+    return r;
+  }
+
+
+  void
+  settle_and_consolidate(SpecimenState            &state,
+                         const TriaxialParameters &p,
+                         const std::string        &directory)
+  {
+    const ConsolidationParameters &c      = p.consolidation;
+    dem::System                   &system = state.system;
+    const double                   dt     = system.time_step();
+    const double sample      = p.period() / p.cyclic.samples_per_cycle;
+    double       next_sample = system.time();
+    auto         record      = [&](const Phase phase) {
+      if (system.time() >= next_sample - 0.5 * dt)
+        {
+          state.history.push_back(measure(state, phase));
+          next_sample += sample;
+        }
+    };
+    const std::uint64_t check_interval = 50;
+
+    // 1. Settling under gravity with the walls fixed (§2.6 item 1).
+    {
+      LoadTargets targets;
+      targets.phase = Phase::settle;
+      Progress     progress("settle", 0, c.settling_time);
+      const double end = system.time() + c.settling_time;
+      while (system.time() < end - 0.5 * dt)
+        {
+          advance(state, targets);
+          record(Phase::settle);
+          progress.update(system.time());
+          if (system.step_count() % check_interval == 0 &&
+              system.unbalanced_force_ratio() < c.unbalanced_force_ratio)
+            break;
+        }
+    }
+
+    // 2. Consolidation: the top descends onto the grains, then the servos
+    //    hold p on every face until equilibrium (§2.6 item 2).
+    {
+      double highest              = -std::numeric_limits<double>::infinity();
+      const dem::ParticleStore &s = system.particles();
+      for (std::size_t i = 0; i < s.size(); ++i)
+        highest = std::max(highest, s.y[i] + s.radius[i]);
+      dem::Wall &top = system.walls()[rigid_walls::top];
+      if (top.points[0].y > highest)
+        {
+          top.translate({0, highest - top.points[0].y});
+          system.refresh();
+        }
+    }
+    LoadTargets targets;
+    targets.phase      = Phase::consolidate;
+    targets.pressure   = c.confining_pressure;
+    const double start = system.time();
+    const double p_ref = std::max(c.confining_pressure, 1e-300);
+    Progress     progress("consolidate", start, start + c.time_limit);
+    while (true)
+      {
+        advance(state, targets);
+        record(Phase::consolidate);
+        progress.update(system.time());
+        if (system.step_count() % check_interval != 0)
+          continue;
+        const BoundaryMeasurement m = state.boundary->measure(system);
+        const double              top_error =
+          std::abs(m.top_force / m.width() - c.confining_pressure) / p_ref;
+        const double left_error =
+          std::abs(m.left_force / m.height() - c.confining_pressure) / p_ref;
+        const double right_error =
+          std::abs(m.right_force / m.height() - c.confining_pressure) / p_ref;
+        const double        ufr = system.unbalanced_force_ratio();
+        const dem::Energies e   = system.energies();
+        const double        ke  = e.elastic > 0 ? e.kinetic() / e.elastic : 1.0;
+        const double        stress_error =
+          c.confining_pressure > 0 ?
+                   std::max({top_error, left_error, right_error}) :
+                   0.0;
+        if (stress_error < c.stress_tolerance &&
+            ufr < c.unbalanced_force_ratio && ke < c.kinetic_energy_ratio)
+          break;
+        if (system.time() - start > c.time_limit)
+          throw dem::Error(
+            "consolidation did not converge within the time limit of " +
+            format(c.time_limit) + " s: wall stress error " +
+            format(stress_error) + " (tolerance " + format(c.stress_tolerance) +
+            "), unbalanced force ratio " + format(ufr) + " (threshold " +
+            format(c.unbalanced_force_ratio) + "), kinetic/elastic energy " +
+            format(ke) + " (threshold " + format(c.kinetic_energy_ratio) +
+            "). Raise 'consolidation/time limit', relax the thresholds, or "
+            "check the servo settings and the particle damping.");
+      }
+    progress.finish();
+    state.history.push_back(measure(state, Phase::consolidate));
+
+    // The strains of the cyclic phase are measured from here.
+    const BoundaryMeasurement m = state.boundary->measure(system);
+    state.reference_width       = m.width();
+    state.reference_height      = m.height();
+    state.reference_top         = m.top;
+    state.consolidation_time    = system.time();
+    if (p.snapshots && !directory.empty())
+      picture(system,
+              directory,
+              "specimen_consolidated",
+              "after consolidation, p = " + format(c.confining_pressure) +
+                " Pa");
+  }
+
+
+  CyclicResult
+  run_cyclic(SpecimenState             state,
+             const double              amplitude,
+             const TriaxialParameters &p,
+             const std::string        &directory)
+  {
+    const auto     wall_start = std::chrono::steady_clock::now();
+    dem::System   &system     = state.system;
+    const double   dt         = system.time_step();
+    const double   omega      = p.angular_frequency();
+    const double   period     = p.period();
+    const double   t0         = state.consolidation_time;
+    const double   phi0       = p.cyclic.phase;
+    const unsigned n          = p.cyclic.cycles;
+    const double   t_end      = t0 + n * period;
+    const double   sample     = period / p.cyclic.samples_per_cycle;
+    // The last cycle's peak of s(t): ω τ + φ0 = π/2 (mod 2π).
+    double peak = std::fmod(M_PI / 2 - phi0, 2 * M_PI);
+    if (peak < 0)
+      peak += 2 * M_PI;
+    const double t_peak     = t0 + (n - 1) * period + peak / omega;
+    bool         peak_taken = false;
+
+    LoadTargets targets;
+    targets.phase    = Phase::cyclic;
+    targets.pressure = p.consolidation.confining_pressure;
+    // §2.6 item 3: s(t) = s0 (1 + sin(ω t + φ0)) from the consolidated top.
+    auto top_at = [&](const double t) {
+      return state.reference_top -
+             amplitude * (1.0 + std::sin(omega * (t - t0) + phi0));
+    };
+    // A jump at t0 (φ0 ≠ −π/2) is applied as a first step.
+    double   next_sample = t0 + sample;
+    Progress progress("cyclic s0 = " + format(amplitude), t0, t_end);
+    while (system.time() < t_end - 0.5 * dt)
+      {
+        targets.top_position = top_at(system.time() + dt);
+        advance(state, targets);
+        if (system.time() >= next_sample - 0.5 * dt)
+          {
+            state.history.push_back(measure(state, Phase::cyclic));
+            next_sample += sample;
+          }
+        if (!peak_taken && system.time() >= t_peak - 0.5 * dt)
+          {
+            peak_taken = true;
+            if (p.snapshots)
+              picture(system,
+                      directory,
+                      "specimen_peak",
+                      "peak load, s0 = " + format(amplitude) + " m");
+          }
+        progress.update(system.time());
+      }
+    progress.finish();
+
+    // Loops of the cyclic phase (§2.6 items 5–6).
+    CyclicSeries series;
+    series.time.push_back(t0);
+    series.axial_strain.push_back(0);
+    const HistoryRow *start = nullptr;
+    for (const HistoryRow &r : state.history)
+      if (r.phase == Phase::consolidate)
+        start = &r;
+    series.deviator_stress.push_back(start ? start->deviator_stress : 0);
+    series.lateral_strain.push_back(0);
+    for (const HistoryRow &r : state.history)
+      if (r.phase == Phase::cyclic)
+        {
+          series.time.push_back(r.time);
+          series.axial_strain.push_back(r.axial_strain);
+          series.deviator_stress.push_back(r.deviator_stress);
+          series.lateral_strain.push_back(r.lateral_strain);
+        }
+    LoopParameters loop_parameters;
+    loop_parameters.period        = period;
+    loop_parameters.start_time    = t0;
+    loop_parameters.poisson_ratio = p.analysis_poisson_ratio;
+    CyclicResult result;
+    result.amplitude = amplitude;
+    result.loops     = compute_loops(series, loop_parameters);
+    result.backbone =
+      backbone_point(amplitude,
+                     result.loops,
+                     p.cyclic.representative_loop == "last_cycle" ?
+                       RepresentativeLoop::last_cycle :
+                       RepresentativeLoop::mean_of_last_half);
+    result.wall_seconds = std::chrono::duration<double>(
+                            std::chrono::steady_clock::now() - wall_start)
+                            .count();
+
+    write_history(directory + "/history.csv", state.history);
+    write_loops_csv(directory + "/loops.csv", result.loops);
+    write_parameters(directory, p);
+    {
+      const BackbonePoint &b = result.backbone;
+      AtomicFile           file(directory + "/run.json");
+      file.stream()
+        << "{\n"
+        << "  \"amplitude\": " << json_number(amplitude) << ",\n"
+        << "  \"boundary\": \"" << state.boundary->name() << "\",\n"
+        << "  \"strain_amplitude\": " << json_number(b.strain_amplitude)
+        << ",\n"
+        << "  \"stress_amplitude\": " << json_number(b.stress_amplitude)
+        << ",\n"
+        << "  \"secant_modulus\": " << json_number(b.secant_modulus) << ",\n"
+        << "  \"damping_ratio\": " << json_number(b.damping_ratio) << ",\n"
+        << "  \"consolidated_width\": " << json_number(state.reference_width)
+        << ",\n"
+        << "  \"consolidated_height\": " << json_number(state.reference_height)
+        << ",\n"
+        << "  \"particles\": " << system.particles().size() << ",\n"
+        << "  \"time_step\": " << json_number(dt) << ",\n"
+        << "  \"steps\": " << system.step_count() << ",\n"
+        << "  \"wall_seconds\": " << json_number(result.wall_seconds)
+        << "\n}\n";
+      file.commit();
+    }
+    run_plot("plot_loops.py",
+             {directory, "--output", directory + "/loops.png"});
+    return result;
+  }
+
+
+  void
+  run_triaxial(const TriaxialParameters &p)
+  {
+    SpecimenState state = build_specimen(p);
+    prepare_output_directory(p.output_directory);
+    say("run: " + std::to_string(state.system.particles().size()) +
+        " particles, time step " + format(state.system.time_step()) +
+        " s (stable " + format(state.system.time_step_limits().stable()) +
+        " s), " + state.boundary->name() + " boundary");
+    settle_and_consolidate(state, p, p.output_directory);
+    say("run: consolidated at t = " + format(state.system.time()) +
+        " s, L0 = " + format(state.reference_width) +
+        " m, h0 = " + format(state.reference_height) + " m");
+    const CyclicResult r =
+      run_cyclic(state, p.cyclic.amplitude, p, p.output_directory);
+    say("run: s0 = " + format(r.amplitude) + " m: strain amplitude " +
+        format(r.backbone.strain_amplitude) + ", stress amplitude " +
+        format(r.backbone.stress_amplitude) + " Pa, damping ratio " +
+        format(r.backbone.damping_ratio) + "; results in " +
+        p.output_directory);
+  }
+
+
+  std::vector<BackbonePoint>
+  run_sweep(const TriaxialParameters &p)
+  {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    const std::string dir   = p.output_directory;
+    SpecimenState     state = build_specimen(p);
+    if (rank == 0)
+      {
+        prepare_output_directory(dir);
+        prepare_output_directory(dir + "/consolidation");
+        say("sweep: " + std::to_string(state.system.particles().size()) +
+            " particles, " + std::to_string(p.cyclic.amplitudes.size()) +
+            " amplitudes, " + std::to_string(size) + " rank(s), time step " +
+            format(state.system.time_step()) + " s");
+      }
+    MPI_Barrier(MPI_COMM_WORLD);
+    // Every rank consolidates the same specimen (deterministic, so the
+    // states are identical); rank 0 writes its outputs.
+    settle_and_consolidate(state,
+                           p,
+                           rank == 0 ? dir + "/consolidation" : std::string());
+    if (rank == 0)
+      {
+        write_history(dir + "/consolidation/history.csv", state.history);
+        say("sweep: consolidated at t = " + format(state.system.time()) +
+            " s, h0 = " + format(state.reference_height) + " m");
+      }
+
+    // This rank's amplitudes, run by a pool of threads.
+    const std::vector<double> &amplitudes = p.cyclic.amplitudes;
+    std::vector<std::size_t>   mine;
+    for (std::size_t k = 0; k < amplitudes.size(); ++k)
+      if (static_cast<int>(k % size) == rank)
+        mine.push_back(k);
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned n_threads = std::max<unsigned>(
+      1,
+      std::min<unsigned>(p.cyclic.parallel_runs > 0 ? p.cyclic.parallel_runs :
+                                                      cores,
+                         static_cast<unsigned>(mine.size())));
+    std::vector<CyclicResult>       results(amplitudes.size());
+    std::vector<std::exception_ptr> errors(amplitudes.size());
+    std::size_t                     next = 0;
+    std::mutex                      queue;
+    auto                            worker = [&]() {
+      // Parallel runs share the cores: one OpenMP thread each.
+      if (n_threads > 1)
+        omp_set_num_threads(1);
+      while (true)
+        {
+          std::size_t k;
+          {
+            std::lock_guard<std::mutex> lock(queue);
+            if (next == mine.size())
+              return;
+            k = mine[next++];
+          }
+          try
+            {
+              std::ostringstream name;
+              name << dir << "/amplitude_" << std::setw(2) << std::setfill('0')
+                   << k + 1;
+              prepare_output_directory(name.str());
+              results[k] = run_cyclic(state, amplitudes[k], p, name.str());
+              say("sweep: s0 = " + format(amplitudes[k]) +
+                  " m: strain amplitude " +
+                  format(results[k].backbone.strain_amplitude) +
+                  ", stress amplitude " +
+                  format(results[k].backbone.stress_amplitude) +
+                  " Pa, D = " + format(results[k].backbone.damping_ratio) +
+                  " (" + format(results[k].wall_seconds) + " s)");
+            }
+          catch (...)
+            {
+              errors[k] = std::current_exception();
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < n_threads; ++t)
+      pool.emplace_back(worker);
+    worker();
+    for (std::thread &t : pool)
+      t.join();
+    for (const std::exception_ptr &e : errors)
+      if (e)
+        std::rethrow_exception(e);
+
+    // Gather the backbone on every rank (each value comes from one rank).
+    constexpr int       n_values = 9;
+    std::vector<double> values(n_values * amplitudes.size(), 0.0);
+    for (const std::size_t k : mine)
+      {
+        const BackbonePoint &b     = results[k].backbone;
+        const double         row[] = {b.amplitude,
+                                      b.strain_amplitude,
+                                      b.stress_amplitude,
+                                      b.shear_strain_amplitude,
+                                      b.shear_stress_amplitude,
+                                      b.secant_modulus,
+                                      b.damping_ratio,
+                                      b.shear_strain_amplitude_assumed,
+                                      b.shear_modulus};
+        std::copy(row, row + n_values, values.begin() + n_values * k);
+      }
+    MPI_Allreduce(MPI_IN_PLACE,
+                  values.data(),
+                  static_cast<int>(values.size()),
+                  MPI_DOUBLE,
+                  MPI_SUM,
+                  MPI_COMM_WORLD);
+    std::vector<BackbonePoint> backbone(amplitudes.size());
+    for (std::size_t k = 0; k < amplitudes.size(); ++k)
+      {
+        const double  *v                 = values.data() + n_values * k;
+        BackbonePoint &b                 = backbone[k];
+        b.amplitude                      = v[0];
+        b.strain_amplitude               = v[1];
+        b.stress_amplitude               = v[2];
+        b.shear_strain_amplitude         = v[3];
+        b.shear_stress_amplitude         = v[4];
+        b.secant_modulus                 = v[5];
+        b.damping_ratio                  = v[6];
+        b.shear_strain_amplitude_assumed = v[7];
+        b.shear_modulus                  = v[8];
+      }
+
+    if (rank == 0)
+      {
+        write_parameters(dir, p);
+        write_backbone_csv(dir + "/backbone.csv", backbone);
+        try
+          {
+            const HardinDrnevichModel model = fit_hardin_drnevich(backbone);
+            write_model_json(dir + "/model.json", model);
+            say("sweep: Hardin-Drnevich fit: E_max = " +
+                format(model.initial_modulus) +
+                " Pa, sigma_ult = " + format(model.ultimate_stress) +
+                " Pa, G_max = " + format(model.initial_shear_modulus) +
+                " Pa, gamma_r = " + format(model.reference_shear_strain) +
+                ", D_max = " + format(model.max_damping_ratio) +
+                ", R^2 = " + format(model.axial.r_squared));
+            run_plot("plot_backbone.py", {dir, "--output-dir", dir});
+          }
+        catch (const dem::Error &e)
+          {
+            say(std::string("sweep: no model fitted: ") + e.what());
+          }
+        std::vector<std::string> runs;
+        for (std::size_t k = 0; k < amplitudes.size(); ++k)
+          {
+            std::ostringstream name;
+            name << dir << "/amplitude_" << std::setw(2) << std::setfill('0')
+                 << k + 1;
+            runs.push_back(name.str());
+          }
+        runs.push_back("--output");
+        runs.push_back(dir + "/loops.png");
+        run_plot("plot_loops.py", runs);
+        say("sweep: results in " + dir +
+            " (backbone.csv, model.json, backbone.png, modulus_reduction.png, "
+            "damping.png, loops.png)");
+      }
+    return backbone;
+  }
+} // namespace cases

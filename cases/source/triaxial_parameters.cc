@@ -1,0 +1,427 @@
+#include <deal.II/base/parameter_handler.h>
+
+#include <cases/dem_parameters.h>
+#include <cases/parameter_file.h>
+#include <cases/triaxial_parameters.h>
+#include <dem/exceptions.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace cases
+{
+  using dealii::ParameterHandler;
+  namespace Patterns = dealii::Patterns;
+
+  namespace
+  {
+    constexpr unsigned int default_materials = 3;
+
+    void
+    declare(ParameterHandler &prm, const unsigned int n_materials)
+    {
+      prm.enter_subsection("specimen");
+      prm.declare_entry("arrangement",
+                        "lattice",
+                        Patterns::Selection("lattice|random"),
+                        "lattice = the paper's Fig. 1: square lattice of disks "
+                        "at spacing 2r with horizontal pairs turned into "
+                        "ellipses (a = 2r, b = 1.11256r); random = a "
+                        "polydisperse packing settled under gravity.");
+      prm.declare_entry("particle radius",
+                        "0.001",
+                        Patterns::Double(1e-9),
+                        "r in m: the lattice disk radius, or the largest "
+                        "radius of the random packing.");
+      prm.declare_entry("width",
+                        "20",
+                        Patterns::Double(1),
+                        "Specimen width L in particle diameters 2r (a whole "
+                        "number for the lattice).");
+      prm.declare_entry("height",
+                        "40",
+                        Patterns::Double(1),
+                        "Specimen height h in particle diameters 2r (a whole "
+                        "number for the lattice; for the random packing the "
+                        "height of the region it is generated in).");
+      prm.declare_entry("ellipse fraction",
+                        "0.25",
+                        Patterns::Double(0, 1),
+                        "lattice: fraction of the horizontal site pairs that "
+                        "become ellipses, in [0, 0.5] (0.5 = checkerboard); "
+                        "random: fraction of the particles that are ellipses.");
+      prm.declare_entry("ellipses in boundary rows",
+                        "false",
+                        Patterns::Bool(),
+                        "lattice: allow ellipses in the first and last rows "
+                        "(they reach 0.11r beyond the lattice).");
+      prm.declare_entry("min radius ratio",
+                        "0.6",
+                        Patterns::Double(0.01, 1),
+                        "random: smallest radius over the largest; radii are "
+                        "uniform in between.");
+      prm.declare_entry("aspect ratio",
+                        "2",
+                        Patterns::Double(1, 10),
+                        "random: a/b of the ellipses (same area as the disk "
+                        "they replace).");
+      prm.declare_entry("seed",
+                        "1",
+                        Patterns::Integer(0),
+                        "Seed of the choice of ellipses and of the random "
+                        "packing (reproducible across machines).");
+      prm.declare_entry("disk material",
+                        "0",
+                        Patterns::Integer(0),
+                        "Material index of the disks.");
+      prm.declare_entry("ellipse material",
+                        "1",
+                        Patterns::Integer(0),
+                        "Material index of the ellipses.");
+      prm.leave_subsection();
+
+      prm.enter_subsection("boundary");
+      prm.declare_entry("boundary",
+                        "rigid",
+                        Patterns::Selection("rigid|elastic"),
+                        "rigid = servo-controlled rigid walls; elastic = the "
+                        "deal.II platens and membrane.");
+      prm.declare_entry("wall material",
+                        "2",
+                        Patterns::Integer(0),
+                        "Material index of the rigid walls (friction and "
+                        "restitution; the walls are infinitely stiff).");
+      prm.declare_entry("platen friction",
+                        "true",
+                        Patterns::Bool(),
+                        "Friction between the grains and the top and bottom "
+                        "walls (the paper: yes).");
+      prm.declare_entry("side friction",
+                        "false",
+                        Patterns::Bool(),
+                        "Friction between the grains and the side walls (the "
+                        "paper: no, normal force only).");
+      prm.declare_entry("servo gain factor",
+                        "0.5",
+                        Patterns::Double(1e-6, 0.8),
+                        "alpha in the servo gain G = alpha/(K_c dt), in "
+                        "(0, 0.8].");
+      prm.declare_entry("servo max velocity",
+                        "auto",
+                        Patterns::Anything(),
+                        "Velocity clamp of the servo-controlled walls in m/s, "
+                        "or auto = 1e-3 r per time step.");
+      prm.declare_entry("servo averaging window",
+                        "5",
+                        Patterns::Integer(1, 100000),
+                        "Steps over which the wall force is averaged for the "
+                        "servo.");
+      prm.leave_subsection();
+
+      prm.enter_subsection("consolidation");
+      prm.declare_entry("confining pressure",
+                        "1e5",
+                        Patterns::Double(),
+                        "Cell pressure p in Pa (>= 0) on the sides and, during "
+                        "consolidation, on the top.");
+      prm.declare_entry("settling time",
+                        "0.02",
+                        Patterns::Double(0),
+                        "Longest settling under gravity before "
+                        "consolidation, in s.");
+      prm.declare_entry("unbalanced force ratio",
+                        "0.01",
+                        Patterns::Double(1e-12, 1),
+                        "Consolidation (and settling) ends when the mean "
+                        "unbalanced force over the mean contact force is "
+                        "below this.");
+      prm.declare_entry("kinetic energy ratio",
+                        "1e-3",
+                        Patterns::Double(1e-15, 1),
+                        "... and the kinetic energy over the elastic contact "
+                        "energy is below this.");
+      prm.declare_entry("stress tolerance",
+                        "0.01",
+                        Patterns::Double(1e-6, 0.5),
+                        "... and every wall stress is within this fraction "
+                        "of p.");
+      prm.declare_entry("time limit",
+                        "1",
+                        Patterns::Double(1e-9),
+                        "Consolidation that has not converged after this "
+                        "simulated time (s) stops the run with an error.");
+      prm.leave_subsection();
+
+      prm.enter_subsection("cyclic loading");
+      prm.declare_entry("amplitude",
+                        "1e-5",
+                        Patterns::Double(),
+                        "s0 in m (> 0) of demfem run: top displacement "
+                        "s(t) = s0 (1 + sin(omega t + phi0)), downward.");
+      prm.declare_entry("amplitudes",
+                        "",
+                        Patterns::Anything(),
+                        "The s0 in m of demfem sweep, comma-separated "
+                        "(at least one).");
+      prm.declare_entry("frequency",
+                        "10",
+                        Patterns::Double(),
+                        "f = omega/(2 pi) in Hz (> 0).");
+      prm.declare_entry("phase",
+                        "-1.5707963267948966",
+                        Patterns::Double(-10, 10),
+                        "phi0 in rad; -pi/2 starts from rest (s(0) = 0), the "
+                        "paper's 0 starts with a jump s(0) = s0.");
+      prm.declare_entry("cycles",
+                        "4",
+                        Patterns::Integer(1, 100000),
+                        "Number of load cycles n.");
+      prm.declare_entry("samples per cycle",
+                        "200",
+                        Patterns::Integer(8, 1000000),
+                        "Rows of history.csv per cycle.");
+      prm.declare_entry("representative loop",
+                        "mean_of_last_half",
+                        Patterns::Selection("mean_of_last_half|last_cycle"),
+                        "The loop of a run that enters the backbone: the mean "
+                        "of the last ceil(n/2) cycles, or the last one.");
+      prm.declare_entry("parallel runs",
+                        "0",
+                        Patterns::Integer(0, 4096),
+                        "Amplitudes of a sweep run at the same time (0: one "
+                        "per core).");
+      prm.declare_entry("poisson ratio",
+                        "0.5",
+                        Patterns::Double(-0.999, 0.5),
+                        "nu of the paper's assumed shear strain (1+nu) eps, "
+                        "reported beside the measured eps1 - eps3.");
+      prm.leave_subsection();
+
+      prm.enter_subsection("time");
+      prm.declare_entry("time step",
+                        "auto",
+                        Patterns::Anything(),
+                        "Time step in s, or auto = safety x min(Rayleigh, "
+                        "spring limit); a larger value is refused.");
+      prm.declare_entry("time step safety",
+                        "0.2",
+                        Patterns::Double(1e-6, 1),
+                        "Safety factor f in (0, 1].");
+      prm.declare_entry("gravity",
+                        "0, -9.81",
+                        Patterns::Anything(),
+                        "Gravitational acceleration 'gx, gy' in m/s^2.");
+      prm.leave_subsection();
+
+      prm.enter_subsection("output");
+      prm.declare_entry("output directory",
+                        "results/triaxial",
+                        Patterns::Anything(),
+                        "Where results go, relative to the working directory "
+                        "(demfem --output DIR overrides it).");
+      prm.declare_entry("snapshots",
+                        "true",
+                        Patterns::Bool(),
+                        "Pictures of the specimen after consolidation and at "
+                        "peak load.");
+      prm.leave_subsection();
+
+      declare_contact_parameters(prm);
+      declare_numerics_parameters(prm);
+      // Materials 0 and 1 default to a quartz-like grain, 2 to steel.
+      dem::Material steel;
+      steel.density       = 7850;
+      steel.young_modulus = 2e11;
+      steel.poisson_ratio = 0.3;
+      steel.friction      = 0.3;
+      steel.restitution   = 0.9;
+      for (unsigned int k = 0; k < n_materials; ++k)
+        declare_material(prm, k, k == 2 ? steel : dem::Material{});
+    }
+
+    std::string
+    number(const double v)
+    {
+      std::ostringstream s;
+      s << v;
+      return s.str();
+    }
+
+    [[noreturn]] void
+    invalid(const std::string &entry,
+            const double       value,
+            const std::string &allowed)
+    {
+      throw dem::Error("entry '" + entry + "' = " + number(value) + ": " +
+                       allowed);
+    }
+  } // namespace
+
+
+  double
+  TriaxialParameters::angular_frequency() const
+  {
+    return 2.0 * M_PI * cyclic.frequency;
+  }
+
+
+  TriaxialParameters
+  read_triaxial_parameters(const std::string &parameter_file,
+                           const bool         sweep,
+                           const std::string &output_directory)
+  {
+    const ParameterFileScan scan = scan_parameter_file(parameter_file);
+    const unsigned int      n_materials =
+      std::max(default_materials, scan.count("material"));
+    ParameterHandler prm;
+    declare(prm, n_materials);
+    parse_parameter_file(prm, parameter_file);
+
+    TriaxialParameters p;
+    p.parameter_file = parameter_file;
+
+    SpecimenParameters &sp = p.specimen;
+    prm.enter_subsection("specimen");
+    sp.arrangement               = prm.get("arrangement");
+    sp.particle_radius           = prm.get_double("particle radius");
+    sp.width                     = prm.get_double("width");
+    sp.height                    = prm.get_double("height");
+    sp.ellipse_fraction          = prm.get_double("ellipse fraction");
+    sp.ellipses_in_boundary_rows = prm.get_bool("ellipses in boundary rows");
+    sp.min_radius_ratio          = prm.get_double("min radius ratio");
+    sp.aspect_ratio              = prm.get_double("aspect ratio");
+    sp.seed          = static_cast<unsigned>(prm.get_integer("seed"));
+    sp.disk_material = static_cast<unsigned>(prm.get_integer("disk material"));
+    sp.ellipse_material =
+      static_cast<unsigned>(prm.get_integer("ellipse material"));
+    prm.leave_subsection();
+    if (sp.arrangement == "lattice")
+      {
+        if (sp.width != std::floor(sp.width))
+          invalid("specimen/width",
+                  sp.width,
+                  "the lattice needs a whole number of particle diameters");
+        if (sp.height != std::floor(sp.height))
+          invalid("specimen/height",
+                  sp.height,
+                  "the lattice needs a whole number of particle diameters");
+        if (sp.ellipse_fraction > 0.5)
+          invalid("specimen/ellipse fraction",
+                  sp.ellipse_fraction,
+                  "the lattice admits at most 0.5 (a checkerboard of pairs)");
+      }
+
+    BoundaryParameters &b = p.boundary;
+    prm.enter_subsection("boundary");
+    b.boundary        = prm.get("boundary");
+    b.wall_material   = static_cast<unsigned>(prm.get_integer("wall material"));
+    b.platen_friction = prm.get_bool("platen friction");
+    b.side_friction   = prm.get_bool("side friction");
+    b.servo.gain_factor  = prm.get_double("servo gain factor");
+    b.servo.max_velocity = parse_auto_or_number(prm.get("servo max velocity"),
+                                                "boundary/servo max velocity",
+                                                1e-300,
+                                                1e300);
+    b.servo.window =
+      static_cast<unsigned>(prm.get_integer("servo averaging window"));
+    prm.leave_subsection();
+    for (const auto &[entry, index] :
+         {std::pair<const char *, unsigned>{"specimen/disk material",
+                                            sp.disk_material},
+          {"specimen/ellipse material", sp.ellipse_material},
+          {"boundary/wall material", b.wall_material}})
+      if (index >= n_materials)
+        invalid(entry,
+                index,
+                "no such material (defined: 0.." +
+                  std::to_string(n_materials - 1) + ")");
+
+    ConsolidationParameters &c = p.consolidation;
+    prm.enter_subsection("consolidation");
+    c.confining_pressure     = prm.get_double("confining pressure");
+    c.settling_time          = prm.get_double("settling time");
+    c.unbalanced_force_ratio = prm.get_double("unbalanced force ratio");
+    c.kinetic_energy_ratio   = prm.get_double("kinetic energy ratio");
+    c.stress_tolerance       = prm.get_double("stress tolerance");
+    c.time_limit             = prm.get_double("time limit");
+    prm.leave_subsection();
+    if (!(c.confining_pressure >= 0))
+      invalid("consolidation/confining pressure",
+              c.confining_pressure,
+              "must be >= 0 (Pa)");
+
+    CyclicParameters &y = p.cyclic;
+    prm.enter_subsection("cyclic loading");
+    y.amplitude  = prm.get_double("amplitude");
+    y.amplitudes = parse_number_list(prm.get("amplitudes"),
+                                     "cyclic loading/amplitudes",
+                                     0,
+                                     1e300);
+    y.frequency  = prm.get_double("frequency");
+    y.phase      = prm.get_double("phase");
+    y.cycles     = static_cast<unsigned>(prm.get_integer("cycles"));
+    y.samples_per_cycle =
+      static_cast<unsigned>(prm.get_integer("samples per cycle"));
+    y.representative_loop = prm.get("representative loop");
+    y.parallel_runs = static_cast<unsigned>(prm.get_integer("parallel runs"));
+    p.analysis_poisson_ratio = prm.get_double("poisson ratio");
+    prm.leave_subsection();
+    if (!(y.frequency > 0))
+      invalid("cyclic loading/frequency", y.frequency, "must be > 0 (Hz)");
+    const double h       = 2 * sp.particle_radius * sp.height;
+    auto check_amplitude = [&](const std::string &entry, const double s0) {
+      if (!(s0 > 0))
+        invalid(entry, s0, "the amplitude s0 must be > 0 (m)");
+      if (2 * s0 >= 0.25 * h)
+        invalid(entry,
+                s0,
+                "the top would move 2 s0 = " + number(2 * s0) +
+                  " m, more than a quarter of the specimen height " +
+                  number(h) + " m");
+    };
+    if (sweep)
+      {
+        if (y.amplitudes.empty())
+          throw dem::Error("entry 'cyclic loading/amplitudes' is empty: "
+                           "demfem sweep needs at least one amplitude");
+        for (const double s0 : y.amplitudes)
+          check_amplitude("cyclic loading/amplitudes", s0);
+      }
+    else
+      check_amplitude("cyclic loading/amplitude", y.amplitude);
+
+    prm.enter_subsection("time");
+    p.system.time_step        = parse_auto_or_number(prm.get("time step"),
+                                              "time/time step",
+                                              1e-300,
+                                              1e300);
+    p.system.time_step_safety = prm.get_double("time step safety");
+    p.system.gravity = parse_vector(prm.get("gravity"), "time/gravity");
+    prm.leave_subsection();
+
+    prm.enter_subsection("output");
+    p.output_directory =
+      output_directory.empty() ? prm.get("output directory") : output_directory;
+    if (!output_directory.empty())
+      prm.set("output directory", output_directory);
+    p.snapshots = prm.get_bool("snapshots");
+    prm.leave_subsection();
+    if (p.output_directory.empty())
+      throw dem::Error("entry 'output/output directory' is empty");
+
+    p.system.contact = parse_contact_parameters(prm);
+    parse_numerics_parameters(prm, p.system);
+    p.materials       = parse_material_parameters(prm, n_materials);
+    p.parameters_text = parameters_as_text(prm);
+    return p;
+  }
+
+
+  void
+  print_triaxial_parameters(std::ostream &out)
+  {
+    ParameterHandler prm;
+    declare(prm, default_materials);
+    prm.print_parameters(out, ParameterHandler::PRM);
+  }
+} // namespace cases
