@@ -75,6 +75,7 @@ namespace
     p.contact.linear_normal_stiffness =
       1.0; // forces negligible: pure kinematics
     p.stability.max_overlap_fraction = 1e9; // random packings overlap deeply
+    p.initial_overlap_tolerance      = 1e9;
     p.stability.max_step_fraction    = 1e9;
     p.time_step_safety               = 1.0;
     p.sort_interval                  = sort_interval;
