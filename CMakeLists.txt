@@ -48,6 +48,10 @@ if(DEMFEM_NATIVE)
   list(APPEND DEMFEM_OPTIMISE $<$<CONFIG:Release>:-march=native>)
 endif()
 add_compile_options(${DEMFEM_OPTIMISE})
+# No implicit fused multiply-adds: the same source gives the same rounding in
+# every translation unit, so a result does not depend on which copy of an
+# inline function the linker keeps (tests and the executable agree bitwise).
+add_compile_options(-ffp-contract=off)
 if(DEMFEM_SANITIZE)
   add_compile_options(-g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -279,6 +279,8 @@ namespace cases
     };
     const std::uint64_t check_interval = 50;
 
+    system.set_velocity_damping(c.damping);
+
     // 1. Settling under gravity with the walls fixed (§2.6 item 1).
     {
       LoadTargets targets;
@@ -352,6 +354,7 @@ namespace cases
             "check the servo settings and the particle damping.");
       }
     progress.finish();
+    system.set_velocity_damping(0);
     state.history.push_back(measure(state, Phase::consolidate));
 
     // The strains of the cyclic phase are measured from here.
@@ -502,7 +505,16 @@ namespace cases
         " particles, time step " + format(state.system.time_step()) +
         " s (stable " + format(state.system.time_step_limits().stable()) +
         " s), " + state.boundary->name() + " boundary");
-    settle_and_consolidate(state, p, p.output_directory);
+    try
+      {
+        settle_and_consolidate(state, p, p.output_directory);
+      }
+    catch (const dem::Error &)
+      {
+        // Keep what was measured, for the diagnosis.
+        write_history(p.output_directory + "/history.csv", state.history);
+        throw;
+      }
     say("run: consolidated at t = " + format(state.system.time()) +
         " s, L0 = " + format(state.reference_width) +
         " m, h0 = " + format(state.reference_height) + " m");

@@ -102,10 +102,11 @@ namespace cases
                         "Friction between the grains and the side walls (the "
                         "paper: no, normal force only).");
       prm.declare_entry("servo gain factor",
-                        "0.5",
+                        "0.2",
                         Patterns::Double(1e-6, 0.8),
                         "alpha in the servo gain G = alpha/(K_c dt), in "
-                        "(0, 0.8].");
+                        "(0, 0.8]. The force is averaged over the window, "
+                        "which delays the loop: keep alpha x window below ~2.");
       prm.declare_entry("servo max velocity",
                         "auto",
                         Patterns::Anything(),
@@ -145,6 +146,14 @@ namespace cases
                         Patterns::Double(1e-6, 0.5),
                         "... and every wall stress is within this fraction "
                         "of p.");
+      prm.declare_entry("damping",
+                        "0",
+                        Patterns::Double(0),
+                        "Mass-proportional velocity damping c in 1/s "
+                        "(dv/dt = -c v) during settling and consolidation "
+                        "only, to bring the specimen to rest sooner (useful "
+                        "with restitution near 1); 0 = none. The cyclic phase "
+                        "is never damped this way.");
       prm.declare_entry("time limit",
                         "1",
                         Patterns::Double(1e-9),
@@ -344,6 +353,7 @@ namespace cases
     c.kinetic_energy_ratio   = prm.get_double("kinetic energy ratio");
     c.stress_tolerance       = prm.get_double("stress tolerance");
     c.time_limit             = prm.get_double("time limit");
+    c.damping                = prm.get_double("damping");
     prm.leave_subsection();
     if (!(c.confining_pressure >= 0))
       invalid("consolidation/confining pressure",

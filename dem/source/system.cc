@@ -349,14 +349,24 @@ namespace dem
     ParticleStore    &s  = store;
 
     // Velocity Verlet (§2.5): half kick with the forces of the last step,
-    // then drift. The half-step velocities feed the dashpots.
-    double max_step_ratio_sq = 0;
-    double max_disp_sq       = 0;
+    // then drift. The half-step velocities feed the dashpots. The optional
+    // preparation damping multiplies the velocities by exp(−c Δt/2) per
+    // half kick.
+    const bool   damped            = velocity_damping > 0;
+    const double damping_factor    = std::exp(-0.5 * velocity_damping * h);
+    double       max_step_ratio_sq = 0;
+    double       max_disp_sq       = 0;
 #pragma omp parallel for schedule(static) if (n > parallel_threshold) \
   reduction(max                                                       \
             : max_step_ratio_sq, max_disp_sq)
     for (std::size_t i = 0; i < n; ++i)
       {
+        if (damped)
+          {
+            s.vx[i] *= damping_factor;
+            s.vy[i] *= damping_factor;
+            s.omega[i] *= damping_factor;
+          }
         s.vx[i] += 0.5 * h * (s.fx[i] * s.inv_mass[i] + gx);
         s.vy[i] += 0.5 * h * (s.fy[i] * s.inv_mass[i] + gy);
         s.omega[i] += 0.5 * h * s.torque[i] * s.inv_inertia[i];
@@ -414,6 +424,12 @@ namespace dem
         s.vx[i] += 0.5 * h * (s.fx[i] * s.inv_mass[i] + gx);
         s.vy[i] += 0.5 * h * (s.fy[i] * s.inv_mass[i] + gy);
         s.omega[i] += 0.5 * h * s.torque[i] * s.inv_inertia[i];
+        if (damped)
+          {
+            s.vx[i] *= damping_factor;
+            s.vy[i] *= damping_factor;
+            s.omega[i] *= damping_factor;
+          }
       }
   }
 

@@ -64,6 +64,8 @@ namespace cases
     double kinetic_energy_ratio   = 1e-3;
     double stress_tolerance       = 0.01;
     double time_limit             = 1.0;
+    /// Velocity damping c (1/s) during settling and consolidation only.
+    double damping = 0;
   };
 
   /// Cyclic loading s(t) = s0 (1 + sin(ωt + φ0)) (DESIGN.md §2.6 item 3).

@@ -11,8 +11,9 @@ namespace dem
   /// Settings of a wall servo (DESIGN.md §2.7).
   struct ServoParameters
   {
-    /// α in G = α/(K_c Δt); at most 0.8.
-    double gain_factor = 0.5;
+    /// α in G = α/(K_c Δt); at most 0.8. The window delays the loop by
+    /// about window/2 steps: α × window below ~2 keeps it stable.
+    double gain_factor = 0.2;
     /// Velocity clamp in m/s (> 0).
     double max_velocity = 0.1;
     /// Number of steps the measured force is averaged over (≥ 1).

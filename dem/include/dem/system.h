@@ -39,7 +39,7 @@ namespace dem
     double neighbor_skin = 0.0;
     /// Spatial sort of the particles every this many neighbour rebuilds
     /// (0: never).
-    unsigned int      sort_interval = 10;
+    unsigned int sort_interval = 10;
     /// Largest overlap of the initial state, as a fraction of the smaller
     /// radius; more makes the constructor throw InitialOverlapError.
     double            initial_overlap_tolerance = 0.1;
@@ -143,6 +143,24 @@ namespace dem
     /// n steps.
     void
     advance(std::uint64_t n);
+
+    /**
+     * Mass-proportional damping of the particle velocities, dv/dt = −c v
+     * (c in 1/s), applied exactly in each half kick: for bringing a specimen
+     * to rest during preparation. 0 (the default) leaves the dynamics
+     * untouched.
+     */
+    void
+    set_velocity_damping(const double rate)
+    {
+      velocity_damping = rate;
+    }
+
+    double
+    get_velocity_damping() const
+    {
+      return velocity_damping;
+    }
 
     double
     time() const
@@ -370,12 +388,13 @@ namespace dem
     std::vector<Wall>     wall_list;
     SystemParameters      params;
     TimeStepLimits        limits;
-    double                dt              = 0;
-    double                skin            = 0;
-    double                smallest_radius = 0;
-    double                start_time      = 0;
-    std::uint64_t         step_count_     = 0;
-    std::uint64_t         n_rebuilds_     = 0;
+    double                dt               = 0;
+    double                velocity_damping = 0;
+    double                skin             = 0;
+    double                smallest_radius  = 0;
+    double                start_time       = 0;
+    std::uint64_t         step_count_      = 0;
+    std::uint64_t         n_rebuilds_      = 0;
 
     ForceFunction  force_function  = nullptr;
     EnergyFunction energy_function = nullptr;

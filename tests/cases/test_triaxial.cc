@@ -1,0 +1,260 @@
+// The dynamic triaxial protocol with rigid walls (DESIGN.md §2.6–2.7):
+// servo control, force balance after consolidation, a linear elastic lattice,
+// and bad input stopping before anything runs.
+
+#include <cases/triaxial.h>
+#include <cases/triaxial_parameters.h>
+#include <dem/exceptions.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+  /// A temporary directory holding one parameter file.
+  struct Case
+  {
+    fs::path dir;
+
+    explicit Case(const std::string &prm)
+    {
+      static int counter = 0;
+      dir                = fs::temp_directory_path() /
+            ("demfem_triaxial_" + std::to_string(::getpid()) + "_" +
+             std::to_string(counter++));
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+      std::ofstream(dir / "case.prm") << prm;
+      setenv("DEMFEM_NO_PLOTS", "1", 1);
+    }
+
+    ~Case()
+    {
+      fs::remove_all(dir);
+    }
+
+    cases::TriaxialParameters
+    parameters(const bool sweep = false) const
+    {
+      return cases::read_triaxial_parameters((dir / "case.prm").string(),
+                                             sweep,
+                                             (dir / "out").string());
+    }
+
+    std::string
+    error(const bool sweep = false) const
+    {
+      try
+        {
+          parameters(sweep);
+        }
+      catch (const dem::Error &e)
+        {
+          return e.what();
+        }
+      return "";
+    }
+  };
+
+  /// A small frictional random packing of disks and ellipses (~200 grains).
+  const std::string random_specimen = R"(
+subsection specimen
+  set arrangement      = random
+  set particle radius  = 0.001
+  set width            = 10
+  set height           = 20
+  set ellipse fraction = 0.3
+  set aspect ratio     = 1.5
+end
+subsection consolidation
+  set confining pressure = 1e5
+end
+subsection cyclic loading
+  set amplitude         = 2e-5
+  set frequency         = 10
+  set cycles            = 2
+  set samples per cycle = 100
+end
+subsection material 0
+  set young modulus = 1e8
+  set restitution   = 0.5
+end
+subsection material 1
+  set young modulus = 2e8
+  set poisson ratio = 0.2
+  set restitution   = 0.5
+end
+)";
+
+  /// The lattice of disks with the linear law, e = 1 and μ = 0.
+  const std::string elastic_lattice = R"(
+subsection specimen
+  set arrangement      = lattice
+  set particle radius  = 0.001
+  set width            = 10
+  set height           = 20
+  set ellipse fraction = 0
+end
+subsection boundary
+  set side friction   = false
+  set platen friction = false
+end
+subsection consolidation
+  set confining pressure   = 1e5
+  set damping              = 3000
+  set kinetic energy ratio = 1e-6
+end
+subsection cyclic loading
+  set amplitude         = 1e-5
+  set frequency         = 10
+  set cycles            = 3
+  set samples per cycle = 100
+end
+subsection contact
+  set normal law = linear
+end
+subsection material 0
+  set young modulus = 1e8
+  set friction      = 0
+  set restitution   = 1
+end
+subsection material 1
+  set young modulus = 1e8
+  set friction      = 0
+  set restitution   = 1
+end
+subsection material 2
+  set friction    = 0
+  set restitution = 1
+end
+)";
+} // namespace
+
+// After consolidation the bottom carries the top load plus the grains'
+// weight (frictionless side walls), within 1% of the bottom force.
+TEST(Triaxial, ConsolidatedSpecimenIsInForceBalance)
+{
+  const Case                      c(random_specimen);
+  const cases::TriaxialParameters p     = c.parameters();
+  cases::SpecimenState            state = cases::build_specimen(p);
+  cases::settle_and_consolidate(state, p, "");
+  const cases::BoundaryMeasurement m = state.boundary->measure(state.system);
+  double                           weight = 0;
+  for (const double mass : state.system.particles().mass)
+    weight += mass * 9.81;
+  EXPECT_NEAR(m.bottom_force, m.top_force + weight, 0.01 * m.bottom_force);
+  // The walls hold p (the consolidation criterion, 1%).
+  EXPECT_NEAR(m.top_force / m.width(), 1e5, 1e3);
+  EXPECT_NEAR(m.left_force / m.height(), 1e5, 1e3);
+  EXPECT_NEAR(m.right_force / m.height(), 1e5, 1e3);
+  EXPECT_GT(weight, 0.005 * m.bottom_force); // gravity matters here
+}
+
+// The side servos hold the confining pressure within 2% while the top
+// cycles, at every recorded sample of the cyclic phase.
+TEST(Triaxial, ServoHoldsConfiningPressureDuringCycles)
+{
+  const Case                      c(random_specimen);
+  const cases::TriaxialParameters p     = c.parameters();
+  cases::SpecimenState            state = cases::build_specimen(p);
+  cases::settle_and_consolidate(state, p, "");
+  fs::create_directories(c.dir / "out");
+  const cases::CyclicResult r =
+    cases::run_cyclic(state, p.cyclic.amplitude, p, (c.dir / "out").string());
+  ASSERT_EQ(r.loops.size(), 2u);
+  // run_cyclic works on a copy: read its history back.
+  std::ifstream in(c.dir / "out" / "history.csv");
+  std::string   line;
+  std::getline(in, line);
+  ASSERT_EQ(line.rfind("time,phase,top_displacement,axial_strain,axial_stress,"
+                       "lateral_strain,volumetric_strain,confining_stress",
+                       0),
+            0u);
+  std::size_t cyclic = 0;
+  double      worst  = 0;
+  while (std::getline(in, line))
+    {
+      std::stringstream fields(line);
+      std::string       value[8];
+      for (std::string &v : value)
+        std::getline(fields, v, ',');
+      if (value[1] != "cyclic")
+        continue;
+      ++cyclic;
+      worst = std::max(worst, std::abs(std::stod(value[7]) - 1e5) / 1e5);
+    }
+  EXPECT_EQ(cyclic, 200u);
+  EXPECT_LT(worst, 0.02);
+  // The loops are real: the stress follows the strain.
+  EXPECT_GT(r.backbone.stress_amplitude, 1e3);
+  EXPECT_GT(r.backbone.damping_ratio, 0.0);
+}
+
+// A regular lattice with the linear law, e = 1 and μ = 0 is elastic under
+// small-amplitude cycling: D below 0.01, secant modulus stable to 1%
+// between cycles.
+TEST(Triaxial, ElasticLatticeHasNoDampingAndAStableModulus)
+{
+  const Case                      c(elastic_lattice);
+  const cases::TriaxialParameters p     = c.parameters();
+  cases::SpecimenState            state = cases::build_specimen(p);
+  cases::settle_and_consolidate(state, p, "");
+  fs::create_directories(c.dir / "out");
+  const cases::CyclicResult r =
+    cases::run_cyclic(state, p.cyclic.amplitude, p, (c.dir / "out").string());
+  ASSERT_EQ(r.loops.size(), 3u);
+  for (std::size_t k = 0; k < r.loops.size(); ++k)
+    {
+      EXPECT_LT(r.loops[k].damping_ratio, 0.01) << "cycle " << k + 1;
+      EXPECT_GT(r.loops[k].secant_modulus, 0.0);
+      if (k > 0)
+        {
+          EXPECT_NEAR(r.loops[k].secant_modulus / r.loops[k - 1].secant_modulus,
+                      1.0,
+                      0.01)
+            << "cycle " << k + 1;
+        }
+    }
+}
+
+// Bad input stops with a clear message before anything runs (nothing is
+// written).
+TEST(Triaxial, BadInputStopsBeforeAnythingRuns)
+{
+  struct Bad
+  {
+    std::string section, entry, value, fragment;
+    bool        sweep;
+  };
+  const std::vector<Bad> cases_ = {
+    {"cyclic loading", "amplitude", "0", "amplitude s0 must be > 0", false},
+    {"cyclic loading", "amplitude", "-1e-5", "must be > 0", false},
+    {"cyclic loading", "frequency", "0", "frequency", false},
+    {"cyclic loading", "frequency", "-3", "must be > 0 (Hz)", false},
+    {"consolidation", "confining pressure", "-1", "must be >= 0", false},
+    {"specimen", "width", "10.5", "whole number", false},
+    {"specimen", "height", "7.25", "whole number", false},
+    {"cyclic loading", "amplitudes", "", "at least one amplitude", true},
+    {"cyclic loading", "amplitudes", "1e-5, -2e-5", "amplitudes", true},
+    {"specimen", "ellipse fraction", "0.7", "at most 0.5", false},
+    {"specimen", "disk material", "7", "no such material", false},
+    {"cyclic loading", "amplitude", "0.5", "quarter of the specimen", false}};
+  for (const Bad &b : cases_)
+    {
+      const std::string prm = "subsection " + b.section + "\n  set " + b.entry +
+                              " = " + b.value + "\nend\n";
+      const Case        c(prm);
+      const std::string message = c.error(b.sweep);
+      EXPECT_NE(message.find(b.fragment), std::string::npos)
+        << b.entry << " = " << b.value << ": '" << message << "'";
+      EXPECT_FALSE(fs::exists(c.dir / "out"));
+    }
+  // A good file passes.
+  EXPECT_EQ(Case("").error(), "");
+}
