@@ -4,9 +4,13 @@
 #include <cases/parameter_file.h>
 #include <dem/exceptions.h>
 
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -201,6 +205,112 @@ namespace cases
     std::ostringstream out;
     prm.print_parameters(out, dealii::ParameterHandler::ShortPRM);
     return out.str();
+  }
+
+
+  namespace
+  {
+    /// deal.II's pattern description in words.
+    std::string
+    allowed_values(const std::string &pattern)
+    {
+      std::smatch       m;
+      const std::string inf = "MAX_DOUBLE";
+      if (std::regex_match(pattern,
+                           m,
+                           std::regex(
+                             R"(\[Double (\S+)\.\.\.(\S+) \(inclusive\)\])")))
+        {
+          const std::string lo = m[1], hi = m[2];
+          if (lo == "-" + inf && hi == inf)
+            return "a number";
+          if (hi == inf)
+            return "a number >= " + lo;
+          return "a number in [" + lo + ", " + hi + "]";
+        }
+      if (std::regex_match(
+            pattern,
+            m,
+            std::regex(R"(\[Integer range (\S+)\.\.\.(\S+) \(inclusive\)\])")))
+        {
+          const std::string lo = m[1], hi = m[2];
+          if (hi == "2147483647")
+            return "an integer >= " + lo;
+          return "an integer in [" + lo + ", " + hi + "]";
+        }
+      if (std::regex_match(pattern, m, std::regex(R"(\[Selection (.*) \])")))
+        {
+          std::string choices = m[1];
+          std::string out;
+          for (const char c : choices)
+            out += c == '|' ? std::string(" | ") : std::string(1, c);
+          return out;
+        }
+      if (pattern == "[Bool]")
+        return "true | false";
+      if (pattern == "[Anything]")
+        return "";
+      return pattern;
+    }
+
+    void
+    wrap_comment(std::ostream      &out,
+                 const std::string &indent,
+                 const std::string &text)
+    {
+      std::istringstream words(text);
+      std::string        word, line;
+      while (words >> word)
+        {
+          if (!line.empty() &&
+              indent.size() + 2 + line.size() + 1 + word.size() > 79)
+            {
+              out << indent << "# " << line << '\n';
+              line.clear();
+            }
+          line += (line.empty() ? "" : " ") + word;
+        }
+      if (!line.empty())
+        out << indent << "# " << line << '\n';
+    }
+
+    void
+    print_tree(std::ostream                      &out,
+               const boost::property_tree::ptree &tree,
+               const std::string                 &indent)
+    {
+      // Entries first, then subsections.
+      for (const auto &[name, node] : tree)
+        if (node.count("value") > 0)
+          {
+            wrap_comment(out, indent, node.get<std::string>("documentation"));
+            const std::string allowed =
+              allowed_values(node.get<std::string>("pattern_description"));
+            if (!allowed.empty())
+              wrap_comment(out, indent, "allowed: " + allowed);
+            out << indent << "set " << name << " = "
+                << node.get<std::string>("default_value") << "\n\n";
+          }
+      for (const auto &[name, node] : tree)
+        if (node.count("value") == 0)
+          {
+            out << indent << "subsection " << name << '\n';
+            print_tree(out, node, indent + "  ");
+            out << indent << "end\n\n";
+          }
+    }
+  } // namespace
+
+
+  void
+  print_documented_parameters(std::ostream                   &out,
+                              const dealii::ParameterHandler &prm)
+  {
+    std::stringstream json;
+    prm.print_parameters(json, dealii::ParameterHandler::JSON);
+    boost::property_tree::ptree tree;
+    boost::property_tree::read_json(json, tree);
+    print_tree(out, tree, "");
   }
 
 

@@ -113,7 +113,7 @@ namespace cases
   {
     ParameterHandler prm;
     declare_scene(prm, 1, 1);
-    prm.print_parameters(out, ParameterHandler::PRM);
+    print_documented_parameters(out, prm);
   }
 
 

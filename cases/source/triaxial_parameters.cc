@@ -432,6 +432,6 @@ namespace cases
   {
     ParameterHandler prm;
     declare(prm, default_materials);
-    prm.print_parameters(out, ParameterHandler::PRM);
+    print_documented_parameters(out, prm);
   }
 } // namespace cases

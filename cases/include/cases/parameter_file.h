@@ -50,6 +50,16 @@ namespace cases
   std::string
   parameters_as_text(const dealii::ParameterHandler &prm);
 
+  /**
+   * Every declared entry as a commented .prm listing: its documentation
+   * (unit and meaning), the allowed values, and `set name = default`. This
+   * is what `demfem <command> --print-parameters` prints and what the README
+   * reference is generated from.
+   */
+  void
+  print_documented_parameters(std::ostream                   &out,
+                              const dealii::ParameterHandler &prm);
+
   /// `auto` → 0, otherwise a number in [min, max]; errors name the entry.
   double
   parse_auto_or_number(const std::string &text,
