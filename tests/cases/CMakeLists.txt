@@ -5,3 +5,11 @@ add_test(NAME ReadmeParameterReference
   COMMAND ${DEMFEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/update-readme-parameters
           --check ${PROJECT_BINARY_DIR})
 set_tests_properties(ReadmeParameterReference PROPERTIES LABELS case)
+
+# A sweep on 2 MPI ranks gives the serial sweep's results bitwise.
+add_test(NAME MpiSweepMatchesSerial
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh $<TARGET_FILE:demfem>
+          ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/data/small-sweep.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep)
+set_tests_properties(MpiSweepMatchesSerial PROPERTIES LABELS case PROCESSORS 2
+  ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
