@@ -24,6 +24,8 @@ usage:
   demfem sweep FILE.prm [--output DIR]   the amplitudes of the file, then the
                                           backbone and the Hardin-Drnevich fit
                                           (mpirun -np K spreads the amplitudes)
+  demfem restart CHECKPOINT              continues a run from its checkpoint
+                                          (DIR/checkpoint.h5)
   demfem scene FILE.prm [--output DIR]   a free DEM scene (particles file, walls)
   demfem <command> --print-parameters     every entry of <command> with its
                                           documentation, unit and range
@@ -92,6 +94,14 @@ main(int argc, char **argv)
           cases::run_scene(cases::read_scene_parameters(file, output));
           return 0;
         }
+      if (command == "restart")
+        {
+          if (file.empty())
+            return fail("demfem restart needs a checkpoint file");
+          cases::install_signal_handlers();
+          cases::restart_triaxial(file);
+          return 0;
+        }
       if (command == "run" || command == "sweep")
         {
           if (print_parameters)
@@ -103,6 +113,7 @@ main(int argc, char **argv)
             return fail("demfem " + command + " needs a parameter file");
           const cases::TriaxialParameters parameters =
             cases::read_triaxial_parameters(file, command == "sweep", output);
+          cases::install_signal_handlers();
           if (command == "run")
             cases::run_triaxial(parameters);
           else
@@ -110,6 +121,11 @@ main(int argc, char **argv)
           return 0;
         }
       return fail("unknown command '" + command + "' (see demfem --help)");
+    }
+  catch (const cases::Interrupted &e)
+    {
+      std::cerr << "demfem: stopped: " << e.what() << '\n';
+      return 130;
     }
   catch (const dem::Error &e)
     {

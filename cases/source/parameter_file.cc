@@ -69,12 +69,12 @@ namespace cases
     std::ifstream in(path, std::ios::binary);
     if (!in)
       throw dem::Error("parameter file '" + path + "' cannot be opened");
-    ParameterFileScan                         scan;
-    std::map<std::string, std::set<unsigned>> indices;
-    std::vector<std::string>                  stack;
-    std::map<std::string, unsigned>           seen; // path/entry → line
-    std::string                               line;
-    unsigned                                  number = 0;
+    ParameterFileScan                             scan;
+    std::map<std::string, std::set<unsigned int>> indices;
+    std::vector<std::string>                      stack;
+    std::map<std::string, unsigned>               seen; // path/entry → line
+    std::string                                   line;
+    unsigned                                      number = 0;
     while (std::getline(in, line))
       {
         ++number;
@@ -154,22 +154,25 @@ namespace cases
     if (!stack.empty())
       throw dem::Error(path + ": subsection '" + stack.back() +
                        "' is not closed with 'end'");
-    for (const auto &[kind, set] : indices)
-      {
-        unsigned expected = 0;
-        for (const unsigned k : set)
-          {
-            if (k != expected)
-              throw dem::Error(path + ": subsection '" + kind + " " +
-                               std::to_string(k) + "' is given but '" + kind +
-                               " " + std::to_string(expected) +
-                               "' is missing (number them from 0 without "
-                               "gaps)");
-            ++expected;
-          }
-        scan.numbered[kind] = expected;
-      }
+    scan.numbered = indices;
+    scan.path     = path;
     return scan;
+  }
+
+
+  void
+  ParameterFileScan::require_contiguous(const std::string &kind,
+                                        const unsigned int with_defaults) const
+  {
+    const auto it = numbered.find(kind);
+    if (it == numbered.end())
+      return;
+    for (unsigned int k = with_defaults; k < count(kind); ++k)
+      if (it->second.count(k) == 0)
+        throw dem::Error(path + ": subsection '" + kind + " " +
+                         std::to_string(count(kind) - 1) + "' is given but '" +
+                         kind + " " + std::to_string(k) +
+                         "' is missing (number them from 0 without gaps)");
   }
 
 

@@ -1,3 +1,4 @@
+#include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <cases/atomic_file.h>
@@ -66,12 +67,14 @@ namespace cases
 
 
   SceneParameters
-  read_scene_parameters(const std::string &parameter_file,
-                        const std::string &output_directory)
+  parse_scene_parameters(const std::string &parameter_file,
+                         const std::string &output_directory)
   {
-    const ParameterFileScan scan        = scan_parameter_file(parameter_file);
-    const unsigned int      n_materials = std::max(1u, scan.count("material"));
-    ParameterHandler        prm;
+    const ParameterFileScan scan = scan_parameter_file(parameter_file);
+    scan.require_contiguous("material", 1);
+    scan.require_contiguous("wall");
+    const unsigned int n_materials = std::max(1u, scan.count("material"));
+    ParameterHandler   prm;
     declare_scene(prm, n_materials, scan.count("wall"));
     parse_parameter_file(prm, parameter_file);
 
@@ -106,6 +109,29 @@ namespace cases
     p.parameters_text = parameters_as_text(prm);
     return p;
   }
+
+
+  SceneParameters
+  read_scene_parameters(const std::string &parameter_file,
+                        const std::string &output_directory)
+  {
+    // A value the pattern admits but get_double() cannot convert (1e-400)
+    // comes as a deal.II exception: make it a dem::Error too.
+    try
+      {
+        return parse_scene_parameters(parameter_file, output_directory);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        std::ostringstream info;
+        e.print_info(info);
+        std::string message;
+        for (const char c : info.str())
+          message += (c == '\n') ? ' ' : c;
+        throw dem::Error("parameter file '" + parameter_file + "': " + message);
+      }
+  }
+
 
 
   void

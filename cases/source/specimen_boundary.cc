@@ -1,6 +1,9 @@
 #include <cases/specimen_boundary.h>
 #include <dem/exceptions.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace cases
 {
   const char *
@@ -74,15 +77,36 @@ namespace cases
             w[rigid_walls::top], targets.pressure * m.width(), dt));
           break;
         case Phase::cyclic:
-          // Reach the prescribed position exactly at the end of the step.
-          w[rigid_walls::top].set_velocity(
-            {0, (targets.top_position - m.top) / dt});
-          break;
+          {
+            // Reach the prescribed position exactly at the end of the step.
+            if (std::isnan(cyclic_top))
+              cyclic_top = m.top;
+            const double target =
+              cyclic_top - targets.lowering(system.time() + dt);
+            w[rigid_walls::top].set_velocity({0, (target - m.top) / dt});
+            break;
+          }
       }
     w[rigid_walls::left].set_velocity(servo[1].velocity(
       w[rigid_walls::left], targets.pressure * m.height(), dt));
     w[rigid_walls::right].set_velocity(servo[2].velocity(
       w[rigid_walls::right], targets.pressure * m.height(), dt));
+  }
+
+
+  void
+  RigidBoundary::prepare_consolidation(dem::System &system)
+  {
+    const dem::ParticleStore &s = system.particles();
+    double highest              = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < s.size(); ++i)
+      highest = std::max(highest, s.y[i] + s.radius[i]);
+    dem::Wall &top = system.walls()[rigid_walls::top];
+    if (top.points[0].y > highest)
+      {
+        top.translate({0, highest - top.points[0].y});
+        system.refresh();
+      }
   }
 
 
@@ -111,6 +135,47 @@ namespace cases
     m.right_force     = w[rigid_walls::right].force.x;
     m.load_cell_force = m.bottom_force;
     return m;
+  }
+
+
+  void
+  RigidBoundary::save(dem::Checkpoint &checkpoint) const
+  {
+    for (std::size_t k = 0; k < servo.size(); ++k)
+      {
+        const std::string name    = "rigid servo " + std::to_string(k);
+        checkpoint.reals[name]    = servo[k].samples();
+        checkpoint.integers[name] = {servo[k].next_sample(),
+                                     servo[k].filled_samples()};
+      }
+    checkpoint.reals["rigid cyclic top"] = {cyclic_top};
+  }
+
+
+  void
+  RigidBoundary::restore(const dem::Checkpoint &checkpoint)
+  {
+    auto find = [&](const auto &map, const std::string &name) {
+      const auto it = map.find(name);
+      if (it == map.end())
+        throw dem::Error("checkpoint: '" + name + "' is missing");
+      return it->second;
+    };
+    for (std::size_t k = 0; k < servo.size(); ++k)
+      {
+        const std::string name = "rigid servo " + std::to_string(k);
+        const std::vector<std::uint64_t> counters =
+          find(checkpoint.integers, name);
+        if (counters.size() != 2)
+          throw dem::Error("checkpoint: '" + name + "' is malformed");
+        servo[k].restore(find(checkpoint.reals, name),
+                         counters[0],
+                         counters[1]);
+      }
+    const std::vector<double> top = find(checkpoint.reals, "rigid cyclic top");
+    if (top.size() != 1)
+      throw dem::Error("checkpoint: 'rigid/cyclic top' is malformed");
+    cyclic_top = top[0];
   }
 
 

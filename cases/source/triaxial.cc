@@ -1,4 +1,7 @@
 #include <cases/atomic_file.h>
+#ifdef DEMFEM_WITH_COUPLING
+#  include <cases/elastic_boundary.h>
+#endif
 #include <cases/particle_file.h>
 #include <cases/run_support.h>
 #include <cases/triaxial.h>
@@ -128,7 +131,9 @@ namespace cases
 
 
   SpecimenState::SpecimenState(const SpecimenState &other)
-    : system(other.system)
+    : cursor(other.cursor)
+    , after_step(other.after_step)
+    , system(other.system)
     , boundary(other.boundary->clone())
     , history(other.history)
     , reference_width(other.reference_width)
@@ -138,6 +143,27 @@ namespace cases
     , initial_energy(other.initial_energy)
     , consolidation_time(other.consolidation_time)
   {}
+
+
+  SpecimenState &
+  SpecimenState::operator=(const SpecimenState &other)
+  {
+    if (this != &other)
+      {
+        cursor             = other.cursor;
+        after_step         = other.after_step;
+        system             = other.system;
+        boundary           = other.boundary->clone();
+        history            = other.history;
+        reference_width    = other.reference_width;
+        reference_height   = other.reference_height;
+        reference_top      = other.reference_top;
+        input_work         = other.input_work;
+        initial_energy     = other.initial_energy;
+        consolidation_time = other.consolidation_time;
+      }
+    return *this;
+  }
 
 
   SpecimenState
@@ -183,10 +209,9 @@ namespace cases
         top                     = h + r;
       }
 
-    if (p.boundary.boundary != "rigid")
-      throw dem::Error("boundary = " + p.boundary.boundary +
-                       " is not available in this build (allowed: rigid)");
-    // The walls reach 4 r beyond the corners (they move by far less).
+    // Every specimen settles in the rigid box; the elastic frame takes over
+    // the settled specimen (take_over_settled_specimen). The walls reach
+    // 4 r beyond the corners (they move by far less).
     dem::System          system(std::move(particles),
                        p.materials,
                        RigidBoundary::box_walls(L,
@@ -207,6 +232,42 @@ namespace cases
     state.reference_top         = m.top;
     state.initial_energy        = grain_energy(state.system);
     return state;
+  }
+
+
+  void
+  take_over_settled_specimen(SpecimenState &state, const TriaxialParameters &p)
+  {
+    if (p.boundary.boundary == "rigid")
+      return;
+#ifndef DEMFEM_WITH_COUPLING
+    throw dem::Error("boundary = elastic is not available in this build (it "
+                     "was configured without the coupling module)");
+#else
+    // The frame fits the settled specimen: its inner faces lie where the
+    // rigid box's bottom and sides are, its top face on the highest grain.
+    const BoundaryMeasurement m = state.boundary->measure(state.system);
+    const dem::ParticleStore &s = state.system.particles();
+    double highest              = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < s.size(); ++i)
+      highest = std::max(highest, s.y[i] + s.radius[i]);
+    auto boundary =
+      std::make_unique<ElasticBoundary>(p, m.width(), highest - m.bottom);
+    dem::ParticleStore particles = s;
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      {
+        particles.x[i] -= m.left;
+        particles.y[i] -= m.bottom;
+      }
+    const double time = state.system.time();
+    dem::System  system(std::move(particles),
+                       p.materials,
+                       boundary->walls(),
+                       p.system);
+    system.set_time(time);
+    state.system   = std::move(system);
+    state.boundary = std::move(boundary);
+#endif
   }
 
 
@@ -260,115 +321,163 @@ namespace cases
   }
 
 
+  namespace
+  {
+    /// One protocol step: the boundary's motion, the DEM step, the row of
+    /// history when it is due, then the run's hook (checkpoints, signals).
+    void
+    protocol_step(SpecimenState            &state,
+                  const LoadTargets        &targets,
+                  const TriaxialParameters &p)
+    {
+      advance(state, targets);
+      dem::System &system = state.system;
+      if (system.time() >= state.cursor.next_sample - 0.5 * system.time_step())
+        {
+          state.history.push_back(measure(state, state.cursor.phase));
+          state.cursor.next_sample += p.period() / p.cyclic.samples_per_cycle;
+        }
+      if (state.after_step)
+        state.after_step(state);
+    }
+
+    /// The pressure of the consolidation at time t: a ramp from 0 to p.
+    double
+    ramped_pressure(const ConsolidationParameters &c,
+                    const double                   start,
+                    const double                   t)
+    {
+      return c.confining_pressure *
+             (c.pressure_ramp > 0 ?
+                std::min(1.0, (t - start) / c.pressure_ramp) :
+                1.0);
+    }
+
+    /// s(t) of the cyclic phase (§2.6 item 3).
+    std::function<double(double)>
+    lowering(const TriaxialParameters &p,
+             const double              amplitude,
+             const double              t0)
+    {
+      const double omega = p.angular_frequency(), phi0 = p.cyclic.phase;
+      return [amplitude, omega, t0, phi0](const double t) {
+        return amplitude * (1.0 + std::sin(omega * (t - t0) + phi0));
+      };
+    }
+  } // namespace
+
+
   void
   settle_and_consolidate(SpecimenState            &state,
                          const TriaxialParameters &p,
                          const std::string        &directory)
   {
-    const ConsolidationParameters &c      = p.consolidation;
-    dem::System                   &system = state.system;
-    const double                   dt     = system.time_step();
-    const double sample      = p.period() / p.cyclic.samples_per_cycle;
-    double       next_sample = system.time();
-    auto         record      = [&](const Phase phase) {
-      if (system.time() >= next_sample - 0.5 * dt)
-        {
-          state.history.push_back(measure(state, phase));
-          next_sample += sample;
-        }
-    };
-    const std::uint64_t check_interval = 50;
-
-    system.set_velocity_damping(c.damping);
+    const ConsolidationParameters &c              = p.consolidation;
+    dem::System                   &system         = state.system;
+    RunCursor                     &cursor         = state.cursor;
+    const std::uint64_t            check_interval = 50;
 
     // 1. Settling under gravity with the walls fixed (§2.6 item 1).
-    {
-      LoadTargets targets;
-      targets.phase = Phase::settle;
-      Progress     progress("settle", 0, c.settling_time);
-      const double end = system.time() + c.settling_time;
-      while (system.time() < end - 0.5 * dt)
-        {
-          advance(state, targets);
-          record(Phase::settle);
-          progress.update(system.time());
-          if (system.step_count() % check_interval == 0 &&
-              system.unbalanced_force_ratio() < c.unbalanced_force_ratio)
-            break;
-        }
-    }
-
-    // 2. Consolidation: the top descends onto the grains, then the servos
-    //    hold p on every face until equilibrium (§2.6 item 2).
-    {
-      double highest              = -std::numeric_limits<double>::infinity();
-      const dem::ParticleStore &s = system.particles();
-      for (std::size_t i = 0; i < s.size(); ++i)
-        highest = std::max(highest, s.y[i] + s.radius[i]);
-      dem::Wall &top = system.walls()[rigid_walls::top];
-      if (top.points[0].y > highest)
-        {
-          top.translate({0, highest - top.points[0].y});
-          system.refresh();
-        }
-    }
-    LoadTargets targets;
-    targets.phase      = Phase::consolidate;
-    targets.pressure   = c.confining_pressure;
-    const double start = system.time();
-    const double p_ref = std::max(c.confining_pressure, 1e-300);
-    Progress     progress("consolidate", start, start + c.time_limit);
-    while (true)
+    if (cursor.phase == Phase::settle)
       {
-        advance(state, targets);
-        record(Phase::consolidate);
-        progress.update(system.time());
-        if (system.step_count() % check_interval != 0)
-          continue;
-        const BoundaryMeasurement m = state.boundary->measure(system);
-        const double              top_error =
-          std::abs(m.top_force / m.width() - c.confining_pressure) / p_ref;
-        const double left_error =
-          std::abs(m.left_force / m.height() - c.confining_pressure) / p_ref;
-        const double right_error =
-          std::abs(m.right_force / m.height() - c.confining_pressure) / p_ref;
-        const double        ufr = system.unbalanced_force_ratio();
-        const dem::Energies e   = system.energies();
-        const double        ke  = e.elastic > 0 ? e.kinetic() / e.elastic : 1.0;
-        const double        stress_error =
-          c.confining_pressure > 0 ?
-                   std::max({top_error, left_error, right_error}) :
-                   0.0;
-        if (stress_error < c.stress_tolerance &&
-            ufr < c.unbalanced_force_ratio && ke < c.kinetic_energy_ratio)
-          break;
-        if (system.time() - start > c.time_limit)
-          throw dem::Error(
-            "consolidation did not converge within the time limit of " +
-            format(c.time_limit) + " s: wall stress error " +
-            format(stress_error) + " (tolerance " + format(c.stress_tolerance) +
-            "), unbalanced force ratio " + format(ufr) + " (threshold " +
-            format(c.unbalanced_force_ratio) + "), kinetic/elastic energy " +
-            format(ke) + " (threshold " + format(c.kinetic_energy_ratio) +
-            "). Raise 'consolidation/time limit', relax the thresholds, or "
-            "check the servo settings and the particle damping.");
+        system.set_velocity_damping(c.damping);
+        LoadTargets targets;
+        targets.phase    = Phase::settle;
+        const double end = cursor.phase_start + c.settling_time;
+        Progress     progress("settle", cursor.phase_start, end);
+        while (system.time() < end - 0.5 * system.time_step())
+          {
+            protocol_step(state, targets, p);
+            progress.update(system.time());
+            if (system.step_count() % check_interval == 0 &&
+                system.unbalanced_force_ratio() < c.unbalanced_force_ratio)
+              break;
+          }
+        cursor.phase       = Phase::consolidate;
+        cursor.phase_start = system.time();
       }
-    progress.finish();
-    system.set_velocity_damping(0);
-    state.history.push_back(measure(state, Phase::consolidate));
 
-    // The strains of the cyclic phase are measured from here.
-    const BoundaryMeasurement m = state.boundary->measure(system);
-    state.reference_width       = m.width();
-    state.reference_height      = m.height();
-    state.reference_top         = m.top;
-    state.consolidation_time    = system.time();
-    if (p.snapshots && !directory.empty())
-      picture(system,
-              directory,
-              "specimen_consolidated",
-              "after consolidation, p = " + format(c.confining_pressure) +
-                " Pa");
+    // 2. Consolidation: the boundary takes over the settled specimen (the
+    //    rigid top descends onto the grains; the elastic frame is fitted
+    //    around them), p rises over the ramp, and the boundary holds it on
+    //    every face until equilibrium (§2.6 item 2).
+    if (cursor.phase == Phase::consolidate && !cursor.done)
+      {
+        if (!cursor.taken_over)
+          {
+            take_over_settled_specimen(state, p);
+            state.boundary->prepare_consolidation(system);
+            cursor.taken_over = true;
+          }
+        system.set_velocity_damping(c.damping);
+        LoadTargets targets;
+        targets.phase      = Phase::consolidate;
+        const double start = cursor.phase_start;
+        const double p_ref = std::max(c.confining_pressure, 1e-300);
+        Progress     progress("consolidate", start, start + c.time_limit);
+        while (true)
+          {
+            targets.pressure = ramped_pressure(c, start, system.time());
+            protocol_step(state, targets, p);
+            progress.update(system.time());
+            if (system.step_count() % check_interval != 0)
+              continue;
+            const BoundaryMeasurement m = state.boundary->measure(system);
+            const double              top_error =
+              std::abs(m.top_force / m.width() - c.confining_pressure) / p_ref;
+            const double left_error =
+              std::abs(m.left_force / m.height() - c.confining_pressure) /
+              p_ref;
+            const double right_error =
+              std::abs(m.right_force / m.height() - c.confining_pressure) /
+              p_ref;
+            const double        ufr = system.unbalanced_force_ratio();
+            const dem::Energies e   = system.energies();
+            const double ke = e.elastic > 0 ? e.kinetic() / e.elastic : 1.0;
+            const double stress_error =
+              c.confining_pressure > 0 ?
+                std::max({top_error, left_error, right_error}) :
+                0.0;
+            if (system.time() - start >= c.pressure_ramp &&
+                stress_error < c.stress_tolerance &&
+                ufr < c.unbalanced_force_ratio && ke < c.kinetic_energy_ratio)
+              break;
+            if (system.time() - start > c.time_limit)
+              throw dem::Error(
+                "consolidation did not converge within the time limit of " +
+                format(c.time_limit) + " s: wall stress error " +
+                format(stress_error) + " (tolerance " +
+                format(c.stress_tolerance) + "), unbalanced force ratio " +
+                format(ufr) + " (threshold " +
+                format(c.unbalanced_force_ratio) +
+                "), kinetic/elastic energy " + format(ke) + " (threshold " +
+                format(c.kinetic_energy_ratio) +
+                "). Raise 'consolidation/time limit', relax the thresholds, "
+                "or check the servo settings and the particle damping.");
+          }
+        progress.finish();
+        system.set_velocity_damping(0);
+        state.history.push_back(measure(state, Phase::consolidate));
+
+        // The strains of the cyclic phase are measured from here.
+        const BoundaryMeasurement m = state.boundary->measure(system);
+        state.reference_width       = m.width();
+        state.reference_height      = m.height();
+        state.reference_top         = m.top;
+        state.consolidation_time    = system.time();
+        cursor.done                 = true;
+        if (p.snapshots && !directory.empty())
+          {
+            picture(system,
+                    directory,
+                    "specimen_consolidated",
+                    "after consolidation, p = " + format(c.confining_pressure) +
+                      " Pa");
+            state.boundary->write_fields(directory + "/frame_consolidated",
+                                         0,
+                                         system.time());
+          }
+      }
   }
 
 
@@ -380,62 +489,64 @@ namespace cases
   {
     const auto     wall_start = std::chrono::steady_clock::now();
     dem::System   &system     = state.system;
-    const double   dt         = system.time_step();
+    RunCursor     &cursor     = state.cursor;
     const double   omega      = p.angular_frequency();
     const double   period     = p.period();
     const double   t0         = state.consolidation_time;
-    const double   phi0       = p.cyclic.phase;
     const unsigned n          = p.cyclic.cycles;
     const double   t_end      = t0 + n * period;
-    const double   sample     = period / p.cyclic.samples_per_cycle;
+    if (!cursor.cycling)
+      {
+        cursor.phase       = Phase::cyclic;
+        cursor.cycling     = true;
+        cursor.done        = false;
+        cursor.phase_start = t0;
+        cursor.amplitude   = amplitude;
+        cursor.next_sample = t0 + period / p.cyclic.samples_per_cycle;
+      }
     // The last cycle's peak of s(t): ω τ + φ0 = π/2 (mod 2π).
-    double peak = std::fmod(M_PI / 2 - phi0, 2 * M_PI);
+    double peak = std::fmod(M_PI / 2 - p.cyclic.phase, 2 * M_PI);
     if (peak < 0)
       peak += 2 * M_PI;
-    const double t_peak     = t0 + (n - 1) * period + peak / omega;
-    bool         peak_taken = false;
+    const double t_peak = t0 + (n - 1) * period + peak / omega;
 
     LoadTargets targets;
     targets.phase    = Phase::cyclic;
     targets.pressure = p.consolidation.confining_pressure;
-    // §2.6 item 3: s(t) = s0 (1 + sin(ω t + φ0)) from the consolidated top.
-    auto top_at = [&](const double t) {
-      return state.reference_top -
-             amplitude * (1.0 + std::sin(omega * (t - t0) + phi0));
-    };
-    // A jump at t0 (φ0 ≠ −π/2) is applied as a first step.
-    double   next_sample = t0 + sample;
+    targets.lowering = lowering(p, cursor.amplitude, t0);
     Progress progress("cyclic s0 = " + format(amplitude), t0, t_end);
-    while (system.time() < t_end - 0.5 * dt)
+    while (system.time() < t_end - 0.5 * system.time_step())
       {
-        targets.top_position = top_at(system.time() + dt);
-        advance(state, targets);
-        if (system.time() >= next_sample - 0.5 * dt)
+        protocol_step(state, targets, p);
+        if (!cursor.peak_taken &&
+            system.time() >= t_peak - 0.5 * system.time_step())
           {
-            state.history.push_back(measure(state, Phase::cyclic));
-            next_sample += sample;
-          }
-        if (!peak_taken && system.time() >= t_peak - 0.5 * dt)
-          {
-            peak_taken = true;
+            cursor.peak_taken = true;
             if (p.snapshots)
-              picture(system,
-                      directory,
-                      "specimen_peak",
-                      "peak load, s0 = " + format(amplitude) + " m");
+              {
+                picture(system,
+                        directory,
+                        "specimen_peak",
+                        "peak load, s0 = " + format(amplitude) + " m");
+                state.boundary->write_fields(directory + "/frame_peak",
+                                             0,
+                                             system.time());
+              }
           }
         progress.update(system.time());
       }
     progress.finish();
+    cursor.done = true;
 
-    // Loops of the cyclic phase (§2.6 items 5–6).
-    CyclicSeries series;
-    series.time.push_back(t0);
-    series.axial_strain.push_back(0);
+    // Loops of the cyclic phase (§2.6 items 5–6), from the consolidated
+    // state at t0 on.
+    CyclicSeries      series;
     const HistoryRow *start = nullptr;
     for (const HistoryRow &r : state.history)
       if (r.phase == Phase::consolidate)
         start = &r;
+    series.time.push_back(t0);
+    series.axial_strain.push_back(0);
     series.deviator_stress.push_back(start ? start->deviator_stress : 0);
     series.lateral_strain.push_back(0);
     for (const HistoryRow &r : state.history)
@@ -484,8 +595,7 @@ namespace cases
         << "  \"consolidated_height\": " << json_number(state.reference_height)
         << ",\n"
         << "  \"particles\": " << system.particles().size() << ",\n"
-        << "  \"time_step\": " << json_number(dt) << ",\n"
-        << "  \"steps\": " << system.step_count() << ",\n"
+        << "  \"time_step\": " << json_number(system.time_step()) << ",\n"
         << "  \"wall_seconds\": " << json_number(result.wall_seconds)
         << "\n}\n";
       file.commit();
@@ -493,38 +603,6 @@ namespace cases
     run_plot("plot_loops.py",
              {directory, "--output", directory + "/loops.png"});
     return result;
-  }
-
-
-  void
-  run_triaxial(const TriaxialParameters &p)
-  {
-    SpecimenState state = build_specimen(p);
-    prepare_output_directory(p.output_directory);
-    say("run: " + std::to_string(state.system.particles().size()) +
-        " particles, time step " + format(state.system.time_step()) +
-        " s (stable " + format(state.system.time_step_limits().stable()) +
-        " s), " + state.boundary->name() + " boundary");
-    try
-      {
-        settle_and_consolidate(state, p, p.output_directory);
-      }
-    catch (const dem::Error &)
-      {
-        // Keep what was measured, for the diagnosis.
-        write_history(p.output_directory + "/history.csv", state.history);
-        throw;
-      }
-    say("run: consolidated at t = " + format(state.system.time()) +
-        " s, L0 = " + format(state.reference_width) +
-        " m, h0 = " + format(state.reference_height) + " m");
-    const CyclicResult r =
-      run_cyclic(state, p.cyclic.amplitude, p, p.output_directory);
-    say("run: s0 = " + format(r.amplitude) + " m: strain amplitude " +
-        format(r.backbone.strain_amplitude) + ", stress amplitude " +
-        format(r.backbone.stress_amplitude) + " Pa, damping ratio " +
-        format(r.backbone.damping_ratio) + "; results in " +
-        p.output_directory);
   }
 
 

@@ -1,3 +1,4 @@
+#include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <cases/dem_parameters.h>
@@ -15,7 +16,7 @@ namespace cases
 
   namespace
   {
-    constexpr unsigned int default_materials = 3;
+    constexpr unsigned int default_materials = 5;
 
     void
     declare(ParameterHandler &prm, const unsigned int n_materials)
@@ -119,6 +120,49 @@ namespace cases
                         "servo.");
       prm.leave_subsection();
 
+      prm.enter_subsection("elastic frame");
+      prm.declare_entry("platen material",
+                        "3",
+                        Patterns::Integer(0),
+                        "Material of the platens: its E, nu, rho make the FE "
+                        "platens and it is the DEM material of their faces.");
+      prm.declare_entry("membrane material",
+                        "4",
+                        Patterns::Integer(0),
+                        "Material of the membranes (FE and DEM, as above).");
+      prm.declare_entry("platen thickness",
+                        "0.01",
+                        Patterns::Double(1e-9),
+                        "t_p in m.");
+      prm.declare_entry("membrane thickness",
+                        "0.001",
+                        Patterns::Double(1e-9),
+                        "t_m in m.");
+      prm.declare_entry("element length",
+                        "auto",
+                        Patterns::Anything(),
+                        "Largest element length along the faces the grains "
+                        "touch, in m, or auto = the particle radius.");
+      prm.declare_entry("degree",
+                        "2",
+                        Patterns::Integer(1, 4),
+                        "Polynomial degree of the elements (2: no locking of "
+                        "the nearly incompressible membrane).");
+      prm.declare_entry("rayleigh mass",
+                        "0",
+                        Patterns::Double(0),
+                        "alpha_M of the Rayleigh damping C = alpha_M M + "
+                        "alpha_K K, in 1/s.");
+      prm.declare_entry("rayleigh stiffness",
+                        "0",
+                        Patterns::Double(0),
+                        "alpha_K of the Rayleigh damping, in s.");
+      prm.declare_entry("sub steps",
+                        "auto",
+                        Patterns::Anything(),
+                        "DEM steps per FE step m (>= 1), or auto.");
+      prm.leave_subsection();
+
       prm.enter_subsection("consolidation");
       prm.declare_entry("confining pressure",
                         "1e5",
@@ -154,6 +198,11 @@ namespace cases
                         "only, to bring the specimen to rest sooner (useful "
                         "with restitution near 1); 0 = none. The cyclic phase "
                         "is never damped this way.");
+      prm.declare_entry("pressure ramp",
+                        "0.01",
+                        Patterns::Double(0),
+                        "The pressure rises linearly from 0 to p over this "
+                        "time (s) at the start of consolidation.");
       prm.declare_entry("time limit",
                         "1",
                         Patterns::Double(1e-9),
@@ -233,19 +282,40 @@ namespace cases
                         Patterns::Bool(),
                         "Pictures of the specimen after consolidation and at "
                         "peak load.");
+      prm.declare_entry("checkpoint interval",
+                        "0",
+                        Patterns::Double(0),
+                        "Write checkpoint.h5 every this much simulated time "
+                        "(s; 0: never). demfem restart continues from it.");
+      prm.declare_entry("checkpoint wall interval",
+                        "600",
+                        Patterns::Double(0),
+                        "Write checkpoint.h5 every this much wall-clock time "
+                        "(s; 0: never).");
       prm.leave_subsection();
 
       declare_contact_parameters(prm);
       declare_numerics_parameters(prm);
-      // Materials 0 and 1 default to a quartz-like grain, 2 to steel.
+      // Materials 0 and 1 default to a quartz-like grain, 2 and 3 to steel
+      // (rigid walls, platens), 4 to latex (membrane).
       dem::Material steel;
       steel.density       = 7850;
       steel.young_modulus = 2e11;
       steel.poisson_ratio = 0.3;
       steel.friction      = 0.3;
       steel.restitution   = 0.9;
+      dem::Material latex;
+      latex.density       = 930;
+      latex.young_modulus = 1.4e6;
+      latex.poisson_ratio = 0.49;
+      latex.friction      = 0.5;
+      latex.restitution   = 0.5;
       for (unsigned int k = 0; k < n_materials; ++k)
-        declare_material(prm, k, k == 2 ? steel : dem::Material{});
+        declare_material(prm,
+                         k,
+                         k == 2 || k == 3 ? steel :
+                         k == 4           ? latex :
+                                            dem::Material{});
     }
 
     std::string
@@ -275,12 +345,13 @@ namespace cases
 
 
   TriaxialParameters
-  read_triaxial_parameters(const std::string &parameter_file,
-                           const bool         sweep,
-                           const std::string &output_directory)
+  parse_triaxial_parameters(const std::string &parameter_file,
+                            const bool         sweep,
+                            const std::string &output_directory)
   {
     const ParameterFileScan scan = scan_parameter_file(parameter_file);
-    const unsigned int      n_materials =
+    scan.require_contiguous("material", default_materials);
+    const unsigned int n_materials =
       std::max(default_materials, scan.count("material"));
     ParameterHandler prm;
     declare(prm, n_materials);
@@ -334,11 +405,37 @@ namespace cases
     b.servo.window =
       static_cast<unsigned>(prm.get_integer("servo averaging window"));
     prm.leave_subsection();
+    ElasticFrameParameters &f = p.frame;
+    prm.enter_subsection("elastic frame");
+    f.platen_material =
+      static_cast<unsigned>(prm.get_integer("platen material"));
+    f.membrane_material =
+      static_cast<unsigned>(prm.get_integer("membrane material"));
+    f.platen_thickness     = prm.get_double("platen thickness");
+    f.membrane_thickness   = prm.get_double("membrane thickness");
+    f.element_length       = parse_auto_or_number(prm.get("element length"),
+                                            "elastic frame/element length",
+                                            1e-12,
+                                            1e300);
+    f.degree               = static_cast<unsigned>(prm.get_integer("degree"));
+    f.rayleigh_mass        = prm.get_double("rayleigh mass");
+    f.rayleigh_stiffness   = prm.get_double("rayleigh stiffness");
+    const double sub_steps = parse_auto_or_number(prm.get("sub steps"),
+                                                  "elastic frame/sub steps",
+                                                  1,
+                                                  100000);
+    if (sub_steps != std::floor(sub_steps))
+      invalid("elastic frame/sub steps", sub_steps, "a whole number >= 1");
+    f.sub_steps = static_cast<unsigned>(sub_steps);
+    prm.leave_subsection();
+
     for (const auto &[entry, index] :
          {std::pair<const char *, unsigned>{"specimen/disk material",
                                             sp.disk_material},
           {"specimen/ellipse material", sp.ellipse_material},
-          {"boundary/wall material", b.wall_material}})
+          {"boundary/wall material", b.wall_material},
+          {"elastic frame/platen material", f.platen_material},
+          {"elastic frame/membrane material", f.membrane_material}})
       if (index >= n_materials)
         invalid(entry,
                 index,
@@ -354,6 +451,7 @@ namespace cases
     c.stress_tolerance       = prm.get_double("stress tolerance");
     c.time_limit             = prm.get_double("time limit");
     c.damping                = prm.get_double("damping");
+    c.pressure_ramp          = prm.get_double("pressure ramp");
     prm.leave_subsection();
     if (!(c.confining_pressure >= 0))
       invalid("consolidation/confining pressure",
@@ -414,7 +512,9 @@ namespace cases
       output_directory.empty() ? prm.get("output directory") : output_directory;
     if (!output_directory.empty())
       prm.set("output directory", output_directory);
-    p.snapshots = prm.get_bool("snapshots");
+    p.snapshots                = prm.get_bool("snapshots");
+    p.checkpoint_interval      = prm.get_double("checkpoint interval");
+    p.checkpoint_wall_interval = prm.get_double("checkpoint wall interval");
     prm.leave_subsection();
     if (p.output_directory.empty())
       throw dem::Error("entry 'output/output directory' is empty");
@@ -425,6 +525,32 @@ namespace cases
     p.parameters_text = parameters_as_text(prm);
     return p;
   }
+
+
+  TriaxialParameters
+  read_triaxial_parameters(const std::string &parameter_file,
+                           const bool         sweep,
+                           const std::string &output_directory)
+  {
+    // A value the pattern admits but get_double() cannot convert (1e-400)
+    // comes as a deal.II exception: make it a dem::Error too.
+    try
+      {
+        return parse_triaxial_parameters(parameter_file,
+                                         sweep,
+                                         output_directory);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        std::ostringstream info;
+        e.print_info(info);
+        std::string message;
+        for (const char c : info.str())
+          message += (c == '\n') ? ' ' : c;
+        throw dem::Error("parameter file '" + parameter_file + "': " + message);
+      }
+  }
+
 
 
   void

@@ -29,7 +29,7 @@ namespace dem
                 "ParticleStore changed: update the checkpoint tables in "
                 "hdf5_io.cc");
   static_assert(sizeof(SystemState) == sizeof(ParticleStore) +
-                                         16 * sizeof(std::vector<double>) +
+                                         21 * sizeof(std::vector<double>) +
                                          3 * sizeof(std::uint64_t),
                 "SystemState changed: update the checkpoint tables in "
                 "hdf5_io.cc");
@@ -884,7 +884,9 @@ namespace dem
 
     /// The bytes of a regular file; dem::Error naming it otherwise.
     std::vector<unsigned char>
-    read_whole_file(const std::string &path, const std::string &what)
+    read_whole_file(const std::string &path,
+                    const std::string &what,
+                    const std::size_t  limit = static_cast<std::size_t>(-1))
     {
       const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
       if (fd < 0)
@@ -898,9 +900,12 @@ namespace dem
         }
       std::vector<unsigned char> data;
       unsigned char              buffer[1 << 16];
-      while (true)
+      while (data.size() < limit)
         {
-          const ssize_t n = ::read(fd, buffer, sizeof(buffer));
+          const ssize_t n =
+            ::read(fd,
+                   buffer,
+                   std::min<std::size_t>(sizeof(buffer), limit - data.size()));
           if (n < 0 && errno == EINTR)
             continue;
           if (n < 0)
@@ -968,10 +973,11 @@ namespace dem
       return header;
     }
 
-    /// Checks the header and checksum of a checkpoint image.
-    void
-    verify_checkpoint_image(const std::vector<unsigned char> &image,
-                            const std::string                &path)
+    /// The file size and checksum the header of a checkpoint states;
+    /// dem::Error if it has none or a bad one. Needs the first 512 bytes.
+    std::pair<std::uint64_t, std::uint64_t>
+    checkpoint_header_values(const std::vector<unsigned char> &image,
+                             const std::string                &path)
     {
       const std::string where  = "checkpoint '" + path + "'";
       const std::string prefix = std::string(checkpoint_format) + " ";
@@ -1010,6 +1016,16 @@ namespace dem
                         std::to_string(checkpoint_version));
           throw Error(where + " is corrupt (bad header)");
         }
+      return {size, hash};
+    }
+
+    /// Checks the header, the size and the checksum of a checkpoint.
+    void
+    verify_checkpoint_image(const std::vector<unsigned char> &image,
+                            const std::string                &path)
+    {
+      const std::string where = "checkpoint '" + path + "'";
+      const auto [size, hash] = checkpoint_header_values(image, path);
       if (image.size() < size)
         throw Error(where + " is truncated (" + std::to_string(image.size()) +
                     " of " + std::to_string(size) + " bytes)");
@@ -1054,14 +1070,16 @@ namespace dem
       {"reference_x", &SystemState::reference_x},
       {"reference_y", &SystemState::reference_y},
       {"pair_displacement", &SystemState::pair_displacement},
-      {"wall_pair_displacement", &SystemState::wall_pair_displacement}};
+      {"wall_pair_displacement", &SystemState::wall_pair_displacement},
+      {"wall_contact_stiffness", &SystemState::wall_contact_stiffness}};
 
     const StateField<std::uint32_t> state_integers[] = {
       {"pair_i", &SystemState::pair_i},
       {"pair_j", &SystemState::pair_j},
       {"wall_pair_particle", &SystemState::wall_pair_particle},
       {"wall_pair_wall", &SystemState::wall_pair_wall},
-      {"wall_pair_segment", &SystemState::wall_pair_segment}};
+      {"wall_pair_segment", &SystemState::wall_pair_segment},
+      {"wall_n_contacts", &SystemState::wall_n_contacts}};
 
     const StateField<std::uint8_t> state_flags[] = {
       {"pair_touching", &SystemState::pair_touching},
@@ -1069,12 +1087,14 @@ namespace dem
 
     const StateField<Vec2> state_points[] = {
       {"pair_normal", &SystemState::pair_normal},
-      {"wall_pair_normal", &SystemState::wall_pair_normal}};
+      {"wall_pair_normal", &SystemState::wall_pair_normal},
+      {"wall_forces", &SystemState::wall_forces}};
 
     const StateField<std::vector<Vec2>> state_point_lists[] = {
       {"wall_points", &SystemState::wall_points},
       {"wall_velocities", &SystemState::wall_velocities},
-      {"wall_reference_points", &SystemState::wall_reference_points}};
+      {"wall_reference_points", &SystemState::wall_reference_points},
+      {"wall_segment_forces", &SystemState::wall_segment_forces}};
 
     /// The sizes and indices of a state agree with one another.
     void
@@ -1116,6 +1136,13 @@ namespace dem
           (!s.wall_reference_points.empty() &&
            s.wall_reference_points.size() != n_walls))
         fail("wall point, velocity and reference lists differ in length");
+      for (const std::size_t size : {s.wall_forces.size(),
+                                     s.wall_segment_forces.size(),
+                                     s.wall_contact_stiffness.size(),
+                                     s.wall_n_contacts.size(),
+                                     s.wall_contacts.size()})
+        if (size != n_walls && size != 0)
+          fail("the wall results do not match the wall count");
       for (std::size_t w = 0; w < n_walls; ++w)
         if (s.wall_velocities[w].size() != s.wall_points[w].size() ||
             (!s.wall_reference_points.empty() &&
@@ -1185,6 +1212,25 @@ namespace dem
         write_points(state, name, s.*member);
       for (const auto &[name, member] : state_point_lists)
         write_point_lists(state, name, s.*member);
+      // The recorded wall contacts, flattened: per wall a count, per contact
+      // the segment, the particle id and (t, point, force).
+      std::vector<std::uint32_t> counts, segments, ids;
+      std::vector<double>        values;
+      for (const std::vector<WallContact> &contacts : s.wall_contacts)
+        {
+          counts.push_back(static_cast<std::uint32_t>(contacts.size()));
+          for (const WallContact &c : contacts)
+            {
+              segments.push_back(c.segment);
+              ids.push_back(c.particle_id);
+              values.insert(values.end(),
+                            {c.t, c.point.x, c.point.y, c.force.x, c.force.y});
+            }
+        }
+      write_vector(state, "wall_contact_counts", counts);
+      write_vector(state, "wall_contact_segments", segments);
+      write_vector(state, "wall_contact_ids", ids);
+      write_vector(state, "wall_contact_values", values);
     }
 
     SystemState
@@ -1220,6 +1266,33 @@ namespace dem
         s.*member = read_points(r, state, name);
       for (const auto &[name, member] : state_point_lists)
         s.*member = read_point_lists(r, state, name);
+      const auto counts =
+        read_vector<std::uint32_t>(r, state, "wall_contact_counts");
+      const auto segments =
+        read_vector<std::uint32_t>(r, state, "wall_contact_segments");
+      const auto ids = read_vector<std::uint32_t>(r, state, "wall_contact_ids");
+      const auto values = read_vector<double>(r, state, "wall_contact_values");
+      std::size_t total = 0;
+      for (const std::uint32_t n : counts)
+        total += n;
+      if (segments.size() != total || ids.size() != total ||
+          values.size() != 5 * total)
+        r.fail("the recorded wall contacts are inconsistent");
+      std::size_t k = 0;
+      for (const std::uint32_t n : counts)
+        {
+          std::vector<WallContact> contacts(n);
+          for (WallContact &c : contacts)
+            {
+              c.segment     = segments[k];
+              c.particle_id = ids[k];
+              c.t           = values[5 * k];
+              c.point       = {values[5 * k + 1], values[5 * k + 2]};
+              c.force       = {values[5 * k + 3], values[5 * k + 4]};
+              ++k;
+            }
+          s.wall_contacts.push_back(std::move(contacts));
+        }
       check_state_consistency(s, r.where);
       return s;
     }
@@ -1570,8 +1643,15 @@ namespace dem
       const std::vector<unsigned char> image =
         checkpoint_image(path, checkpoint);
       const std::string temporary = path + ".part";
-      write_whole_file(
-        temporary, image.data(), image.size(), true, "checkpoint");
+      try
+        {
+          write_whole_file(
+            temporary, image.data(), image.size(), true, "checkpoint");
+        }
+      catch (const Error &e)
+        {
+          throw Error(std::string(e.what()) + "; '" + path + "' is unchanged");
+        }
 
       // Keep a good checkpoint already there as <path>.previous (by a hard
       // link, so that `path` never disappears; by a copy where links fail).
@@ -1618,6 +1698,18 @@ namespace dem
   read_checkpoint(const std::string &path)
   {
     return guarded("reading checkpoint", path, [&]() {
+      // The header first: a foreign or damaged file is refused before it is
+      // read whole.
+      const std::uint64_t size =
+        checkpoint_header_values(
+          read_whole_file(path, "checkpoint", header_size), path)
+          .first;
+      std::error_code      error;
+      const std::uintmax_t actual = std::filesystem::file_size(path, error);
+      if (!error && actual > size)
+        throw Error("checkpoint '" + path + "' is corrupt (" +
+                    std::to_string(actual) + " bytes, the header says " +
+                    std::to_string(size) + ")");
       return parse_checkpoint(read_whole_file(path, "checkpoint"), path);
     });
   }

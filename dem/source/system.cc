@@ -16,6 +16,9 @@ namespace dem
   namespace
   {
     constexpr double infinity = std::numeric_limits<double>::infinity();
+    /// Coordinates and sizes beyond this (m) are input errors: the cell grid
+    /// and the arithmetic of contacts need a sane range.
+    constexpr double max_coordinate = 1e9;
     /// Loops shorter than this run on one thread (fork/join costs more).
     constexpr std::size_t   parallel_threshold = 4096;
     constexpr std::uint32_t max_particles      = 0x80000000u;
@@ -140,6 +143,11 @@ namespace dem
           if (!std::isfinite(v))
             throw Error(where + ": position, orientation and velocity must "
                                 "be finite numbers");
+        if (!(std::abs(store.x[i]) <= max_coordinate &&
+              std::abs(store.y[i]) <= max_coordinate &&
+              store.semi_major[i] <= max_coordinate))
+          throw Error(where + ": coordinates and sizes must lie within ±" +
+                      to_string(max_coordinate) + " m");
         smallest_radius = std::min(smallest_radius, store.semi_minor[i]);
       }
 
@@ -1060,17 +1068,27 @@ namespace dem
         y_max = std::max(y_max, store.y[i]);
         r_max = std::max(r_max, store.radius[i]);
       }
-    double cell = 2.0 * r_max + skin;
-    auto   dims = [&](const double size) {
-      return std::pair<std::size_t, std::size_t>{
-        static_cast<std::size_t>((x_max - x_min) / size) + 1,
-        static_cast<std::size_t>((y_max - y_min) / size) + 1};
-    };
+    // At most ~4N cells, counted in double so that a particle far away
+    // cannot overflow the cell count.
+    double       cell      = 2.0 * r_max + skin;
+    const double extent_x  = x_max - x_min;
+    const double extent_y  = y_max - y_min;
     const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
-    while (static_cast<double>(dims(cell).first) *
-             static_cast<double>(dims(cell).second) >
-           max_cells)
-      cell *= 1.5;
+    if (!std::isfinite(extent_x) || !std::isfinite(extent_y))
+      throw Error("particle positions are not finite (an unstable run?)");
+    auto cells_of = [&](const double size) {
+      return (std::floor(extent_x / size) + 1.0) *
+             (std::floor(extent_y / size) + 1.0);
+    };
+    if (cells_of(cell) > max_cells)
+      cell *= std::sqrt(cells_of(cell) / max_cells);
+    while (cells_of(cell) > max_cells)
+      cell *= 1.1;
+    auto dims = [&](const double size) {
+      return std::pair<std::size_t, std::size_t>{
+        static_cast<std::size_t>(extent_x / size) + 1,
+        static_cast<std::size_t>(extent_y / size) + 1};
+    };
     const auto [nx, ny]        = dims(cell);
     const std::size_t n_cells  = nx * ny;
     const double      inv_cell = 1.0 / cell;
@@ -1463,6 +1481,11 @@ namespace dem
       {
         state.wall_points.push_back(wall.points);
         state.wall_velocities.push_back(wall.velocities);
+        state.wall_forces.push_back(wall.force);
+        state.wall_segment_forces.push_back(wall.segment_forces);
+        state.wall_contact_stiffness.push_back(wall.contact_stiffness);
+        state.wall_n_contacts.push_back(wall.n_contacts);
+        state.wall_contacts.push_back(wall.contacts);
       }
     state.wall_reference_points  = wall_reference_points;
     state.step_count             = step_count_;
@@ -1495,8 +1518,17 @@ namespace dem
     store = state.particles;
     for (std::size_t w = 0; w < wall_list.size(); ++w)
       {
-        wall_list[w].points     = state.wall_points[w];
-        wall_list[w].velocities = state.wall_velocities[w];
+        Wall &wall      = wall_list[w];
+        wall.points     = state.wall_points[w];
+        wall.velocities = state.wall_velocities[w];
+        if (w < state.wall_forces.size())
+          {
+            wall.force             = state.wall_forces[w];
+            wall.segment_forces    = state.wall_segment_forces[w];
+            wall.contact_stiffness = state.wall_contact_stiffness[w];
+            wall.n_contacts        = state.wall_n_contacts[w];
+            wall.contacts          = state.wall_contacts[w];
+          }
       }
     wall_reference_points     = state.wall_reference_points;
     step_count_               = state.step_count;

@@ -13,3 +13,10 @@ add_test(NAME MpiSweepMatchesSerial
           ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep)
 set_tests_properties(MpiSweepMatchesSerial PROPERTIES LABELS case PROCESSORS 2
   ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
+
+# SIGKILL at random moments, restart, bitwise identical results (rigid).
+add_test(NAME RestartAfterKillRigid
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:demfem>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-rigid.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/restart_rigid 3)
+set_tests_properties(RestartAfterKillRigid PROPERTIES LABELS case)

@@ -296,12 +296,74 @@ namespace
     std::size_t slowest_case = 0;
   };
 
+  /// What a child reports of one input.
+  struct Record
+  {
+    std::uint64_t k;
+    int           outcome;
+    double        seconds;
+  };
+
+  /// Child process: inputs `first`..n-1 in turn (the mutations are
+  /// replayed from the seed so that the sequence is always the same).
+  [[noreturn]] void
+  run_inputs(const std::string                              &seed,
+             const fs::path                                 &path,
+             const std::size_t                               first,
+             const std::size_t                               n,
+             const std::uint64_t                             rng_seed,
+             const std::function<void(std::size_t, bool &)> &parse,
+             const int                                       out)
+  {
+    Mutator mutator(rng_seed);
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        const std::string text = k == 0 ? seed : mutator.mutate(seed);
+        if (k < first)
+          continue;
+        write_text(path, text);
+        ::alarm(10); // a hang ends the child with SIGALRM
+        const auto start   = Clock::now();
+        int        outcome = other_error;
+        try
+          {
+            bool built = false;
+            parse(k, built);
+            outcome = built ? parsed_built : parsed;
+          }
+        catch (const dem::Error &e)
+          {
+            outcome = std::strlen(e.what()) > 10 ? refused : no_explanation;
+          }
+        catch (const std::exception &e)
+          {
+            std::fprintf(stderr,
+                         "mutation %zu: not a dem::Error but %s: %.1500s\n",
+                         k,
+                         typeid(e).name(),
+                         e.what());
+          }
+        catch (...)
+          {
+            std::fprintf(stderr, "mutation %zu: an unknown exception\n", k);
+          }
+        const Record record{
+          k,
+          outcome,
+          std::chrono::duration<double>(Clock::now() - start).count()};
+        if (::write(out, &record, sizeof(record)) != sizeof(record))
+          ::_exit(2);
+      }
+    std::fflush(stderr);
+    ::_exit(0);
+  }
+
   /**
-   * Runs `parse` on `n` mutations of `seed` written to `path`, each in a
-   * child process of its own: a crash or a hang (10 s) is then one failed
-   * input among the others, reported with the input (kept in the test
-   * directory as `<path>.failure-<k>`), not the end of the test. The parent
-   * never runs the readers, so no thread pool is forked.
+   * Runs `parse` on `n` mutations of `seed` written to `path`, in a child
+   * process: a crash or a hang (10 s) is one failed input among the others,
+   * reported with the input (kept as `<path>.failure-<k>`), and a new child
+   * goes on with the next one. The parent never runs the readers (no thread
+   * pool is forked).
    */
   Tally
   fuzz(const std::string                              &name,
@@ -311,14 +373,31 @@ namespace
        const std::uint64_t                             rng_seed,
        const std::function<void(std::size_t, bool &)> &parse)
   {
-    Tally   tally;
-    Mutator mutator(rng_seed);
-    std::fflush(nullptr);
-    for (std::size_t k = 0; k < n; ++k)
+    Tally tally;
+    auto  fail = [&](const std::size_t k, const std::string &what) {
+      ++tally.failed;
+      const std::string kept = path.string() + ".failure-" + std::to_string(k);
+      std::error_code   error;
+      fs::copy_file(path, kept, fs::copy_options::overwrite_existing, error);
+      std::ifstream in(kept, std::ios::binary);
+      std::string   head(600, '\0');
+      in.read(head.data(), static_cast<std::streamsize>(head.size()));
+      head.resize(static_cast<std::size_t>(in.gcount()));
+      ADD_FAILURE() << name << " mutation " << k << ": " << what
+                    << "; the input is in " << kept
+                    << "; its first 600 bytes:\n"
+                    << head;
+    };
+    std::size_t next = 0;
+    while (next < n)
       {
-        const std::string text  = k == 0 ? seed : mutator.mutate(seed);
-        const auto        start = Clock::now();
-        write_text(path, text);
+        int channel[2];
+        if (::pipe(channel) != 0)
+          {
+            ADD_FAILURE() << "pipe failed: " << std::strerror(errno);
+            return tally;
+          }
+        std::fflush(nullptr);
         const pid_t child = ::fork();
         if (child < 0)
           {
@@ -327,75 +406,58 @@ namespace
           }
         if (child == 0)
           {
-            ::alarm(10);
-            int outcome = other_error;
-            try
-              {
-                bool built = false;
-                parse(k, built);
-                outcome = built ? parsed_built : parsed;
-              }
-            catch (const dem::Error &e)
-              {
-                outcome = std::strlen(e.what()) > 10 ? refused : no_explanation;
-              }
-            catch (const std::exception &e)
-              {
-                std::fprintf(stderr,
-                             "not a dem::Error but %s: %.1500s\n",
-                             typeid(e).name(),
-                             e.what());
-              }
-            catch (...)
-              {
-                std::fprintf(stderr, "an exception of unknown type\n");
-              }
-            std::fflush(stderr);
-            ::_exit(outcome);
+            ::close(channel[0]);
+            run_inputs(seed, path, next, n, rng_seed, parse, channel[1]);
           }
+        ::close(channel[1]);
+        Record record;
+        while (true)
+          {
+            const ssize_t got = ::read(channel[0], &record, sizeof(record));
+            if (got < 0 && errno == EINTR)
+              continue;
+            if (got != sizeof(record))
+              break;
+            next = record.k + 1;
+            if (record.seconds > tally.slowest)
+              {
+                tally.slowest      = record.seconds;
+                tally.slowest_case = record.k;
+              }
+            if (record.k == 0)
+              {
+                EXPECT_TRUE(record.outcome == parsed ||
+                            record.outcome == parsed_built)
+                  << name << ": the seed must parse";
+              }
+            if (record.outcome == parsed || record.outcome == parsed_built)
+              {
+                ++tally.parsed;
+                tally.systems += record.outcome == parsed_built;
+              }
+            else if (record.outcome == refused)
+              ++tally.refused;
+            else
+              fail(record.k,
+                   record.outcome == no_explanation ?
+                     "a dem::Error without a message" :
+                     "another exception than dem::Error (message above)");
+          }
+        ::close(channel[0]);
         int status = 0;
         while (::waitpid(child, &status, 0) < 0 && errno == EINTR)
           continue;
-        const double seconds =
-          std::chrono::duration<double>(Clock::now() - start).count();
-        if (seconds > tally.slowest)
-          {
-            tally.slowest      = seconds;
-            tally.slowest_case = k;
-          }
-        const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        if (k == 0)
-          {
-            EXPECT_TRUE(code == parsed || code == parsed_built)
-              << name << ": the seed must parse";
-          }
-        if (code == parsed || code == parsed_built)
-          {
-            ++tally.parsed;
-            tally.systems += code == parsed_built;
-            continue;
-          }
-        if (code == refused)
-          {
-            ++tally.refused;
-            continue;
-          }
-        ++tally.failed;
-        const std::string kept =
-          path.string() + ".failure-" + std::to_string(k);
-        write_text(kept, text);
-        std::string what =
-          code == other_error    ? "another exception than dem::Error" :
-          code == no_explanation ? "a dem::Error without a message" :
-          WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM ?
-                                   "a hang (over 10 s)" :
-          WIFSIGNALED(status) ? "a crash (signal " +
-                                  std::to_string(WTERMSIG(status)) + ")" :
-                                "exit status " + std::to_string(code);
-        ADD_FAILURE() << name << " mutation " << k << ": " << what
-                      << "; the input is in " << kept
-                      << "; its first 600 bytes:\n"
-                      << text.substr(0, 600);
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+          break; // all done
+        // The child died on input `next`.
+        fail(next,
+             WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM ?
+               "a hang (over 10 s)" :
+             WIFSIGNALED(status) ?
+               "a crash (signal " + std::to_string(WTERMSIG(status)) + ")" :
+               "the child exited with status " +
+                 std::to_string(WEXITSTATUS(status)));
+        ++next;
       }
     std::printf("%-18s %6zu inputs: %6zu parsed (%zu systems built), %6zu "
                 "refused, %zu failed; slowest %.3f s (mutation %zu)\n",
@@ -420,7 +482,8 @@ namespace
     FuzzDirectory()
     {
       dir = fs::temp_directory_path() /
-            ("demfem_fuzz_" + std::to_string(::getpid()));
+            ("demfem_fuzz_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
       fs::remove_all(dir);
       fs::create_directories(dir);
     }

@@ -4,6 +4,7 @@
 #include <dem/vec2.h>
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -23,15 +24,28 @@ namespace cases
    */
   struct ParameterFileScan
   {
-    /// Count of `<kind> <k>` subsections per kind, at the top level.
-    std::map<std::string, unsigned int> numbered;
+    /// The indices k of the `<kind> <k>` subsections per kind, at the top
+    /// level.
+    std::map<std::string, std::set<unsigned int>> numbered;
+    std::string                                   path;
 
+    /// One more than the largest index (0 if none).
     unsigned int
     count(const std::string &kind) const
     {
       const auto it = numbered.find(kind);
-      return it == numbered.end() ? 0 : it->second;
+      return it == numbered.end() || it->second.empty() ?
+               0 :
+               *it->second.rbegin() + 1;
     }
+
+    /**
+     * Throws dem::Error if an index below count(kind) is missing, unless the
+     * command has defaults for the first `with_defaults` of them.
+     */
+    void
+    require_contiguous(const std::string &kind,
+                       unsigned int       with_defaults = 0) const;
   };
 
   /// Scans the file; throws dem::Error naming the file and line.

@@ -1,10 +1,13 @@
 #ifndef cases_specimen_boundary_h
 #define cases_specimen_boundary_h
 
+#include <dem/hdf5_io.h>
 #include <dem/servo.h>
 #include <dem/system.h>
 #include <dem/wall.h>
 
+#include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,8 +32,9 @@ namespace cases
     Phase phase = Phase::settle;
     /// Cell pressure p on the sides (and on the top while consolidating).
     double pressure = 0;
-    /// Cyclic phase: where the top face must be at the end of the step.
-    double top_position = 0;
+    /// Cyclic phase: the downward displacement s(t) of the top from where it
+    /// was when the cyclic phase began (t: simulated time).
+    std::function<double(double)> lowering;
   };
 
   /**
@@ -86,6 +90,11 @@ namespace cases
     virtual void
     before_step(dem::System &system, const LoadTargets &targets) = 0;
 
+    /// Called once between settling and consolidation.
+    virtual void
+    prepare_consolidation(dem::System & /*system*/)
+    {}
+
     /// Takes note of the forces of the step just done.
     virtual void
     after_step(dem::System &system) = 0;
@@ -103,6 +112,14 @@ namespace cases
     {
       return 0;
     }
+
+    /// Stores the boundary's own state in a checkpoint ...
+    virtual void
+    save(dem::Checkpoint &checkpoint) const = 0;
+
+    /// ... and takes it back (the walls themselves are in the DEM state).
+    virtual void
+    restore(const dem::Checkpoint &checkpoint) = 0;
 
     /// Writes fields for ParaView (the FE frame), if any.
     virtual void
@@ -153,6 +170,10 @@ namespace cases
     void
     before_step(dem::System &system, const LoadTargets &targets) override;
 
+    /// Lowers the top wall onto the highest grain.
+    void
+    prepare_consolidation(dem::System &system) override;
+
     void
     after_step(dem::System &system) override;
 
@@ -162,12 +183,21 @@ namespace cases
     double
     power(const dem::System &system) const override;
 
+    void
+    save(dem::Checkpoint &checkpoint) const override;
+
+    void
+    restore(const dem::Checkpoint &checkpoint) override;
+
     /// The servos of the top, left and right walls (checkpoints).
     std::vector<dem::WallServo> &
     servos()
     {
       return servo;
     }
+
+    /// Top position at the start of the cyclic phase (NaN before it).
+    double cyclic_top = std::numeric_limits<double>::quiet_NaN();
 
   private:
     std::vector<dem::WallServo> servo; // top, left, right

@@ -6,6 +6,7 @@
 #include <cases/triaxial_parameters.h>
 #include <dem/system.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -67,10 +68,40 @@ namespace cases
    * The specimen with its boundary at some point of the protocol. It can be
    * copied: a sweep runs every amplitude from one consolidated state.
    */
+  /**
+   * Where a protocol run stands, beyond the specimen itself: enough to
+   * continue it from any step (checkpoints).
+   */
+  struct RunCursor
+  {
+    Phase phase = Phase::settle;
+    /// The phase of the cyclic loading has begun (the amplitude is set).
+    bool cycling = false;
+    /// The boundary of the consolidation has taken over the specimen.
+    bool taken_over = false;
+    /// The picture at peak load has been made.
+    bool peak_taken = false;
+    /// Time at which the current phase began.
+    double phase_start = 0;
+    /// Time of the next history row.
+    double next_sample = 0;
+    /// s0 of the cyclic phase.
+    double amplitude = 0;
+    /// The phase is finished (consolidation reached equilibrium, the
+    /// cycles are done).
+    bool done = false;
+  };
+
   struct SpecimenState
   {
     SpecimenState(dem::System system, std::unique_ptr<SpecimenBoundary> b);
     SpecimenState(const SpecimenState &other);
+    SpecimenState &
+    operator=(const SpecimenState &other);
+
+    RunCursor cursor;
+    /// Called after every step (checkpoints, signals); may throw to stop.
+    std::function<void(const SpecimenState &)> after_step;
 
     dem::System                       system;
     std::unique_ptr<SpecimenBoundary> boundary;
@@ -88,6 +119,12 @@ namespace cases
   /// The specimen and its boundary as the parameters describe them.
   SpecimenState
   build_specimen(const TriaxialParameters &parameters);
+
+  /// For the elastic boundary, replaces the rigid box the specimen settled
+  /// in by the FE frame fitted around it (nothing for rigid walls).
+  void
+  take_over_settled_specimen(SpecimenState            &state,
+                             const TriaxialParameters &parameters);
 
   /// Advances one DEM step with the boundary doing what `targets` ask.
   void
@@ -128,8 +165,30 @@ namespace cases
              const std::string        &directory);
 
   /// `demfem run`: one amplitude, everything in the output directory.
+  /// With checkpoints on, the run writes `checkpoint.h5` there.
   void
   run_triaxial(const TriaxialParameters &parameters);
+
+  /**
+   * `demfem restart CHECKPOINT`: continues the run saved in the checkpoint
+   * (its parameters are in it) and writes the same outputs, bitwise, as the
+   * run would have written without the interruption.
+   */
+  void
+  restart_triaxial(const std::string &checkpoint);
+
+  /// Thrown when SIGINT or SIGTERM stopped a run after a final checkpoint.
+  class Interrupted : public std::runtime_error
+  {
+  public:
+    explicit Interrupted(const std::string &message)
+      : std::runtime_error(message)
+    {}
+  };
+
+  /// Installs the SIGINT/SIGTERM handlers that let a run stop cleanly.
+  void
+  install_signal_handlers();
 
   /**
    * `demfem sweep`: one consolidation, then every amplitude (in parallel,

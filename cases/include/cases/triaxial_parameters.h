@@ -66,6 +66,9 @@ namespace cases
     double time_limit             = 1.0;
     /// Velocity damping c (1/s) during settling and consolidation only.
     double damping = 0;
+    /// p rises linearly from 0 over this time at the start of
+    /// consolidation (s).
+    double pressure_ramp = 0.01;
   };
 
   /// Cyclic loading s(t) = s0 (1 + sin(ωt + φ0)) (DESIGN.md §2.6 item 3).
@@ -88,6 +91,26 @@ namespace cases
     unsigned parallel_runs = 0;
   };
 
+  /// The deal.II frame of the elastic boundary (DESIGN.md §2.7).
+  struct ElasticFrameParameters
+  {
+    /// Indices of the platen and membrane materials: their E, ν, ρ make the
+    /// FE body, and they are the DEM materials of the faces (E*, friction,
+    /// restitution).
+    unsigned platen_material    = 3;
+    unsigned membrane_material  = 4;
+    double   platen_thickness   = 0.01;
+    double   membrane_thickness = 0.001;
+    /// Element length along the inner faces; 0 means the particle radius.
+    double   element_length = 0;
+    unsigned degree         = 2;
+    /// Rayleigh damping C = α_M M + α_K K.
+    double rayleigh_mass      = 0;
+    double rayleigh_stiffness = 0;
+    /// DEM steps per FE step m; 0 means the default of the coupler.
+    unsigned sub_steps = 0;
+  };
+
   /// Everything `demfem run`, `sweep` and `compare` read.
   struct TriaxialParameters
   {
@@ -95,6 +118,7 @@ namespace cases
     std::string                output_directory;
     SpecimenParameters         specimen;
     BoundaryParameters         boundary;
+    ElasticFrameParameters     frame;
     ConsolidationParameters    consolidation;
     CyclicParameters           cyclic;
     dem::SystemParameters      system;
@@ -102,6 +126,10 @@ namespace cases
     /// Poisson ratio of the assumed-γ form (1+ν)ε of the analysis.
     double analysis_poisson_ratio = 0.5;
     bool   snapshots              = true;
+    /// Checkpoint every this much simulated time (s; 0: never) and every
+    /// this much wall time (s; 0: never).
+    double checkpoint_interval      = 0;
+    double checkpoint_wall_interval = 600;
     /// Every parameter as used, in .prm form.
     std::string parameters_text;
 

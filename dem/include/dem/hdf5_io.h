@@ -46,7 +46,10 @@ namespace dem
    *
    * The file is a standard HDF5 file (h5dump and h5py read it) whose
    * 512-byte user block holds a text header: the format, the file size and
-   * a 64-bit FNV-1a checksum of everything after the header.
+   * a 64-bit FNV-1a checksum of everything after the header. Inside:
+   * /state/particles/<ParticleStore array>, /state/<SystemState field>
+   * (points as n×2, lists of point lists as `counts` + `points`), and the
+   * groups /reals, /integers and /strings (bytes as uint8) by name.
    *
    * Throws dem::Error if a name is not allowed, the state is inconsistent or
    * the file cannot be written (then nothing on disk has changed).
@@ -101,10 +104,12 @@ namespace dem
    * magnitudes. A third grid `walls` has the wall segments with the wall
    * index and the segment forces.
    *
-   * HDF5 layout: /time; /particles/{position (N×3), id, shape, material,
-   * theta, semi_major, semi_minor, velocity (N×3), angular_velocity,
-   * force (N×3), torque, contact_force}; /outline/{points, connectivity};
-   * /walls/{points, connectivity, wall, force}.
+   * HDF5 layout: /time; /particles/{position (N×3), vertex, id, shape,
+   * material, theta, semi_major, semi_minor, velocity (N×3),
+   * angular_velocity, force (N×3), torque, contact_force};
+   * /outline/{points (24N×3), connectivity (N×24)}; /walls/{points,
+   * connectivity, wall, force}. Checked with ParaView 5.11 (Xdmf3 readers
+   * and the XDMF 2 reader).
    */
   class SnapshotSeries
   {

@@ -111,6 +111,13 @@ namespace dem
     std::vector<double>       wall_pair_displacement;
     std::vector<Vec2>         wall_pair_normal;
     std::vector<std::uint8_t> wall_pair_touching;
+    /// The walls' results of the last force evaluation (a servo or the
+    /// coupling reads them before the next step).
+    std::vector<Vec2>                     wall_forces;
+    std::vector<std::vector<Vec2>>        wall_segment_forces;
+    std::vector<double>                   wall_contact_stiffness;
+    std::vector<std::uint32_t>            wall_n_contacts;
+    std::vector<std::vector<WallContact>> wall_contacts;
   };
 
   /**
@@ -178,6 +185,14 @@ namespace dem
     step_count() const
     {
       return step_count_;
+    }
+
+    /// Restarts the clock at `t` (a System that continues another's run).
+    void
+    set_time(const double t)
+    {
+      start_time  = t;
+      step_count_ = 0;
     }
 
     const TimeStepLimits &

@@ -1,0 +1,93 @@
+#ifndef cases_elastic_boundary_h
+#define cases_elastic_boundary_h
+
+#include <cases/specimen_boundary.h>
+#include <cases/triaxial_parameters.h>
+#include <coupling/frame_coupler.h>
+
+#include <memory>
+
+namespace cases
+{
+  /**
+   * The elastic boundary (DESIGN.md §2.7–2.8): the deal.II frame of platens
+   * and membranes through the coupling layer. The cell pressure acts on the
+   * membranes' outer faces; the top platen is load-controlled at p while
+   * consolidating and then follows the prescribed displacement; the axial
+   * stress is the load cell under the fixed bottom platen.
+   */
+  class ElasticBoundary : public SpecimenBoundary
+  {
+  public:
+    /// A frame around [0, width] × [0, height]; its FE body lives on
+    /// MPI_COMM_SELF (each rank runs whole cases).
+    ElasticBoundary(const TriaxialParameters &parameters,
+                    double                    width,
+                    double                    height);
+
+    ElasticBoundary(const ElasticBoundary &other);
+
+    std::unique_ptr<SpecimenBoundary>
+    clone() const override
+    {
+      return std::make_unique<ElasticBoundary>(*this);
+    }
+
+    std::string
+    name() const override
+    {
+      return "elastic";
+    }
+
+    /// The four faces as DEM walls (bottom, top, left, right).
+    std::vector<dem::Wall>
+    walls() const
+    {
+      return coupler->walls();
+    }
+
+    void
+    before_step(dem::System &system, const LoadTargets &targets) override;
+
+    void
+    after_step(dem::System &system) override;
+
+    BoundaryMeasurement
+    measure(const dem::System &system) const override;
+
+    double
+    power(const dem::System &system) const override;
+
+    double
+    stored_energy() const override;
+
+    void
+    save(dem::Checkpoint &checkpoint) const override;
+
+    void
+    restore(const dem::Checkpoint &checkpoint) override;
+
+    void
+    write_fields(const std::string &directory,
+                 unsigned int       index,
+                 double             time) override;
+
+    coupling::FrameCoupler &
+    frame_coupler()
+    {
+      return *coupler;
+    }
+
+  private:
+    std::unique_ptr<coupling::FrameCoupler> coupler;
+    double                                  applied_pressure = -1;
+    bool                                    cyclic_started   = false;
+    /// The top platen's displacement when the cyclic phase began.
+    double cyclic_start = 0;
+    /// The displacement function is installed in this process (a function
+    /// is not part of a checkpoint: it is rebuilt after a restart).
+    bool function_installed = false;
+  };
+} // namespace cases
+
+#endif
