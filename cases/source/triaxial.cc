@@ -6,6 +6,7 @@
 #include <cases/run_support.h>
 #include <cases/triaxial.h>
 #include <dem/exceptions.h>
+#include <dem/hdf5_io.h>
 #include <dem/specimen.h>
 
 #include <mpi.h>
@@ -120,6 +121,47 @@ namespace cases
           << r.unbalanced_force_ratio << ',' << r.width << ',' << r.height
           << '\n';
     file.commit();
+
+    // The same table in HDF5 beside the CSV (history.h5).
+    dem::HistoryTable        table;
+    std::vector<std::string> phases;
+    for (const HistoryRow &r : rows)
+      phases.push_back(phase_name(r.phase));
+    table.add_text_column("phase", phases);
+    const std::vector<std::pair<const char *, double HistoryRow::*>> columns = {
+      {"time", &HistoryRow::time},
+      {"top_displacement", &HistoryRow::top_displacement},
+      {"axial_strain", &HistoryRow::axial_strain},
+      {"axial_stress", &HistoryRow::axial_stress},
+      {"lateral_strain", &HistoryRow::lateral_strain},
+      {"volumetric_strain", &HistoryRow::volumetric_strain},
+      {"confining_stress", &HistoryRow::confining_stress},
+      {"deviator_stress", &HistoryRow::deviator_stress},
+      {"top_axial_stress", &HistoryRow::top_axial_stress},
+      {"bottom_grain_stress", &HistoryRow::bottom_grain_stress},
+      {"shear_strain", &HistoryRow::shear_strain},
+      {"shear_stress", &HistoryRow::shear_stress},
+      {"love_mean_stress", &HistoryRow::love_mean_stress},
+      {"love_deviator_stress", &HistoryRow::love_deviator_stress},
+      {"kinetic_energy", &HistoryRow::kinetic_energy},
+      {"elastic_energy", &HistoryRow::elastic_energy},
+      {"boundary_energy", &HistoryRow::boundary_energy},
+      {"dissipated_work", &HistoryRow::dissipated_work},
+      {"unbalanced_force_ratio", &HistoryRow::unbalanced_force_ratio},
+      {"width", &HistoryRow::width},
+      {"height", &HistoryRow::height}};
+    for (const auto &[name, member] : columns)
+      {
+        std::vector<double> values;
+        for (const HistoryRow &r : rows)
+          values.push_back(r.*member);
+        table.add_column(name, std::move(values));
+      }
+    const std::string h5 =
+      path.size() > 4 && path.substr(path.size() - 4) == ".csv" ?
+        path.substr(0, path.size() - 4) + ".h5" :
+        path + ".h5";
+    dem::write_history_table(h5, table);
   }
 
 
@@ -514,10 +556,39 @@ namespace cases
     targets.phase    = Phase::cyclic;
     targets.pressure = p.consolidation.confining_pressure;
     targets.lowering = lowering(p, cursor.amplitude, t0);
+    // Snapshots for ParaView: particles.xdmf (HDF5) and the FE fields.
+    const double snapshot_interval =
+      p.snapshots_per_cycle > 0 ? period / p.snapshots_per_cycle : 0.0;
+    dem::SnapshotSeries snapshots(directory, "particles");
+    if (cursor.snapshots > 0)
+      snapshots.resume(system.time());
+    auto snapshot_due = [&]() {
+      return snapshot_interval > 0 &&
+             system.time() >= t0 + cursor.snapshots * snapshot_interval -
+                                0.5 * system.time_step() &&
+             system.time() < t_end + 0.5 * system.time_step();
+    };
+    if (snapshot_due())
+      {
+        snapshots.write(system);
+        state.boundary->write_fields(directory + "/frame",
+                                     static_cast<unsigned>(cursor.snapshots),
+                                     system.time());
+        ++cursor.snapshots;
+      }
     Progress progress("cyclic s0 = " + format(amplitude), t0, t_end);
     while (system.time() < t_end - 0.5 * system.time_step())
       {
         protocol_step(state, targets, p);
+        if (snapshot_due())
+          {
+            snapshots.write(system);
+            state.boundary->write_fields(directory + "/frame",
+                                         static_cast<unsigned>(
+                                           cursor.snapshots),
+                                         system.time());
+            ++cursor.snapshots;
+          }
         if (!cursor.peak_taken &&
             system.time() >= t_peak - 0.5 * system.time_step())
           {

@@ -282,6 +282,11 @@ namespace cases
                         Patterns::Bool(),
                         "Pictures of the specimen after consolidation and at "
                         "peak load.");
+      prm.declare_entry("snapshots per cycle",
+                        "10",
+                        Patterns::Integer(0, 100000),
+                        "HDF5 particle snapshots (particles.xdmf for ParaView) "
+                        "and FE fields per loading cycle; 0: none.");
       prm.declare_entry("checkpoint interval",
                         "0",
                         Patterns::Double(0),
@@ -512,7 +517,9 @@ namespace cases
       output_directory.empty() ? prm.get("output directory") : output_directory;
     if (!output_directory.empty())
       prm.set("output directory", output_directory);
-    p.snapshots                = prm.get_bool("snapshots");
+    p.snapshots = prm.get_bool("snapshots");
+    p.snapshots_per_cycle =
+      static_cast<unsigned>(prm.get_integer("snapshots per cycle"));
     p.checkpoint_interval      = prm.get_double("checkpoint interval");
     p.checkpoint_wall_interval = prm.get_double("checkpoint wall interval");
     prm.leave_subsection();

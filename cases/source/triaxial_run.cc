@@ -285,7 +285,7 @@ namespace cases
 
     const std::vector<double>        &run     = c.reals.at("run");
     const std::vector<std::uint64_t> &counter = c.integers.at("run");
-    if (run.size() != 10 || counter.size() != 5)
+    if (run.size() != 11 || counter.size() != 5)
       throw dem::Error(checkpoint_path + ": the run record is malformed");
     RunCursor cursor;
     cursor.phase       = static_cast<Phase>(counter[0]);
@@ -296,6 +296,7 @@ namespace cases
     cursor.phase_start = run[6];
     cursor.next_sample = run[7];
     cursor.amplitude   = run[8];
+    cursor.snapshots   = static_cast<std::uint64_t>(run[10]);
 
     // The specimen as the run built it, then in the state saved.
     SpecimenState state = build_specimen(p);

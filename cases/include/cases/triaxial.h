@@ -87,6 +87,8 @@ namespace cases
     double next_sample = 0;
     /// s0 of the cyclic phase.
     double amplitude = 0;
+    /// HDF5 snapshots of the cyclic phase written so far.
+    std::uint64_t snapshots = 0;
     /// The phase is finished (consolidation reached equilibrium, the
     /// cycles are done).
     bool done = false;

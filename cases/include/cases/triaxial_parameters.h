@@ -126,6 +126,9 @@ namespace cases
     /// Poisson ratio of the assumed-γ form (1+ν)ε of the analysis.
     double analysis_poisson_ratio = 0.5;
     bool   snapshots              = true;
+    /// HDF5 particle snapshots (and FE fields) per cycle of the cyclic
+    /// phase (0: none).
+    unsigned snapshots_per_cycle = 10;
     /// Checkpoint every this much simulated time (s; 0: never) and every
     /// this much wall time (s; 0: never).
     double checkpoint_interval      = 0;
