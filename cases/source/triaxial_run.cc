@@ -120,7 +120,8 @@ namespace cases
                                      k.phase_start,
                                      k.next_sample,
                                      k.amplitude,
-                                     state.system.get_velocity_damping()};
+                                     state.system.get_velocity_damping(),
+                                     static_cast<double>(k.snapshots)};
       c.integers["run"]           = {static_cast<std::uint64_t>(k.phase),
                                      k.cycling,
                                      k.taken_over,
