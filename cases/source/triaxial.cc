@@ -556,6 +556,10 @@ namespace cases
     targets.phase    = Phase::cyclic;
     targets.pressure = p.consolidation.confining_pressure;
     targets.lowering = lowering(p, cursor.amplitude, t0);
+    // The rows to come, allocated once (no allocation in the step loop).
+    state.history.reserve(
+      state.history.size() +
+      static_cast<std::size_t>(n) * p.cyclic.samples_per_cycle + 16);
     // Snapshots for ParaView: particles.xdmf (HDF5) and the FE fields.
     const double snapshot_interval =
       p.snapshots_per_cycle > 0 ? period / p.snapshots_per_cycle : 0.0;
