@@ -23,6 +23,8 @@ namespace cases
   ElasticBoundary::ElasticBoundary(const TriaxialParameters &p,
                                    const double              width,
                                    const double              height)
+    : frame_width(width)
+    , frame_height(height)
   {
     const ElasticFrameParameters &f = p.frame;
     fem::FrameParameters          frame;
@@ -55,6 +57,8 @@ namespace cases
   ElasticBoundary::ElasticBoundary(const ElasticBoundary &other)
     : SpecimenBoundary(other)
     , coupler(other.coupler->clone())
+    , frame_width(other.frame_width)
+    , frame_height(other.frame_height)
     , applied_pressure(other.applied_pressure)
     , cyclic_started(other.cyclic_started)
     , cyclic_start(other.cyclic_start)
@@ -190,6 +194,7 @@ namespace cases
         r["elastic pending loads " + face] = flatten(c.pending_loads[f]);
         r["elastic vertex forces " + face] = flatten(c.vertex_forces[f]);
       }
+    r["elastic frame size"]                 = {frame_width, frame_height};
     checkpoint.integers["elastic counters"] = {static_cast<std::uint64_t>(
                                                  c.frame.top_control),
                                                c.sub_step,
@@ -243,6 +248,16 @@ namespace cases
     cyclic_started      = counters->second[3] != 0;
     function_installed  = false;
     coupler->set_state(c);
+  }
+
+
+  std::array<double, 2>
+  ElasticBoundary::saved_frame_size(const dem::Checkpoint &checkpoint)
+  {
+    const auto it = checkpoint.reals.find("elastic frame size");
+    if (it == checkpoint.reals.end() || it->second.size() != 2)
+      throw dem::Error("checkpoint: the elastic frame size is missing");
+    return {{it->second[0], it->second[1]}};
   }
 
 

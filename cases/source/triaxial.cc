@@ -251,8 +251,9 @@ namespace cases
         top                     = h + r;
       }
 
-    // Every specimen settles in the rigid box; the elastic frame takes over
-    // the settled specimen (take_over_settled_specimen). The walls reach
+    // Every specimen settles and consolidates in the rigid box; the elastic
+    // frame takes over the consolidated specimen
+    // (take_over_consolidated_specimen). The walls reach
     // 4 r beyond the corners (they move by far less).
     dem::System          system(std::move(particles),
                        p.materials,
@@ -278,7 +279,8 @@ namespace cases
 
 
   void
-  take_over_settled_specimen(SpecimenState &state, const TriaxialParameters &p)
+  take_over_consolidated_specimen(SpecimenState            &state,
+                                  const TriaxialParameters &p)
   {
     if (p.boundary.boundary == "rigid")
       return;
@@ -286,15 +288,11 @@ namespace cases
     throw dem::Error("boundary = elastic is not available in this build (it "
                      "was configured without the coupling module)");
 #else
-    // The frame fits the settled specimen: its inner faces lie where the
-    // rigid box's bottom and sides are, its top face on the highest grain.
+    // The frame fits the consolidated specimen: its inner faces lie where
+    // the rigid walls are (the grains touch them with the overlaps of p).
     const BoundaryMeasurement m = state.boundary->measure(state.system);
     const dem::ParticleStore &s = state.system.particles();
-    double highest              = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < s.size(); ++i)
-      highest = std::max(highest, s.y[i] + s.radius[i]);
-    auto boundary =
-      std::make_unique<ElasticBoundary>(p, m.width(), highest - m.bottom);
+    auto boundary = std::make_unique<ElasticBoundary>(p, m.width(), m.height());
     dem::ParticleStore particles = s;
     for (std::size_t i = 0; i < particles.size(); ++i)
       {
@@ -395,6 +393,75 @@ namespace cases
                 1.0);
     }
 
+    /**
+     * Steps the consolidation until the criteria of ConsolidationParameters
+     * hold, from cursor.phase_start: with the pressure ramp (the rigid
+     * stage) or at p from the start (the elastic frame fitted to the
+     * consolidated specimen). A dem::Error after the time limit.
+     */
+    void
+    consolidate_to_equilibrium(SpecimenState            &state,
+                               const TriaxialParameters &p,
+                               const bool                ramp)
+    {
+      const ConsolidationParameters &c              = p.consolidation;
+      dem::System                   &system         = state.system;
+      const std::uint64_t            check_interval = 50;
+      LoadTargets                    targets;
+      targets.phase          = Phase::consolidate;
+      const double start     = state.cursor.phase_start;
+      const double p_ref     = std::max(c.confining_pressure, 1e-300);
+      const double ramp_time = ramp ? c.pressure_ramp : 0.0;
+      Progress     progress(ramp ? "consolidate" : "consolidate (frame)",
+                        start,
+                        start + c.time_limit);
+      while (true)
+        {
+          targets.pressure = ramp ? ramped_pressure(c, start, system.time()) :
+                                    c.confining_pressure;
+          protocol_step(state, targets, p);
+          progress.update(system.time());
+          if (system.step_count() % check_interval != 0)
+            continue;
+          const BoundaryMeasurement m = state.boundary->measure(system);
+          const double              top_error =
+            std::abs(m.top_force / m.width() - c.confining_pressure) / p_ref;
+          const double left_error =
+            std::abs(m.left_force / m.height() - c.confining_pressure) / p_ref;
+          const double right_error =
+            std::abs(m.right_force / m.height() - c.confining_pressure) / p_ref;
+          const double        ufr = system.unbalanced_force_ratio();
+          const dem::Energies e   = system.energies();
+          const double ke = e.elastic > 0 ? e.kinetic() / e.elastic : 1.0;
+          // The rigid walls are servo-controlled to p; the elastic frame
+          // carries p as a load on its outer faces, and the grains feel it
+          // less what the membranes and platens carry themselves: there
+          // only the force balance and the kinetic energy decide.
+          const double stress_error =
+            c.confining_pressure > 0 && ramp ?
+              std::max({top_error, left_error, right_error}) :
+              0.0;
+          if (system.time() - start >= ramp_time &&
+              stress_error < c.stress_tolerance &&
+              ufr < c.unbalanced_force_ratio && ke < c.kinetic_energy_ratio)
+            break;
+          if (system.time() - start > c.time_limit)
+            throw dem::Error(
+              std::string("consolidation") +
+              (ramp ? "" : " against the elastic frame") +
+              " did not converge within the time limit of " +
+              format(c.time_limit) + " s: wall stress error " +
+              format(stress_error) + " (tolerance " +
+              format(c.stress_tolerance) + "), unbalanced force ratio " +
+              format(ufr) + " (threshold " + format(c.unbalanced_force_ratio) +
+              "), kinetic/elastic energy " + format(ke) + " (threshold " +
+              format(c.kinetic_energy_ratio) +
+              "). Raise 'consolidation/time limit', relax the thresholds, "
+              "or check the servo settings and the particle damping.");
+        }
+      progress.finish();
+    }
+
     /// s(t) of the cyclic phase (§2.6 item 3).
     std::function<double(double)>
     lowering(const TriaxialParameters &p,
@@ -439,65 +506,37 @@ namespace cases
         cursor.phase_start = system.time();
       }
 
-    // 2. Consolidation: the boundary takes over the settled specimen (the
-    //    rigid top descends onto the grains; the elastic frame is fitted
-    //    around them), p rises over the ramp, and the boundary holds it on
-    //    every face until equilibrium (§2.6 item 2).
+    // 2. Consolidation (§2.6 item 2): the rigid top descends onto the
+    //    settled grains, p rises over the ramp and the servo-controlled
+    //    walls hold it on every face until equilibrium. With the elastic
+    //    boundary the FE frame then replaces the rigid box around the
+    //    consolidated specimen (take_over_consolidated_specimen) and the
+    //    specimen comes to equilibrium again against the membranes under
+    //    the cell pressure. Fitting the frame to a consolidated specimen
+    //    keeps every side grain in contact with the membrane: around a
+    //    loose settled packing the unsupported membrane would fold in
+    //    between the grains under p.
     if (cursor.phase == Phase::consolidate && !cursor.done)
       {
         if (!cursor.taken_over)
           {
-            take_over_settled_specimen(state, p);
             state.boundary->prepare_consolidation(system);
             cursor.taken_over = true;
           }
         system.set_velocity_damping(c.damping);
-        LoadTargets targets;
-        targets.phase      = Phase::consolidate;
-        const double start = cursor.phase_start;
-        const double p_ref = std::max(c.confining_pressure, 1e-300);
-        Progress     progress("consolidate", start, start + c.time_limit);
-        while (true)
+        const bool elastic = p.boundary.boundary == "elastic";
+        if (!cursor.frame_fitted)
           {
-            targets.pressure = ramped_pressure(c, start, system.time());
-            protocol_step(state, targets, p);
-            progress.update(system.time());
-            if (system.step_count() % check_interval != 0)
-              continue;
-            const BoundaryMeasurement m = state.boundary->measure(system);
-            const double              top_error =
-              std::abs(m.top_force / m.width() - c.confining_pressure) / p_ref;
-            const double left_error =
-              std::abs(m.left_force / m.height() - c.confining_pressure) /
-              p_ref;
-            const double right_error =
-              std::abs(m.right_force / m.height() - c.confining_pressure) /
-              p_ref;
-            const double        ufr = system.unbalanced_force_ratio();
-            const dem::Energies e   = system.energies();
-            const double ke = e.elastic > 0 ? e.kinetic() / e.elastic : 1.0;
-            const double stress_error =
-              c.confining_pressure > 0 ?
-                std::max({top_error, left_error, right_error}) :
-                0.0;
-            if (system.time() - start >= c.pressure_ramp &&
-                stress_error < c.stress_tolerance &&
-                ufr < c.unbalanced_force_ratio && ke < c.kinetic_energy_ratio)
-              break;
-            if (system.time() - start > c.time_limit)
-              throw dem::Error(
-                "consolidation did not converge within the time limit of " +
-                format(c.time_limit) + " s: wall stress error " +
-                format(stress_error) + " (tolerance " +
-                format(c.stress_tolerance) + "), unbalanced force ratio " +
-                format(ufr) + " (threshold " +
-                format(c.unbalanced_force_ratio) +
-                "), kinetic/elastic energy " + format(ke) + " (threshold " +
-                format(c.kinetic_energy_ratio) +
-                "). Raise 'consolidation/time limit', relax the thresholds, "
-                "or check the servo settings and the particle damping.");
+            consolidate_to_equilibrium(state, p, true);
+            if (elastic)
+              {
+                take_over_consolidated_specimen(state, p);
+                cursor.frame_fitted = true;
+                cursor.phase_start  = system.time();
+              }
           }
-        progress.finish();
+        if (cursor.frame_fitted)
+          consolidate_to_equilibrium(state, p, false);
         system.set_velocity_damping(0);
         state.history.push_back(measure(state, Phase::consolidate));
 

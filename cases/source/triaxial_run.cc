@@ -106,29 +106,28 @@ namespace cases
     make_checkpoint(const SpecimenState &state, const TriaxialParameters &p)
     {
       dem::Checkpoint c;
-      c.state                     = state.system.save_state();
-      c.strings["format"]         = "demfem triaxial run 1";
-      c.strings["parameters"]     = p.parameters_text;
-      c.strings["boundary"]       = state.boundary->name();
-      const RunCursor &k          = state.cursor;
-      c.reals["run"]              = {state.reference_width,
-                                     state.reference_height,
-                                     state.reference_top,
-                                     state.input_work,
-                                     state.initial_energy,
-                                     state.consolidation_time,
-                                     k.phase_start,
-                                     k.next_sample,
-                                     k.amplitude,
-                                     state.system.get_velocity_damping(),
-                                     static_cast<double>(k.snapshots)};
-      c.integers["run"]           = {static_cast<std::uint64_t>(k.phase),
-                                     k.cycling,
-                                     k.taken_over,
-                                     k.peak_taken,
-                                     k.done};
-      const BoundaryMeasurement m = state.boundary->measure(state.system);
-      c.reals["frame"]            = {m.right - m.left, m.top - m.bottom};
+      c.state                 = state.system.save_state();
+      c.strings["format"]     = "demfem triaxial run 1";
+      c.strings["parameters"] = p.parameters_text;
+      c.strings["boundary"]   = state.boundary->name();
+      const RunCursor &k      = state.cursor;
+      c.reals["run"]          = {state.reference_width,
+                                 state.reference_height,
+                                 state.reference_top,
+                                 state.input_work,
+                                 state.initial_energy,
+                                 state.consolidation_time,
+                                 k.phase_start,
+                                 k.next_sample,
+                                 k.amplitude,
+                                 state.system.get_velocity_damping(),
+                                 static_cast<double>(k.snapshots)};
+      c.integers["run"]       = {static_cast<std::uint64_t>(k.phase),
+                                 k.cycling,
+                                 k.taken_over,
+                                 k.peak_taken,
+                                 k.done,
+                                 k.frame_fitted};
       std::vector<double> rows;
       rows.reserve(row_size * state.history.size());
       for (const HistoryRow &r : state.history)
@@ -286,26 +285,28 @@ namespace cases
 
     const std::vector<double>        &run     = c.reals.at("run");
     const std::vector<std::uint64_t> &counter = c.integers.at("run");
-    if (run.size() != 11 || counter.size() != 5)
+    if (run.size() != 11 || counter.size() != 6)
       throw dem::Error(checkpoint_path + ": the run record is malformed");
     RunCursor cursor;
-    cursor.phase       = static_cast<Phase>(counter[0]);
-    cursor.cycling     = counter[1] != 0;
-    cursor.taken_over  = counter[2] != 0;
-    cursor.peak_taken  = counter[3] != 0;
-    cursor.done        = counter[4] != 0;
-    cursor.phase_start = run[6];
-    cursor.next_sample = run[7];
-    cursor.amplitude   = run[8];
-    cursor.snapshots   = static_cast<std::uint64_t>(run[10]);
+    cursor.phase        = static_cast<Phase>(counter[0]);
+    cursor.cycling      = counter[1] != 0;
+    cursor.taken_over   = counter[2] != 0;
+    cursor.peak_taken   = counter[3] != 0;
+    cursor.done         = counter[4] != 0;
+    cursor.frame_fitted = counter[5] != 0;
+    cursor.phase_start  = run[6];
+    cursor.next_sample  = run[7];
+    cursor.amplitude    = run[8];
+    cursor.snapshots    = static_cast<std::uint64_t>(run[10]);
 
     // The specimen as the run built it, then in the state saved.
     SpecimenState state = build_specimen(p);
 #ifdef DEMFEM_WITH_COUPLING
-    if (cursor.taken_over && p.boundary.boundary == "elastic")
+    if (cursor.frame_fitted)
       {
-        const std::vector<double> &frame = c.reals.at("frame");
-        auto                       boundary =
+        const std::array<double, 2> frame =
+          ElasticBoundary::saved_frame_size(c);
+        auto boundary =
           std::make_unique<ElasticBoundary>(p, frame[0], frame[1]);
         dem::System system(c.state.particles,
                            p.materials,

@@ -64,6 +64,45 @@ namespace fem
              2. * material.shear_modulus() * eps;
     }
 
+    /// Solves G y = b in place (b → y) for a symmetric positive definite
+    /// n × n matrix G (row-major; overwritten by its Cholesky factor).
+    void
+    cholesky_solve(std::vector<double> &G,
+                   const unsigned int   n,
+                   std::vector<double> &b)
+    {
+      for (unsigned int j = 0; j < n; ++j)
+        {
+          double *gj = &G[j * n];
+          for (unsigned int k = 0; k < j; ++k)
+            gj[j] -= gj[k] * gj[k];
+          AssertThrow(gj[j] > 0.,
+                      ExcMessage("the Woodbury matrix of the point springs "
+                                 "is not positive definite"));
+          gj[j] = std::sqrt(gj[j]);
+          for (unsigned int i = j + 1; i < n; ++i)
+            {
+              double *gi  = &G[i * n];
+              double  sum = gi[j];
+              for (unsigned int k = 0; k < j; ++k)
+                sum -= gi[k] * gj[k];
+              gi[j] = sum / gj[j];
+            }
+        }
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          for (unsigned int k = 0; k < i; ++k)
+            b[i] -= G[i * n + k] * b[k];
+          b[i] /= G[i * n + i];
+        }
+      for (unsigned int i = n; i-- > 0;)
+        {
+          for (unsigned int k = i + 1; k < n; ++k)
+            b[i] -= G[k * n + i] * b[k];
+          b[i] /= G[i * n + i];
+        }
+    }
+
     void
     sum_in_place(std::vector<double> &values, const MPI_Comm comm)
     {
@@ -169,6 +208,22 @@ namespace fem
       std::array<types::global_dof_index, dim> dofs;
       /// Index within the locally owned DOFs, or −1.
       std::array<int, dim> local;
+      /// Index among the interface DOFs (all polyline DOFs).
+      std::array<unsigned int, dim> interface;
+    };
+
+    /// One implicit point spring (add_point_spring()): its weights w_i =
+    /// N_a(ξ) n_c on the interface DOFs, w·u being n·u at the point.
+    struct PointSpring
+    {
+      std::vector<unsigned int> interface;
+      std::vector<int>          local;
+      std::vector<double>       weight;
+      double                    stiffness              = 0.;
+      double                    damping                = 0.;
+      double                    reference_displacement = 0.;
+      double                    reference_velocity     = 0.;
+      double                    position_weight        = 1.;
     };
 
     struct Polyline
@@ -214,6 +269,18 @@ namespace fem
     update_ghosts() const;
     void
     update_polylines();
+    std::vector<std::pair<unsigned int, double>>
+    point_weights(const unsigned int       polyline,
+                  const unsigned int       segment,
+                  const double             t,
+                  const PointInterpolation interpolation) const;
+    void
+    compute_interface_compliance();
+    void
+    solve_with_springs(const double load_factor,
+                       const double cv,
+                       const double c4,
+                       const double c5);
     /// M with the rows of the prescribed DOFs replaced by I, factorised:
     /// solves M x = b with x = 0 there (b must vanish there).
     struct MassSolver
@@ -274,7 +341,24 @@ namespace fem
              std::pair<LA::MPI::Vector, double>>
       boundary_loads;
 
-    std::vector<double> point_load, previous_point_load;
+    /// Point loads of add_point_load(); spring forces of the last step;
+    /// their sum at the last step (for the work integral).
+    std::vector<double> point_load, spring_load, previous_point_load;
+
+    /// The DOFs of the polyline nodes: global index and local index (or
+    /// −1), and the dense compliance S = A⁻¹ restricted to them (row-major;
+    /// zero rows and columns at prescribed DOFs), valid for the current
+    /// factorisation.
+    std::vector<types::global_dof_index>            interface_dofs;
+    std::vector<int>                                interface_local;
+    std::map<types::global_dof_index, unsigned int> interface_index;
+    std::vector<char>                               interface_prescribed;
+    std::vector<double>                             interface_compliance;
+    bool                                            compliance_valid = false;
+    std::vector<PointSpring>                        springs;
+    /// Work vectors of the Woodbury update.
+    std::vector<double> spring_beta, spring_y, woodbury;
+    LA::MPI::Vector     correction;
 
     std::vector<DirichletGroup> dirichlet_groups;
     /// Locally owned constrained DOFs and the group that prescribes each.
@@ -294,6 +378,8 @@ namespace fem
     double time            = 0.;
     double external_work   = 0.;
     double point_load_work = 0.;
+    /// Δt of the last step.
+    double last_time_step = 0.;
 
     std::map<std::string, std::vector<std::pair<double, std::string>>>
                                                   pvd_records;
@@ -405,7 +491,9 @@ namespace fem
                             locally_relevant_dofs,
                             mpi_communicator);
     point_load.assign(n_owned, 0.);
+    spring_load.assign(n_owned, 0.);
     previous_point_load.assign(n_owned, 0.);
+    correction.reinit(locally_owned_dofs, mpi_communicator);
 
     // Support point and component of every locally owned DOF.
     owned_support_points.resize(n_owned);
@@ -742,6 +830,7 @@ namespace fem
     solver->initialize(effective_matrix);
     factorized_dt       = dt;
     needs_factorization = false;
+    compliance_valid    = false;
     ++n_factorizations;
   }
 
@@ -771,7 +860,22 @@ namespace fem
     if (residual_valid)
       return;
     LA::MPI::Vector tmp(displacement);
-    if (parameters.integration == TimeIntegration::newmark)
+    if (parameters.integration == TimeIntegration::newmark &&
+        parameters.load_timing == LoadTiming::step_mean)
+      {
+        // The step means ū = u − Δt v/2 + Δt² a/4, v̄ = v − Δt a/2 (a the
+        // mean acceleration): r̄ = M a + C v̄ + K ū − f̄.
+        const double    dt = last_time_step;
+        LA::MPI::Vector v_mean(velocity);
+        v_mean.add(-0.5 * dt, acceleration);
+        tmp.add(-0.5 * dt, velocity, 0.25 * dt * dt, acceleration);
+        tmp.add(parameters.rayleigh_stiffness, v_mean);
+        stiffness_matrix.vmult(residual, tmp);
+        tmp = acceleration;
+        tmp.add(parameters.rayleigh_mass, v_mean);
+        mass_matrix.vmult_add(residual, tmp);
+      }
+    else if (parameters.integration == TimeIntegration::newmark)
       {
         tmp.add(parameters.rayleigh_stiffness, velocity);
         stiffness_matrix.vmult(residual, tmp);
@@ -837,6 +941,169 @@ namespace fem
             }
           i += 2 * dim;
         }
+  }
+
+
+
+  // @sect4{Implicit point springs (DESIGN.md §2.8)}
+
+  // S = A⁻¹ on the interface DOFs, one solve per free interface DOF. A is
+  // symmetric on the free DOFs, and its prescribed rows are identity rows
+  // scaled by d, so columns of free DOFs vanish at the prescribed rows.
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::compute_interface_compliance()
+  {
+    const unsigned int n = interface_dofs.size();
+    std::vector<char>  constrained(n_owned, 0);
+    for (const unsigned int k : constrained_local)
+      constrained[k] = 1;
+    std::vector<double> prescribed(n, 0.);
+    for (unsigned int i = 0; i < n; ++i)
+      if (interface_local[i] >= 0 && constrained[interface_local[i]])
+        prescribed[i] = 1.;
+    sum_in_place(prescribed, mpi_communicator);
+    interface_prescribed.assign(n, 0);
+    for (unsigned int i = 0; i < n; ++i)
+      interface_prescribed[i] = prescribed[i] > 0.;
+
+    interface_compliance.assign(static_cast<std::size_t>(n) * n, 0.);
+    std::vector<double> column(n);
+    for (unsigned int j = 0; j < n; ++j)
+      {
+        if (interface_prescribed[j])
+          continue;
+        correction = 0.;
+        if (interface_local[j] >= 0)
+          correction.begin()[interface_local[j]] = 1.;
+        solver->solve(scratch, correction);
+        const double *x = scratch.begin();
+        for (unsigned int i = 0; i < n; ++i)
+          column[i] = (interface_local[i] >= 0 && !interface_prescribed[i]) ?
+                        x[interface_local[i]] :
+                        0.;
+        sum_in_place(column, mpi_communicator);
+        for (unsigned int i = 0; i < n; ++i)
+          interface_compliance[static_cast<std::size_t>(i) * n + j] = column[i];
+      }
+    compliance_valid = true;
+  }
+
+
+
+  // A spring's force is −w (κ w·Δu − β), with u = u_n + s Δu and the
+  // velocity v = cv Δu − c4 v_n − c5 a_n of the scheme:
+  //   κ = k s + c cv, β = k (u_ref − w·u_n) + c (v_ref + c4 w·v_n + c5 w·a_n).
+  // The loads enter the right-hand side times φ (2 for step means), so
+  // (A + φ W K Wᵀ) Δu = rhs + φ W β, solved by Woodbury: x₀ = A⁻¹ (rhs +
+  // φ W β), y = ((φK)⁻¹ + Wᵀ S W)⁻¹ Wᵀ x₀, Δu = x₀ − A⁻¹ W y; then
+  // w·Δu = y/(φκ) and the force is −w (y/φ − β).
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::solve_with_springs(const double phi,
+                                             const double cv,
+                                             const double c4,
+                                             const double c5)
+  {
+    const unsigned int r = springs.size();
+    std::fill(spring_load.begin(), spring_load.end(), 0.);
+    if (r == 0)
+      {
+        solver->solve(increment, rhs);
+        return;
+      }
+    if (!compliance_valid)
+      compute_interface_compliance();
+    const unsigned int n = interface_dofs.size();
+
+    // w·u, w·v, w·a now; prescribed DOFs take no part.
+    std::vector<double> values(3 * r, 0.);
+    const double       *u = displacement.begin();
+    const double       *v = velocity.begin();
+    const double       *a = acceleration.begin();
+    for (unsigned int c = 0; c < r; ++c)
+      {
+        const PointSpring &s = springs[c];
+        for (unsigned int e = 0; e < s.weight.size(); ++e)
+          if (s.local[e] >= 0 && !interface_prescribed[s.interface[e]])
+            {
+              values[3 * c] += s.weight[e] * u[s.local[e]];
+              values[3 * c + 1] += s.weight[e] * v[s.local[e]];
+              values[3 * c + 2] += s.weight[e] * a[s.local[e]];
+            }
+      }
+    sum_in_place(values, mpi_communicator);
+
+    spring_beta.resize(r);
+    spring_y.assign(r, 0.);
+    std::vector<double> kappa(r);
+    double             *b = rhs.begin();
+    for (unsigned int c = 0; c < r; ++c)
+      {
+        const PointSpring &s = springs[c];
+        kappa[c] = phi * (s.stiffness * s.position_weight + s.damping * cv);
+        spring_beta[c] =
+          s.stiffness * (s.reference_displacement - values[3 * c]) +
+          s.damping * (s.reference_velocity + c4 * values[3 * c + 1] +
+                       c5 * values[3 * c + 2]);
+        for (unsigned int e = 0; e < s.weight.size(); ++e)
+          if (s.local[e] >= 0 && !interface_prescribed[s.interface[e]])
+            b[s.local[e]] += phi * s.weight[e] * spring_beta[c];
+      }
+    solver->solve(increment, rhs);
+
+    const double *x0 = increment.begin();
+    for (unsigned int c = 0; c < r; ++c)
+      {
+        const PointSpring &s = springs[c];
+        for (unsigned int e = 0; e < s.weight.size(); ++e)
+          if (s.local[e] >= 0 && !interface_prescribed[s.interface[e]])
+            spring_y[c] += s.weight[e] * x0[s.local[e]];
+      }
+    sum_in_place(spring_y, mpi_communicator);
+
+    // G = K⁻¹ + Wᵀ S W (the same on every rank: S is replicated).
+    woodbury.assign(static_cast<std::size_t>(r) * r, 0.);
+    for (unsigned int i = 0; i < r; ++i)
+      {
+        const PointSpring &si = springs[i];
+        for (unsigned int j = 0; j <= i; ++j)
+          {
+            const PointSpring &sj  = springs[j];
+            double             sum = 0.;
+            for (unsigned int ei = 0; ei < si.weight.size(); ++ei)
+              {
+                const double *row =
+                  &interface_compliance[static_cast<std::size_t>(
+                                          si.interface[ei]) *
+                                        n];
+                double inner = 0.;
+                for (unsigned int ej = 0; ej < sj.weight.size(); ++ej)
+                  inner += row[sj.interface[ej]] * sj.weight[ej];
+                sum += si.weight[ei] * inner;
+              }
+            woodbury[static_cast<std::size_t>(i) * r + j] = sum;
+            woodbury[static_cast<std::size_t>(j) * r + i] = sum;
+          }
+        woodbury[static_cast<std::size_t>(i) * r + i] += 1. / kappa[i];
+      }
+    cholesky_solve(woodbury, r, spring_y);
+
+    correction = 0.;
+    double *w  = correction.begin();
+    for (unsigned int c = 0; c < r; ++c)
+      {
+        const PointSpring &s = springs[c];
+        for (unsigned int e = 0; e < s.weight.size(); ++e)
+          if (s.local[e] >= 0 && !interface_prescribed[s.interface[e]])
+            {
+              w[s.local[e]] += s.weight[e] * spring_y[c];
+              spring_load[s.local[e]] -=
+                s.weight[e] * (spring_y[c] / phi - spring_beta[c]);
+            }
+      }
+    solver->solve(scratch, correction);
+    increment.add(-1., scratch);
   }
 
 
@@ -1191,6 +1458,22 @@ namespace fem
       }
     polyline.data.points = polyline.data.reference_points;
     polyline.data.velocities.resize(polyline.nodes.size());
+    // Number the polyline DOFs among the interface DOFs (shared corner
+    // nodes once).
+    for (auto &node : polyline.nodes)
+      for (unsigned int c = 0; c < dim; ++c)
+        {
+          const auto [it, inserted] =
+            impl->interface_index.emplace(node.dofs[c],
+                                          impl->interface_dofs.size());
+          if (inserted)
+            {
+              impl->interface_dofs.push_back(node.dofs[c]);
+              impl->interface_local.push_back(node.local[c]);
+              impl->compliance_valid = false;
+            }
+          node.interface[c] = it->second;
+        }
     impl->polylines.push_back(polyline);
     impl->update_polylines();
     return impl->polylines.size() - 1;
@@ -1218,29 +1501,52 @@ namespace fem
 
 
 
-  // f_a = N_a(ξ) F: the virtual work of the nodal loads equals F·u(ξ).
+  // The nodes a point is tied to, with their weights: N_a(ξ) of the face
+  // element, or 1 − t and t on the segment's end points.
   template <int dim>
-  void
-  ElasticBody<dim>::add_point_load(const unsigned int    polyline,
-                                   const unsigned int    segment,
-                                   const double          t,
-                                   const Tensor<1, dim> &force)
+  std::vector<std::pair<unsigned int, double>>
+  ElasticBody<dim>::Impl::point_weights(
+    const unsigned int       polyline,
+    const unsigned int       segment,
+    const double             t,
+    const PointInterpolation interpolation) const
   {
-    AssertThrow(polyline < impl->polylines.size(),
-                ExcMessage("no such polyline"));
-    const auto &pl = impl->polylines[polyline];
+    AssertThrow(polyline < polylines.size(), ExcMessage("no such polyline"));
+    const auto &pl = polylines[polyline];
     AssertThrow(segment < pl.data.n_segments(),
                 ExcMessage("segment " + std::to_string(segment) +
                            " out of range"));
+    const double tc = std::clamp(t, 0., 1.);
+    if (interpolation == PointInterpolation::segment)
+      return {{segment, 1. - tc}, {segment + 1, tc}};
     const unsigned int         p  = pl.data.degree;
     const unsigned int         e  = segment / p;
     const unsigned int         j  = segment % p;
     const std::vector<double> &xi = pl.data.element_coordinates;
-    const double x = xi[j] + std::clamp(t, 0., 1.) * (xi[j + 1] - xi[j]);
+    const double               x  = xi[j] + tc * (xi[j + 1] - xi[j]);
+    std::vector<std::pair<unsigned int, double>> weights;
     for (unsigned int a = 0; a <= p; ++a)
+      weights.emplace_back(e * p + a, lagrange(xi, a, x));
+    return weights;
+  }
+
+
+
+  // f_a = N_a(ξ) F: the virtual work of the nodal loads equals F·u(ξ) (or
+  // F·u of the polyline at t with PointInterpolation::segment).
+  template <int dim>
+  void
+  ElasticBody<dim>::add_point_load(const unsigned int       polyline,
+                                   const unsigned int       segment,
+                                   const double             t,
+                                   const Tensor<1, dim>    &force,
+                                   const PointInterpolation interpolation)
+  {
+    const auto &pl = impl->polylines.at(polyline);
+    for (const auto &[a, N] :
+         impl->point_weights(polyline, segment, t, interpolation))
       {
-        const double N    = lagrange(xi, a, x);
-        const auto  &node = pl.nodes[e * p + a];
+        const auto &node = pl.nodes[a];
         for (unsigned int c = 0; c < dim; ++c)
           if (node.local[c] >= 0)
             impl->point_load[node.local[c]] += N * force[c];
@@ -1271,6 +1577,119 @@ namespace fem
 
 
 
+  template <int dim>
+  void
+  ElasticBody<dim>::point_load_resultant(const Point<dim> &center,
+                                         Tensor<1, dim>   &force,
+                                         double           &moment) const
+  {
+    const Impl &d       = *impl;
+    double      sums[3] = {0., 0., 0.};
+    for (unsigned int k = 0; k < d.n_owned; ++k)
+      {
+        const unsigned int c = d.owned_components[k];
+        const double       f = d.point_load[k];
+        sums[c] += f;
+        // (x − center) × f e_c
+        sums[2] += c == 0 ? -(d.owned_support_points[k][1] - center[1]) * f :
+                            (d.owned_support_points[k][0] - center[0]) * f;
+      }
+    Utilities::MPI::sum(ArrayView<const double>(sums, 3),
+                        d.mpi_communicator,
+                        ArrayView<double>(sums, 3));
+    force[0] = sums[0];
+    force[1] = sums[1];
+    moment   = sums[2];
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::add_point_spring(const unsigned int    polyline,
+                                     const unsigned int    segment,
+                                     const double          t,
+                                     const Tensor<1, dim> &direction,
+                                     const double          stiffness,
+                                     const double          damping,
+                                     const double reference_displacement,
+                                     const double reference_velocity,
+                                     const PointInterpolation interpolation,
+                                     const double             position_weight)
+  {
+    AssertThrow(position_weight > 0. && position_weight <= 1.,
+                ExcMessage("a point spring's position weight must lie in "
+                           "(0, 1]"));
+    AssertThrow(stiffness >= 0. && damping >= 0. && stiffness + damping > 0.,
+                ExcMessage("a point spring needs k >= 0, c >= 0, k + c > 0"));
+    const auto                &pl = impl->polylines.at(polyline);
+    typename Impl::PointSpring spring;
+    for (const auto &[a, N] :
+         impl->point_weights(polyline, segment, t, interpolation))
+      {
+        const auto &node = pl.nodes[a];
+        for (unsigned int c = 0; c < dim; ++c)
+          if (N * direction[c] != 0.)
+            {
+              spring.interface.push_back(node.interface[c]);
+              spring.local.push_back(node.local[c]);
+              spring.weight.push_back(N * direction[c]);
+            }
+      }
+    spring.stiffness              = stiffness;
+    spring.damping                = damping;
+    spring.reference_displacement = reference_displacement;
+    spring.reference_velocity     = reference_velocity;
+    spring.position_weight        = position_weight;
+    impl->springs.push_back(std::move(spring));
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::clear_point_springs()
+  {
+    impl->springs.clear();
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ElasticBody<dim>::n_point_springs() const
+  {
+    return impl->springs.size();
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::point_spring_resultant(const Point<dim> &center,
+                                           Tensor<1, dim>   &force,
+                                           double           &moment) const
+  {
+    const Impl &d       = *impl;
+    double      sums[3] = {0., 0., 0.};
+    for (unsigned int k = 0; k < d.n_owned; ++k)
+      {
+        const unsigned int c = d.owned_components[k];
+        const double       f = d.spring_load[k];
+        sums[c] += f;
+        sums[2] += c == 0 ? -(d.owned_support_points[k][1] - center[1]) * f :
+                            (d.owned_support_points[k][0] - center[0]) * f;
+      }
+    Utilities::MPI::sum(ArrayView<const double>(sums, 3),
+                        d.mpi_communicator,
+                        ArrayView<double>(sums, 3));
+    force[0] = sums[0];
+    force[1] = sums[1];
+    moment   = sums[2];
+  }
+
+
+
   // @sect4{Time stepping}
 
   template <int dim>
@@ -1290,7 +1709,8 @@ namespace fem
     // M a = f − K u − C v, a = 0 where the displacement is prescribed.
     d.assemble_load(d.load);
     d.previous_point_load = d.point_load;
-    d.acceleration        = 0.;
+    std::fill(d.spring_load.begin(), d.spring_load.end(), 0.);
+    d.acceleration = 0.;
     if (d.parameters.integration == TimeIntegration::newmark)
       {
         d.scratch = d.displacement;
@@ -1331,22 +1751,37 @@ namespace fem
                  c2 = 1. / (beta * dt), c3 = 1. / (2. * beta) - 1.,
                  c4 = gamma / beta - 1., c5 = dt * (gamma / (2. * beta) - 1.);
 
-    // rhs = f − K (u − α_K (c4 v + c5 a)) + M ((c2 + α_M c4) v + (c3 + α_M c5)
-    // a)
+    // Step means (LoadTiming::step_mean): the loads stand for f̄ and
+    //   A Δu = 2 f̄ − 2 K u_n + c2 M v_n,  v_{n+1} = 2 Δu/Δt − v_n
+    // (c2 = 4/Δt; the damping terms all sit in A).
+    const bool step_mean =
+      newmark && d.parameters.load_timing == LoadTiming::step_mean;
     d.scratch = d.displacement;
-    if (newmark && alpha_k != 0.)
+    if (step_mean)
       {
-        d.scratch.add(-alpha_k * c4, d.velocity);
-        if (c5 != 0.)
-          d.scratch.add(-alpha_k * c5, d.acceleration);
-      }
-    d.stiffness_matrix.vmult(d.rhs, d.scratch);
-    d.rhs.sadd(-1., 1., d.next_load);
-    if (newmark)
-      {
-        d.scratch.equ(c2 + alpha_m * c4, d.velocity);
-        d.scratch.add(c3 + alpha_m * c5, d.acceleration);
+        d.stiffness_matrix.vmult(d.rhs, d.scratch);
+        d.rhs.sadd(-2., 2., d.next_load);
+        d.scratch.equ(c2, d.velocity);
         d.mass_matrix.vmult_add(d.rhs, d.scratch);
+      }
+    else
+      {
+        // rhs = f − K (u − α_K (c4 v + c5 a)) + M ((c2 + α_M c4) v +
+        // (c3 + α_M c5) a)
+        if (newmark && alpha_k != 0.)
+          {
+            d.scratch.add(-alpha_k * c4, d.velocity);
+            if (c5 != 0.)
+              d.scratch.add(-alpha_k * c5, d.acceleration);
+          }
+        d.stiffness_matrix.vmult(d.rhs, d.scratch);
+        d.rhs.sadd(-1., 1., d.next_load);
+        if (newmark)
+          {
+            d.scratch.equ(c2 + alpha_m * c4, d.velocity);
+            d.scratch.add(c3 + alpha_m * c5, d.acceleration);
+            d.mass_matrix.vmult_add(d.rhs, d.scratch);
+          }
       }
 
     // Prescribed increments Δu_D = offset + value − u_D.
@@ -1362,21 +1797,43 @@ namespace fem
           offset[k] + d.dirichlet_groups[d.constrained_group[i]].value - u[k];
         r[k] = d.diagonal_scale * prescribed[i];
       }
-    d.solver->solve(d.increment, d.rhs);
+    if (step_mean)
+      d.solve_with_springs(2., 1. / dt, 0., 0.);
+    else if (newmark)
+      d.solve_with_springs(1., c1, c4, c5);
+    else
+      d.solve_with_springs(1., 1. / dt, 0., 0.);
     double *du = d.increment.begin();
     for (unsigned int i = 0; i < d.constrained_local.size(); ++i)
       du[d.constrained_local[i]] = prescribed[i];
 
-    // Work of the applied loads, trapezoidal in time.
+    // The spring forces join the point loads of the new state.
+    {
+      double *f_new = d.next_load.begin();
+      for (unsigned int k = 0; k < d.n_owned; ++k)
+        f_new[k] += d.spring_load[k];
+    }
+
+    // Work of the applied loads, trapezoidal in time (or f̄·Δu).
     {
       const double *f_old = d.load.begin();
       const double *f_new = d.next_load.begin();
       double        w[2]  = {0., 0.};
-      for (unsigned int k = 0; k < d.n_owned; ++k)
-        {
-          w[0] += 0.5 * (f_old[k] + f_new[k]) * du[k];
-          w[1] += 0.5 * (d.previous_point_load[k] + d.point_load[k]) * du[k];
-        }
+      if (step_mean)
+        for (unsigned int k = 0; k < d.n_owned; ++k)
+          {
+            w[0] += f_new[k] * du[k];
+            w[1] += (d.point_load[k] + d.spring_load[k]) * du[k];
+          }
+      else
+        for (unsigned int k = 0; k < d.n_owned; ++k)
+          {
+            w[0] += 0.5 * (f_old[k] + f_new[k]) * du[k];
+            w[1] +=
+              0.5 *
+              (d.previous_point_load[k] + d.point_load[k] + d.spring_load[k]) *
+              du[k];
+          }
       Utilities::MPI::sum(ArrayView<const double>(w, 2),
                           d.mpi_communicator,
                           ArrayView<double>(w, 2));
@@ -1384,7 +1841,15 @@ namespace fem
       d.point_load_work += w[1];
     }
 
-    if (newmark)
+    if (step_mean)
+      {
+        // v_{n+1} = 2 Δu/Δt − v_n; a is the step's mean acceleration.
+        d.scratch.equ(2. / (dt * dt), d.increment);
+        d.scratch.add(-2. / dt, d.velocity);
+        d.velocity.sadd(-1., 2. / dt, d.increment);
+        d.acceleration.swap(d.scratch);
+      }
+    else if (newmark)
       {
         // a_{n+1} = c0 Δu − c2 v_n − c3 a_n, v_{n+1} = c1 Δu − c4 v_n − c5 a_n
         d.scratch.equ(c0, d.increment);
@@ -1401,8 +1866,10 @@ namespace fem
       }
     d.displacement.add(1., d.increment);
     d.load.swap(d.next_load);
-    d.previous_point_load = d.point_load;
+    for (unsigned int k = 0; k < d.n_owned; ++k)
+      d.previous_point_load[k] = d.point_load[k] + d.spring_load[k];
     d.time += dt;
+    d.last_time_step = dt;
     d.ghosts_valid   = false;
     d.residual_valid = false;
     d.update_polylines();
@@ -1650,6 +2117,7 @@ namespace fem
     d.to_canonical(d.dirichlet_offset, state.dirichlet_offset);
     state.external_work   = d.external_work;
     state.point_load_work = d.point_load_work;
+    state.time_step       = d.last_time_step;
     return state;
   }
 
@@ -1666,7 +2134,9 @@ namespace fem
     d.from_canonical(state.load, d.load);
     d.from_canonical(state.point_load, d.previous_point_load);
     d.from_canonical(state.dirichlet_offset, d.dirichlet_offset);
+    std::fill(d.spring_load.begin(), d.spring_load.end(), 0.);
     d.time            = state.time;
+    d.last_time_step  = state.time_step;
     d.external_work   = state.external_work;
     d.point_load_work = state.point_load_work;
     d.ghosts_valid    = false;

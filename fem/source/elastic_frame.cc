@@ -32,16 +32,37 @@ namespace fem
       return std::max(
         1u, static_cast<unsigned int>(std::ceil(length / h_max - 1e-9)));
     };
+    if (!(prm.platen_grading >= 1.))
+      throw std::invalid_argument(
+        "fem::make_frame_mesh: platen grading must be >= 1");
     const unsigned int n_x = n_elements(L), n_y = n_elements(h),
-                       n_m = n_elements(t_m), n_p = n_elements(t_p);
+                       n_m = n_elements(t_m);
+    // Platen rows h q^k (k = 0 … n−1) from the inner face out, scaled to
+    // fill t_p; n the fewest rows with h ≤ h_max.
+    const double       q = prm.platen_grading;
+    const unsigned int n_p =
+      q == 1. ?
+        n_elements(t_p) :
+        std::max(1u,
+                 static_cast<unsigned int>(std::ceil(
+                   std::log1p(t_p * (q - 1.) / h_max) / std::log(q) - 1e-9)));
+    std::vector<double> platen_rows(n_p, t_p / n_p);
+    if (q != 1.)
+      {
+        const double first = t_p * (q - 1.) / (std::pow(q, n_p) - 1.);
+        for (unsigned int k = 0; k < n_p; ++k)
+          platen_rows[k] = first * std::pow(q, k);
+      }
 
     std::vector<std::vector<double>> steps(2);
     steps[0].insert(steps[0].end(), n_m, t_m / n_m);
     steps[0].insert(steps[0].end(), n_x, L / n_x);
     steps[0].insert(steps[0].end(), n_m, t_m / n_m);
-    steps[1].insert(steps[1].end(), n_p, t_p / n_p);
+    // Bottom platen from its outer face up (coarse first), top platen
+    // from its inner face up.
+    steps[1].insert(steps[1].end(), platen_rows.rbegin(), platen_rows.rend());
     steps[1].insert(steps[1].end(), n_y, h / n_y);
-    steps[1].insert(steps[1].end(), n_p, t_p / n_p);
+    steps[1].insert(steps[1].end(), platen_rows.begin(), platen_rows.end());
 
     // Platen rows below and above the specimen, membrane columns beside it,
     // and the hole.
@@ -154,6 +175,7 @@ namespace fem
     body_parameters.rayleigh_mass      = prm.rayleigh_mass;
     body_parameters.rayleigh_stiffness = prm.rayleigh_stiffness;
     body_parameters.integration        = prm.integration;
+    body_parameters.load_timing        = prm.load_timing;
     body = std::make_unique<ElasticBody<2>>(triangulation,
                                             body_parameters,
                                             mpi_communicator);
@@ -245,12 +267,14 @@ namespace fem
   ElasticFrame::add_point_load(const FrameFace              face,
                                const unsigned int           segment,
                                const double                 t,
-                               const std::array<double, 2> &force)
+                               const std::array<double, 2> &force,
+                               const PointInterpolation     interpolation)
   {
     impl->body->add_point_load(impl->polyline(face),
                                segment,
                                t,
-                               Tensor<1, 2>({force[0], force[1]}));
+                               Tensor<1, 2>({force[0], force[1]}),
+                               interpolation);
     auto &sum = impl->point_load_sums[static_cast<unsigned int>(face)];
     sum[0] += force[0];
     sum[1] += force[1];
@@ -262,6 +286,64 @@ namespace fem
   ElasticFrame::point_load_sum(const FrameFace face) const
   {
     return impl->point_load_sums[static_cast<unsigned int>(face)];
+  }
+
+
+
+  FrameLoadResultant
+  ElasticFrame::point_load_resultant() const
+  {
+    Tensor<1, 2>       force;
+    FrameLoadResultant r;
+    impl->body->point_load_resultant(Point<2>(), force, r.moment);
+    r.force = {{force[0], force[1]}};
+    return r;
+  }
+
+
+
+  void
+  ElasticFrame::add_point_spring(const FrameFace              face,
+                                 const unsigned int           segment,
+                                 const double                 t,
+                                 const std::array<double, 2> &direction,
+                                 const double                 stiffness,
+                                 const double                 damping,
+                                 const double reference_displacement,
+                                 const double reference_velocity,
+                                 const PointInterpolation interpolation,
+                                 const double             position_weight)
+  {
+    impl->body->add_point_spring(impl->polyline(face),
+                                 segment,
+                                 t,
+                                 Tensor<1, 2>({direction[0], direction[1]}),
+                                 stiffness,
+                                 damping,
+                                 reference_displacement,
+                                 reference_velocity,
+                                 interpolation,
+                                 position_weight);
+  }
+
+
+
+  void
+  ElasticFrame::clear_point_springs()
+  {
+    impl->body->clear_point_springs();
+  }
+
+
+
+  FrameLoadResultant
+  ElasticFrame::point_spring_resultant() const
+  {
+    Tensor<1, 2>       force;
+    FrameLoadResultant r;
+    impl->body->point_spring_resultant(Point<2>(), force, r.moment);
+    r.force = {{force[0], force[1]}};
+    return r;
   }
 
 

@@ -1,1 +1,1 @@
-demfem_add_tests(coupling USES_DEAL_II coupling)
+demfem_add_tests(coupling USES_DEAL_II coupling cases)

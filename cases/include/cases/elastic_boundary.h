@@ -5,6 +5,7 @@
 #include <cases/triaxial_parameters.h>
 #include <coupling/frame_coupler.h>
 
+#include <array>
 #include <memory>
 
 namespace cases
@@ -78,10 +79,17 @@ namespace cases
       return *coupler;
     }
 
+    /// The undeformed frame's inner width and height (the FE reference
+    /// configuration), as a checkpoint stores them.
+    static std::array<double, 2>
+    saved_frame_size(const dem::Checkpoint &checkpoint);
+
   private:
     std::unique_ptr<coupling::FrameCoupler> coupler;
-    double                                  applied_pressure = -1;
-    bool                                    cyclic_started   = false;
+    /// L and h of the undeformed frame.
+    double frame_width = 0, frame_height = 0;
+    double applied_pressure = -1;
+    bool   cyclic_started   = false;
     /// The top platen's displacement when the cyclic phase began.
     double cyclic_start = 0;
     /// The displacement function is installed in this process (a function

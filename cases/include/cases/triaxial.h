@@ -79,6 +79,8 @@ namespace cases
     bool cycling = false;
     /// The boundary of the consolidation has taken over the specimen.
     bool taken_over = false;
+    /// The elastic frame has replaced the rigid box (elastic boundary).
+    bool frame_fitted = false;
     /// The picture at peak load has been made.
     bool peak_taken = false;
     /// Time at which the current phase began.
@@ -122,11 +124,13 @@ namespace cases
   SpecimenState
   build_specimen(const TriaxialParameters &parameters);
 
-  /// For the elastic boundary, replaces the rigid box the specimen settled
-  /// in by the FE frame fitted around it (nothing for rigid walls).
+  /// For the elastic boundary, replaces the rigid box the specimen was
+  /// consolidated in by the FE frame fitted around it, its inner faces where
+  /// the rigid walls are (nothing for rigid walls). The contact histories
+  /// start afresh against the frame.
   void
-  take_over_settled_specimen(SpecimenState            &state,
-                             const TriaxialParameters &parameters);
+  take_over_consolidated_specimen(SpecimenState            &state,
+                                  const TriaxialParameters &parameters);
 
   /// Advances one DEM step with the boundary doing what `targets` ask.
   void

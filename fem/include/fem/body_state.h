@@ -26,6 +26,8 @@ namespace fem
     std::vector<double> dirichlet_offset;
     double              external_work   = 0.;
     double              point_load_work = 0.;
+    /// Δt of the last step (step means of LoadTiming::step_mean).
+    double time_step = 0.;
   };
 } // namespace fem
 

@@ -177,18 +177,76 @@ namespace fem
     /**
      * Add the consistent nodal loads f_a = N_a(ξ) F of a force F at fraction
      * @p t of @p segment of a polyline (see BoundaryPolyline for the map to
-     * ξ). Loads persist until clear_point_loads(). Every rank makes the same
-     * calls; each adds the entries of the DOFs it owns.
+     * ξ), or with PointInterpolation::segment f = (1 − t) F and t F on the
+     * segment's end points. Loads persist until clear_point_loads(). Every rank
+     * makes the same calls; each adds the entries of the DOFs it owns.
      */
     void
     add_point_load(const unsigned int            polyline,
                    const unsigned int            segment,
                    const double                  t,
-                   const dealii::Tensor<1, dim> &force);
+                   const dealii::Tensor<1, dim> &force,
+                   const PointInterpolation      interpolation =
+                     PointInterpolation::shape_functions);
 
     /// The point loads accumulated at the polyline's nodes. Collective.
     std::vector<dealii::Tensor<1, dim>>
     polyline_nodal_loads(const unsigned int polyline) const;
+
+    /**
+     * Sum and moment about @p center of the point loads (add_point_load())
+     * as assembled in the load vector, with the reference support points
+     * of the DOFs (small strain). Collective.
+     */
+    void
+    point_load_resultant(const dealii::Point<dim> &center,
+                         dealii::Tensor<1, dim>   &force,
+                         double                   &moment) const;
+
+    /**
+     * A linear spring and dashpot at fraction @p t of @p segment of a
+     * polyline, acting along the unit vector @p direction n and treated
+     * implicitly: the body feels the point load
+     *   −n [k (n·u − u_ref) + c (n·v − v_ref)]
+     * (consistent nodal loads, like add_point_load()), u = (1 − s) u_n +
+     * s u_{n+1} with s = @p position_weight, and v the velocity at the end
+     * of the step, or with LoadTiming::step_mean the step's mean velocity
+     * Δu/Δt (quasi-statics: Δu/Δt). Springs persist
+     * until clear_point_springs(); their forces join the point loads in
+     * the load vector, the reactions and point_load_work().
+     *
+     * They do not change the factorised matrix: advance() applies them by
+     * the Woodbury formula with the dense compliance A⁻¹ restricted to the
+     * polyline DOFs (computed once per factorisation, one solve per DOF)
+     * and a second solve per step. Every rank makes the same calls.
+     * (DESIGN.md §2.8: the grain contacts' stiffness and damping in the FE
+     * step of the coupling.)
+     */
+    void
+    add_point_spring(const unsigned int            polyline,
+                     const unsigned int            segment,
+                     const double                  t,
+                     const dealii::Tensor<1, dim> &direction,
+                     const double                  stiffness,
+                     const double                  damping,
+                     const double                  reference_displacement,
+                     const double                  reference_velocity,
+                     const PointInterpolation      interpolation =
+                       PointInterpolation::shape_functions,
+                     const double position_weight = 1.);
+
+    void
+    clear_point_springs();
+
+    unsigned int
+    n_point_springs() const;
+
+    /// Sum and moment about @p center of the spring forces of the last
+    /// step. Collective.
+    void
+    point_spring_resultant(const dealii::Point<dim> &center,
+                           dealii::Tensor<1, dim>   &force,
+                           double                   &moment) const;
 
     /// @}
     /// @name Time stepping

@@ -48,8 +48,18 @@ namespace fem
     /// t_m.
     double membrane_thickness = 0.001;
     /// Upper bound of the element length along the inner faces; the same
-    /// bound is used across the platens and the membrane.
+    /// bound is used across the membrane (and the platens if ungraded).
     double max_inner_element_length = 0.001;
+    /**
+     * Ratio of the heights of successive element rows through each platen,
+     * from its inner face outwards (1: equal rows no higher than
+     * max_inner_element_length). With q > 1 the n rows h, q h, …, q^{n−1} h
+     * fill t_p, n the fewest with h ≤ max_inner_element_length: fine next to
+     * the grains, coarse at the outer face. 2 makes 4 rows for t_p = 10 mm
+     * (0.67 … 5.3 mm) instead of 10 and halves the DOFs of the default
+     * frame; the coupled model uses it (tests/bench/README-coupling.md).
+     */
+    double platen_grading = 1.;
 
     ElasticMaterial platen{200e9, 0.3, 7850.};
     ElasticMaterial membrane{1.4e6, 0.49, 930.};
@@ -59,6 +69,7 @@ namespace fem
     double          rayleigh_mass       = 0.;
     double          rayleigh_stiffness  = 0.;
     TimeIntegration integration         = TimeIntegration::newmark;
+    LoadTiming      load_timing         = LoadTiming::step_end;
     TopControl      initial_top_control = TopControl::load;
   };
 
@@ -102,6 +113,13 @@ namespace fem
   face_coordinate(const FramePolyline &polyline,
                   const unsigned int   segment,
                   const double         t);
+
+  /// A force (N/m) and its moment about the origin (N·m/m).
+  struct FrameLoadResultant
+  {
+    std::array<double, 2> force{};
+    double                moment = 0.;
+  };
 
   /// Everything needed to continue a run (loads are the caller's: they are
   /// added again every step).
@@ -163,13 +181,50 @@ namespace fem
     add_point_load(const FrameFace              face,
                    const unsigned int           segment,
                    const double                 t,
-                   const std::array<double, 2> &force);
+                   const std::array<double, 2> &force,
+                   const PointInterpolation     interpolation =
+                     PointInterpolation::shape_functions);
 
     /// The sum of the forces added on a face since clear_point_loads() (the
     /// grains' force on it, DESIGN.md §2.7). Corner nodes are shared by two
     /// faces, so this is not a sum over the face's nodal loads.
     std::array<double, 2>
     point_load_sum(const FrameFace face) const;
+
+    /// Sum and moment about the origin of all point loads as assembled in
+    /// the FE load vector (reference positions of the nodes: small strain).
+    FrameLoadResultant
+    point_load_resultant() const;
+
+    /**
+     * An implicit linear spring and dashpot at fraction @p t of @p segment
+     * of the face's polyline, along the unit vector @p direction n: the
+     * frame feels −n [k (n·u − u_ref) + c (n·v − v_ref)], u at the fraction
+     * @p position_weight of the step, v at its end or its mean velocity
+     * (see ElasticBody::add_point_spring()). Persists until
+     * clear_point_springs(). The coupling puts the grain contacts'
+     * stiffness and damping into the FE step with it (DESIGN.md §2.8).
+     */
+    void
+    add_point_spring(const FrameFace              face,
+                     const unsigned int           segment,
+                     const double                 t,
+                     const std::array<double, 2> &direction,
+                     const double                 stiffness,
+                     const double                 damping,
+                     const double                 reference_displacement,
+                     const double                 reference_velocity,
+                     const PointInterpolation     interpolation =
+                       PointInterpolation::shape_functions,
+                     const double position_weight = 1.);
+
+    void
+    clear_point_springs();
+
+    /// Sum and moment about the origin of the spring forces of the last
+    /// step.
+    FrameLoadResultant
+    point_spring_resultant() const;
 
     /// @}
     /// @name Boundary conditions

@@ -48,6 +48,21 @@ namespace fem
     }
   };
 
+  /**
+   * How a point at fraction t of segment k of a boundary polyline is tied
+   * to the polyline's nodes (point loads and point springs, DESIGN.md §2.8).
+   */
+  enum class PointInterpolation
+  {
+    /// N_a(ξ) of the face element, ξ the point's reference coordinate: the
+    /// consistent nodal loads of the FE displacement field.
+    shape_functions,
+    /// 1 − t and t on the segment's two end points: the consistent nodal
+    /// loads of the piecewise-linear polyline through the nodes (the
+    /// boundary a DEM sees).
+    segment
+  };
+
   /// How advance(dt) integrates in time.
   enum class TimeIntegration
   {
@@ -55,6 +70,25 @@ namespace fem
     newmark,
     /// K u = f each step; velocity = Δu/Δt, acceleration = 0.
     quasi_static
+  };
+
+  /**
+   * What the loads of a Newmark step stand for (DESIGN.md §2.7–2.8).
+   */
+  enum class LoadTiming
+  {
+    /// The load at the end of the step, f_{n+1}: the trapezoidal rule
+    /// (β = 1/4, γ = 1/2) then works with (f_n + f_{n+1})/2.
+    step_end,
+    /**
+     * The mean load over the step, f̄: M (v_{n+1} − v_n)/Δt + C v̄ + K ū =
+     * f̄ with ū, v̄ the means of the step's end values and Δu = Δt v̄ (the
+     * same matrix as step_end, Crank–Nicolson in u and v). The loads' work
+     * is f̄·Δu exactly, and the reactions are the step means. For loads
+     * that are averages over the step, like the DEM forces of a coupling
+     * window. Quasi-statics ignores it.
+     */
+    step_mean
   };
 
   /**
@@ -72,6 +106,7 @@ namespace fem
     double          rayleigh_mass      = 0.;
     double          rayleigh_stiffness = 0.;
     TimeIntegration integration        = TimeIntegration::newmark;
+    LoadTiming      load_timing        = LoadTiming::step_end;
   };
 } // namespace fem
 

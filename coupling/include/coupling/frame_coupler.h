@@ -1,0 +1,295 @@
+#ifndef coupling_frame_coupler_h
+#define coupling_frame_coupler_h
+
+#include <dem/system.h>
+#include <dem/vec2.h>
+#include <dem/wall.h>
+#include <fem/elastic_frame.h>
+
+#include <mpi.h>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace coupling
+{
+  /// The four inner faces in wall order: bottom, top, left, right (the
+  /// order of fem::FrameFace).
+  constexpr std::array<fem::FrameFace, 4> frame_faces = {
+    {fem::FrameFace::bottom,
+     fem::FrameFace::top,
+     fem::FrameFace::left,
+     fem::FrameFace::right}};
+
+  /// How the elastic frame is coupled to the grains (DESIGN.md §2.8).
+  struct CouplingParameters
+  {
+    /// m: DEM sub-steps per FE window, Δt_FE = m Δt_DEM (m ≥ 1). See
+    /// tests/bench/README-coupling.md for how the default was chosen.
+    unsigned int sub_steps = 4;
+    /// Index of the bottom face's wall in the dem::System's wall list; the
+    /// four faces are consecutive walls in frame_faces order.
+    std::uint32_t first_wall = 0;
+    /// Indices into the DEM material table of the platens (bottom, top
+    /// faces) and the membranes (left, right faces). Their E and ν enter
+    /// E* (the walls are not rigid).
+    std::uint32_t platen_material   = 0;
+    std::uint32_t membrane_material = 0;
+    /// Tangential (friction) force on the platens and on the membranes
+    /// (DESIGN.md §2.4: platens yes, membranes normal only).
+    bool platen_friction   = true;
+    bool membrane_friction = false;
+    /**
+     * Put each grain contact's normal stiffness and damping into the FE
+     * step as an implicit spring–dashpot (fem::ElasticFrame::
+     * add_point_spring()): the FE load of a window is then the previous
+     * window's mean contact force plus its linear change with the face's
+     * own motion since then. Without it the scheme is the plain explicit
+     * staggering, which is unstable for the light latex membrane (see
+     * tests/bench/README-coupling.md).
+     */
+    bool implicit_contacts = true;
+    /**
+     * How a contact force is shared among the face nodes. `segment`
+     * (default): 1 − t and t on the end points of the contact's segment,
+     * the consistent nodal loads of the polyline the grains see, so the
+     * power of the nodal loads on the FE equals the power of the contact
+     * force on the polyline exactly. `shape_functions`: N_a(ξ) of the face
+     * element (the consistent loads of the FE field, whose point velocity
+     * differs from the polyline's inside an element).
+     */
+    fem::PointInterpolation load_interpolation =
+      fem::PointInterpolation::segment;
+    /// Time constant (s) of the low-pass filter on the grains' velocity
+    /// with which implicit_contacts predicts their motion over a window;
+    /// 0: the grains are taken to stand still.
+    double grain_velocity_filter_time = 2e-4;
+  };
+
+  /// A force and its moment about the origin (N/m and N·m/m, per unit
+  /// thickness).
+  struct LoadResultant
+  {
+    dem::Vec2 force;
+    double    moment = 0;
+  };
+
+  /// Everything a checkpoint of a FrameCoupler needs besides its parameters
+  /// (the top displacement function is the caller's: set it again).
+  struct CouplerState
+  {
+    fem::FrameState frame;
+    /// Face support points at the start and the end of the current window.
+    std::array<std::vector<dem::Vec2>, 4> window_start, window_end;
+    /// Nodal loads accumulated in the current window, Σ_k N_a F_k (not yet
+    /// divided by m).
+    std::array<std::vector<dem::Vec2>, 4> pending_loads;
+    /// DEM sub-steps done in the current window (0 … m−1).
+    unsigned int sub_step = 0;
+    /// Windows solved so far; 0 before the first.
+    unsigned long n_windows     = 0;
+    double        dem_time_step = 0;
+    /// Σ of the boundary's work on the grains, in all and per face.
+    double                boundary_work = 0;
+    std::array<double, 4> face_work{};
+    /// The grain forces of the last step at the wall vertices (the linear
+    /// split of each contact force), for the trapezoidal power.
+    std::array<std::vector<dem::Vec2>, 4> vertex_forces;
+  };
+
+  /**
+   * The elastic frame (fem::ElasticFrame, DESIGN.md §2.7) as the boundary of
+   * a dem::System, coupled by the staggered scheme with FE sub-cycling of
+   * DESIGN.md §2.8.
+   *
+   * The four inner faces are four dem::Wall polylines through the faces'
+   * support points (segment k of a wall is segment k of the face polyline).
+   * Time is cut into FE windows of Δt_FE = m Δt_DEM. At the start of a
+   * window the frame is advanced FIRST, by one Newmark step over the
+   * window, with the consistent nodal loads of the grain contact forces
+   * averaged over the previous window (Σ_k F_k / m at each contact point,
+   * mapped through the face shape functions). The m DEM sub-steps then see
+   * the face vertices move linearly from the window's start to its end
+   * state: each sub-step starts with the vertices at x_n + (k/m)(x_{n+1} −
+   * x_n) and moves them with (x_{n+1} − x_n)/Δt_FE, so the motion is
+   * continuous across windows.
+   *
+   * Call before_dem_step() before and after_dem_step() after every
+   * dem::System::step(). Collective on the communicator (every rank runs
+   * the same DEM).
+   */
+  class FrameCoupler
+  {
+  public:
+    FrameCoupler(const fem::FrameParameters &frame_parameters,
+                 const CouplingParameters   &coupling_parameters,
+                 MPI_Comm                    mpi_communicator = MPI_COMM_WORLD);
+    ~FrameCoupler();
+
+    FrameCoupler(const FrameCoupler &) = delete;
+    FrameCoupler &
+    operator=(const FrameCoupler &) = delete;
+
+    /// A copy: a new frame with the same parameters, communicator, state
+    /// and top displacement function (a sweep runs every amplitude from one
+    /// consolidated state).
+    std::unique_ptr<FrameCoupler>
+    clone() const;
+
+    const CouplingParameters &
+    parameters() const;
+
+    /// The four walls at the frame's current state (frame_faces order), to
+    /// hand to the dem::System at parameters().first_wall.
+    std::vector<dem::Wall>
+    walls() const;
+
+    /// @name The coupled step (DESIGN.md §2.8)
+    /// @{
+
+    /// At a window start: advance the frame; then set the face vertices
+    /// and velocities of the coming sub-step.
+    void
+    before_dem_step(dem::System &system);
+
+    /// Accumulate the nodal loads of the step's grain–face contacts.
+    void
+    after_dem_step(const dem::System &system);
+
+    /// Δt_FE = m Δt_DEM (0 before the first step).
+    double
+    window_length() const;
+
+    /// DEM sub-steps done in the current window.
+    unsigned int
+    sub_step() const;
+
+    unsigned long
+    n_windows() const;
+
+    /// @}
+    /// @name The protocol (DESIGN.md §2.6–2.7)
+    /// @{
+
+    /// Cell pressure p on the membranes' outer faces.
+    void
+    set_cell_pressure(double pressure);
+
+    /// Pressure on the top platen while it is in load control.
+    void
+    set_top_pressure(double pressure);
+
+    /**
+     * Switch the top platen to displacement control from where it is. From
+     * the next window on, its mean vertical displacement (FE displacement,
+     * m, the meaning of fem::ElasticFrame::top_displacement()) at each
+     * window's end time t (the DEM time) is @p displacement(t); without a
+     * function it stays where it is.
+     */
+    void
+    switch_top_to_displacement_control(
+      std::function<double(double)> displacement = {});
+
+    /// Replace the top displacement function (displacement control).
+    void
+    set_top_displacement_function(std::function<double(double)> displacement);
+
+    /// @}
+    /// @name Measurements
+    /// @{
+
+    fem::ElasticFrame &
+    frame();
+
+    const fem::ElasticFrame &
+    frame() const;
+
+    /// The force the grains exerted on the face in the last DEM step (the
+    /// sum of its contact forces).
+    dem::Vec2
+    grain_force(const dem::System &system, fem::FrameFace face) const;
+
+    /// The load cell: the FE reaction of the fixed outer face of the bottom
+    /// platen (+y when the specimen is compressed). Costs two sparse
+    /// matrix–vector products.
+    dem::Vec2
+    load_cell_force() const;
+
+    /// The mean coordinate of a face as the DEM sees it now: y of the
+    /// bottom and top faces, x of the left and right faces (the mean over
+    /// the face's length of the polyline).
+    double
+    face_position(const dem::System &system, fem::FrameFace face) const;
+
+    /// FE kinetic + strain energy (J/m).
+    double
+    stored_energy() const;
+
+    /// The rate of work of the faces on the grains in the last step,
+    /// −Σ F·v_face at the contact points (W/m).
+    double
+    power(const dem::System &system) const;
+
+    /// The work of the faces on the grains since the start (J/m),
+    /// trapezoidal in time.
+    double
+    boundary_work() const;
+
+    /// The same for one face.
+    double
+    boundary_work(fem::FrameFace face) const;
+
+    /// Sum and moment (about the origin, reference positions of the face
+    /// nodes) of the nodal loads accumulated in the current window (Σ over
+    /// the sub-steps done, not divided by m).
+    LoadResultant
+    pending_load_resultant() const;
+
+    /// @}
+    /// @name Containment (DESIGN.md §2.8: no grain crosses the FE surface)
+    /// @{
+
+    /// Whether @p point lies strictly inside the polygon of the four face
+    /// walls of @p system (the deformed inner boundary).
+    bool
+    is_inside(const dem::System &system, dem::Vec2 point) const;
+
+    /// Persistent ids of the particles whose centre is not inside.
+    std::vector<std::uint32_t>
+    particles_outside(const dem::System &system) const;
+
+    /// @}
+    /// @name Checkpoints
+    /// @{
+
+    CouplerState
+    get_state() const;
+
+    /// For a coupler built with the same parameters.
+    void
+    set_state(const CouplerState &state);
+
+    /// @}
+
+  private:
+    class Impl;
+    std::unique_ptr<Impl> impl;
+  };
+
+  /// Whether @p point lies inside the closed polygon through @p vertices
+  /// (even–odd rule; points on an edge count as outside).
+  bool
+  point_in_polygon(const std::vector<dem::Vec2> &vertices, dem::Vec2 point);
+
+  /// The closed polygon of the four face walls (bottom, right, top reversed,
+  /// left reversed), from walls in frame_faces order starting at
+  /// @p first_wall.
+  std::vector<dem::Vec2>
+  inner_boundary_polygon(const std::vector<dem::Wall> &walls,
+                         std::uint32_t                 first_wall = 0);
+} // namespace coupling
+
+#endif
