@@ -4,6 +4,7 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 
+#include <cases/compare.h>
 #include <cases/scene.h>
 #include <cases/triaxial.h>
 #include <dem/exceptions.h>
@@ -24,6 +25,9 @@ usage:
   demfem sweep FILE.prm [--output DIR]   the amplitudes of the file, then the
                                           backbone and the Hardin-Drnevich fit
                                           (mpirun -np K spreads the amplitudes)
+  demfem compare FILE.prm [--output DIR] the sweep with rigid walls and with
+                                          the elastic frame side by side:
+                                          comparison.csv and plots
   demfem restart CHECKPOINT              continues a run from its checkpoint
                                           (DIR/checkpoint.h5)
   demfem scene FILE.prm [--output DIR]   a free DEM scene (particles file, walls)
@@ -102,7 +106,7 @@ main(int argc, char **argv)
           cases::restart_triaxial(file);
           return 0;
         }
-      if (command == "run" || command == "sweep")
+      if (command == "run" || command == "sweep" || command == "compare")
         {
           if (print_parameters)
             {
@@ -112,10 +116,12 @@ main(int argc, char **argv)
           if (file.empty())
             return fail("demfem " + command + " needs a parameter file");
           const cases::TriaxialParameters parameters =
-            cases::read_triaxial_parameters(file, command == "sweep", output);
+            cases::read_triaxial_parameters(file, command != "run", output);
           cases::install_signal_handlers();
           if (command == "run")
             cases::run_triaxial(parameters);
+          else if (command == "compare")
+            cases::run_compare(parameters);
           else
             cases::run_sweep(parameters);
           return 0;

@@ -37,6 +37,7 @@ namespace cases
     frame.platen              = fe_material(p.materials[f.platen_material]);
     frame.membrane            = fe_material(p.materials[f.membrane_material]);
     frame.degree              = f.degree;
+    frame.platen_grading      = f.platen_grading;
     frame.rayleigh_mass       = f.rayleigh_mass;
     frame.rayleigh_stiffness  = f.rayleigh_stiffness;
     frame.integration         = fem::TimeIntegration::newmark;

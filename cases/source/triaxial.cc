@@ -757,11 +757,15 @@ namespace cases
       if (static_cast<int>(k % size) == rank)
         mine.push_back(k);
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    // The elastic frame's FE objects (Trilinos, deal.II) are not safe to
+    // run side by side in threads: an elastic sweep runs its amplitudes one
+    // after the other in each rank (mpirun spreads them over ranks).
+    const unsigned requested =
+      p.boundary.boundary == "elastic" ?
+        1u :
+        (p.cyclic.parallel_runs > 0 ? p.cyclic.parallel_runs : cores);
     const unsigned n_threads = std::max<unsigned>(
-      1,
-      std::min<unsigned>(p.cyclic.parallel_runs > 0 ? p.cyclic.parallel_runs :
-                                                      cores,
-                         static_cast<unsigned>(mine.size())));
+      1, std::min<unsigned>(requested, static_cast<unsigned>(mine.size())));
     std::vector<CyclicResult>       results(amplitudes.size());
     std::vector<std::exception_ptr> errors(amplitudes.size());
     std::size_t                     next = 0;

@@ -157,6 +157,13 @@ namespace cases
                         "0",
                         Patterns::Double(0),
                         "alpha_K of the Rayleigh damping, in s.");
+      prm.declare_entry("platen grading",
+                        "2",
+                        Patterns::Double(1, 10),
+                        "Ratio of the heights of successive element rows "
+                        "through each platen from its inner face outwards (1 = "
+                        "equal rows no higher than the element length): fine "
+                        "next to the grains, coarse at the outer face.");
       prm.declare_entry("sub steps",
                         "auto",
                         Patterns::Anything(),
@@ -425,6 +432,7 @@ namespace cases
     f.degree               = static_cast<unsigned>(prm.get_integer("degree"));
     f.rayleigh_mass        = prm.get_double("rayleigh mass");
     f.rayleigh_stiffness   = prm.get_double("rayleigh stiffness");
+    f.platen_grading       = prm.get_double("platen grading");
     const double sub_steps = parse_auto_or_number(prm.get("sub steps"),
                                                   "elastic frame/sub steps",
                                                   1,

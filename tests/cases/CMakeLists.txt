@@ -20,3 +20,12 @@ add_test(NAME RestartAfterKillRigid
           ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-rigid.prm
           ${CMAKE_CURRENT_BINARY_DIR}/restart_rigid 3)
 set_tests_properties(RestartAfterKillRigid PROPERTIES LABELS case)
+
+# The same for the coupled model (DEM grains in the deal.II frame).
+if(TARGET coupling)
+  add_test(NAME RestartAfterKillElastic
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:demfem>
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm
+            ${CMAKE_CURRENT_BINARY_DIR}/restart_elastic 2 3)
+  set_tests_properties(RestartAfterKillElastic PROPERTIES LABELS "case;coupling")
+endif()

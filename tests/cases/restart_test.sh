@@ -2,9 +2,11 @@
 # A run killed with SIGKILL at a random moment and restarted from its last
 # checkpoint finishes with results bitwise identical to the uninterrupted
 # run; SIGINT stops a run with a final checkpoint and status 130.
-#   restart_test.sh DEMFEM PRM WORKDIR [KILLS]
+#   restart_test.sh DEMFEM PRM WORKDIR [KILLS] [DELAY]
+# DELAY (s, default 0) is added before the random moment, to kill later
+# phases of the run.
 set -uo pipefail
-demfem=$1 prm=$2 work=$3 kills=${4:-3}
+demfem=$1 prm=$2 work=$3 kills=${4:-3} delay=${5:-0}
 rm -rf "$work"; mkdir -p "$work"
 export DEMFEM_NO_PLOTS=1
 "$demfem" run "$prm" --output "$work/full" > "$work/full.log" 2>&1 || { cat "$work/full.log"; exit 1; }
@@ -15,7 +17,7 @@ for k in $(seq 1 "$kills"); do
   pid=$!
   # Wait for the first checkpoint, then kill at a random moment after it.
   for _ in $(seq 1 600); do [[ -f "$out/checkpoint.h5" ]] && break; sleep 0.05; done
-  sleep "0.$(( RANDOM % 10 ))$(( RANDOM % 10 ))"
+  sleep "$delay"; sleep "0.$(( RANDOM % 10 ))$(( RANDOM % 10 ))"
   if ! kill -9 "$pid" 2>/dev/null; then
     echo "kill $k: the run finished before the kill; nothing to restart"; wait "$pid"; continue
   fi
