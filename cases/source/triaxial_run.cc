@@ -308,10 +308,18 @@ namespace cases
           ElasticBoundary::saved_frame_size(c);
         auto boundary =
           std::make_unique<ElasticBoundary>(p, frame[0], frame[1]);
+        // The frame in its saved, deformed state first: the grains press
+        // into the deformed faces, not into the undeformed ones. The saved
+        // overlaps are the run's own (restore_state below puts the walls
+        // exactly where they were), so the initial-overlap check of a new
+        // specimen does not apply.
+        boundary->restore(c);
+        dem::SystemParameters restored     = p.system;
+        restored.initial_overlap_tolerance = 0.5;
         dem::System system(c.state.particles,
                            p.materials,
                            boundary->walls(),
-                           p.system);
+                           restored);
         state.system   = std::move(system);
         state.boundary = std::move(boundary);
       }

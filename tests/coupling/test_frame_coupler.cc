@@ -7,6 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <vector>
+
 namespace
 {
   fem::FrameParameters
@@ -17,6 +23,161 @@ namespace
     f.height                   = 0.04;
     f.max_inner_element_length = 0.002;
     return f;
+  }
+
+  /// DEM materials: 0 grains, 1 platens, 2 membranes (the FE frame's
+  /// materials by default).
+  std::vector<dem::Material>
+  dem_materials()
+  {
+    dem::Material grain;
+    dem::Material platen;
+    platen.young_modulus = 200e9;
+    platen.poisson_ratio = 0.3;
+    platen.density       = 7850.;
+    dem::Material membrane;
+    membrane.young_modulus = 1.4e6;
+    membrane.poisson_ratio = 0.49;
+    membrane.density       = 930.;
+    membrane.friction      = 0.;
+    return {grain, platen, membrane};
+  }
+
+  coupling::CouplingParameters
+  coupling_parameters()
+  {
+    coupling::CouplingParameters c;
+    c.sub_steps         = 4;
+    c.platen_material   = 1;
+    c.membrane_material = 2;
+    return c;
+  }
+
+  /// The reference position (1 − t) X_k + t X_{k+1} of a contact on the
+  /// face polyline: where the segment loads sit and, on a straight
+  /// reference face with equidistant support points (degree 2), also the
+  /// point Σ_a N_a(ξ) X_a of the shape-function loads.
+  dem::Vec2
+  reference_point(const fem::FramePolyline &p, const dem::WallContact &c)
+  {
+    const auto &a = p.reference_positions.at(c.segment);
+    const auto &b = p.reference_positions.at(c.segment + 1);
+    return {(1. - c.t) * a[0] + c.t * b[0], (1. - c.t) * a[1] + c.t * b[1]};
+  }
+
+  /// DESIGN.md §2.8 invariant: after every DEM step the coupler's pending
+  /// nodal loads have the sum and moment of the contact forces of the
+  /// window's sub-steps so far, and at each window start the FE gets their
+  /// mean.
+  void
+  check_force_balance(const fem::PointInterpolation interpolation)
+  {
+    const fem::FrameParameters   f = small_frame();
+    coupling::CouplingParameters c = coupling_parameters();
+    c.load_interpolation           = interpolation;
+    coupling::FrameCoupler coupler(f, c, MPI_COMM_SELF);
+
+    // Disks slightly overlapping each face (1e-4 r on the steel platens,
+    // 1e-2 r on the soft membranes), one in the bottom-left corner touching
+    // two faces, one centred on a bottom support point; velocities into
+    // the faces and along the platens (friction). Δt = 2e-8 s keeps all
+    // contacts closed for the 24 steps (the platen contacts' half period
+    // is ~1.5e-6 s).
+    const double       r = 1e-3, dp = r - 1e-7, dm = r - 1e-5;
+    dem::ParticleStore particles;
+    const double       rho = dem_materials()[0].density;
+    particles.add_disk({0.005, dp}, r, rho, 0, {0.3, -0.2});           // bottom
+    particles.add_disk({0.0123, dp}, r, rho, 0, {-0.1, -0.1});         // bottom
+    particles.add_disk({0.011, f.height - dp}, r, rho, 0, {0.2, 0.1}); // top
+    particles.add_disk({dm, 0.021}, r, rho, 0, {-0.1, 0.05});          // left
+    particles.add_disk({f.width - dm, 0.017}, r, rho, 0, {0.1, 0.});   // right
+    particles.add_disk({dm, dp}, r, rho, 0, {-0.05, -0.05});           // corner
+    dem::SystemParameters sp; // gravity (0, −9.81)
+    sp.time_step = 2e-8;
+    dem::System system(particles, dem_materials(), coupler.walls(), sp);
+
+    std::array<fem::FramePolyline, 4> polylines;
+    for (unsigned int w = 0; w < 4; ++w)
+      polylines[w] =
+        coupler.frame().inner_face_polyline(coupling::frame_faces[w]);
+
+    dem::Vec2 force_sum, last_window_force;
+    double    moment_sum = 0, last_window_moment = 0;
+    // Scales for the relative error: Σ|F| and Σ|X||F| over the window.
+    double       force_scale = 0, moment_scale = 0;
+    double       last_force_scale = 0, last_moment_scale = 0;
+    double       max_force_error = 0, max_moment_error = 0;
+    double       max_fe_force_error = 0, max_fe_moment_error = 0;
+    unsigned int n_fe_checks = 0;
+    for (unsigned int step = 0; step < 24; ++step)
+      {
+        const bool window_start = coupler.sub_step() == 0;
+        if (window_start)
+          {
+            last_window_force  = force_sum;
+            last_window_moment = moment_sum;
+            last_force_scale   = force_scale;
+            last_moment_scale  = moment_scale;
+            force_sum          = {};
+            moment_sum = force_scale = moment_scale = 0;
+          }
+        coupler.before_dem_step(system);
+        if (window_start && step > 0)
+          {
+            // The FE got the mean of the last window's loads, Σ/m.
+            const fem::FrameLoadResultant fe =
+              coupler.frame().point_load_resultant();
+            const double m = c.sub_steps;
+            max_fe_force_error =
+              std::max(max_fe_force_error,
+                       std::hypot(fe.force[0] - last_window_force.x / m,
+                                  fe.force[1] - last_window_force.y / m) /
+                         (last_force_scale / m));
+            max_fe_moment_error =
+              std::max(max_fe_moment_error,
+                       std::abs(fe.moment - last_window_moment / m) /
+                         (last_moment_scale / m));
+            ++n_fe_checks;
+          }
+        system.step();
+        coupler.after_dem_step(system);
+
+        for (unsigned int w = 0; w < 4; ++w)
+          {
+            const dem::Wall &wall = system.walls()[w];
+            ASSERT_FALSE(wall.contacts.empty())
+              << "no contact on wall " << w << " at step " << step;
+            for (const dem::WallContact &k : wall.contacts)
+              {
+                const dem::Vec2 x = reference_point(polylines[w], k);
+                force_sum += k.force;
+                moment_sum += dem::cross(x, k.force);
+                force_scale += dem::norm(k.force);
+                moment_scale += dem::norm(x) * dem::norm(k.force);
+              }
+          }
+        const coupling::LoadResultant pending =
+          coupler.pending_load_resultant();
+        max_force_error =
+          std::max(max_force_error,
+                   dem::norm(pending.force - force_sum) / force_scale);
+        max_moment_error =
+          std::max(max_moment_error,
+                   std::abs(pending.moment - moment_sum) / moment_scale);
+      }
+    EXPECT_EQ(coupler.n_windows(), 6u);
+    EXPECT_EQ(n_fe_checks, 5u);
+    // Round-off: a few dozen contact forces summed in a different order,
+    // relative to Σ|F| (resp. Σ|X||F|), ε ≈ 2e-16 times the term count.
+    EXPECT_LT(max_force_error, 1e-12);
+    EXPECT_LT(max_moment_error, 1e-12);
+    // The same for the FE assembly of the nodal loads (one more division
+    // by m and the FE's own summation).
+    EXPECT_LT(max_fe_force_error, 1e-12);
+    EXPECT_LT(max_fe_moment_error, 1e-12);
+    std::cout << "force balance errors: pending " << max_force_error << " / "
+              << max_moment_error << ", FE " << max_fe_force_error << " / "
+              << max_fe_moment_error << std::endl;
   }
 } // namespace
 
@@ -50,6 +211,18 @@ TEST(FrameCoupler, WallsAreTheInnerFaces)
   EXPECT_FALSE(walls[0].rigid);
   EXPECT_TRUE(walls[0].tangential);  // platens with friction
   EXPECT_FALSE(walls[2].tangential); // membranes normal only
+}
+
+
+TEST(FrameCoupler, PendingLoadsBalanceContactForcesSegment)
+{
+  check_force_balance(fem::PointInterpolation::segment);
+}
+
+
+TEST(FrameCoupler, PendingLoadsBalanceContactForcesShapeFunctions)
+{
+  check_force_balance(fem::PointInterpolation::shape_functions);
 }
 
 

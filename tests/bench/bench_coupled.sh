@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Coupled against rigid: the cyclic phase of `demfem run` on one parameter
+# file with `boundary = elastic` and with `boundary = rigid` (same specimen,
+# same number of DEM steps), REPETITIONS times each, alternating. Prints the
+# cyclic-phase wall seconds of every run (run.json: wall_seconds), the
+# medians and their ratio.
+#   tests/bench/bench_coupled.sh [DEMFEM] [FILE.prm] [REPETITIONS]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+demfem=${1:-$root/build/cases/demfem}
+prm=${2:-$root/cases/coupled-backbone.prm}
+repetitions=${3:-5}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+export DEMFEM_NO_PLOTS=1
+sed 's/^\( *set boundary *=\).*/\1 elastic/' "$prm" > "$work/elastic.prm"
+sed 's/^\( *set boundary *=\).*/\1 rigid/' "$prm" > "$work/rigid.prm"
+declare -A times
+for k in $(seq 1 "$repetitions"); do
+  for b in rigid elastic; do
+    "$demfem" run "$work/$b.prm" --output "$work/$b-$k" > "$work/$b-$k.log" 2>&1 ||
+      { cat "$work/$b-$k.log"; exit 1; }
+    t=$(sed -n 's/.*"wall_seconds": *\([0-9.e+-]*\).*/\1/p' "$work/$b-$k/run.json")
+    times[$b]="${times[$b]:-} $t"
+    echo "$b run $k: cyclic phase $t s"
+  done
+done
+median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : 0.5*(a[NR/2]+a[NR/2+1]))}'; }
+r=$(echo "${times[rigid]}" | median)
+e=$(echo "${times[elastic]}" | median)
+echo "median cyclic phase: rigid $r s, elastic $e s, elastic/rigid $(awk -v e="$e" -v r="$r" 'BEGIN {printf "%.2f", e/r}')"
