@@ -503,8 +503,8 @@ namespace dem
       if (wall_pair_touching[c])
         {
           ContactGeometry g;
-          double          t;
-          wall_geometry(c, g, t);
+          double          t, share;
+          wall_geometry(c, g, t, share);
           const double ratio =
             g.overlap / store.semi_minor[wall_pair_particle[c]];
           if (!(ratio <= worst.fraction))
@@ -626,8 +626,10 @@ namespace dem
                         ContactGeometry  &g,
                         double           &t,
                         Vec2             &normal,
-                        bool             &too_deep) const
+                        bool             &too_deep,
+                        double           &share) const
   {
+    share = 1.0;
     // §2.2: closest point on the segment (ellipse: its support point in the
     // direction of the wall); a vertex shared by two segments belongs to the
     // segment that starts there, and only if the particle does not project
@@ -661,6 +663,42 @@ namespace dem
     Vec2 vertex;
     if (t > 0 && t < 1)
       {
+        // A vertex where the polyline bends by less than 10° towards the
+        // particle: the particle may project into the interior of both
+        // segments there, and both would press it with nearly the same
+        // overlap. The two share the contact: this segment's share is the
+        // particle's distance past the vertex along it over the sum of that
+        // and the distance before the vertex along the neighbour, 1/2 on
+        // the bisector and 0 where the projection onto this segment reaches
+        // the vertex. A real corner keeps both contacts whole.
+        const double length        = norm(b - a);
+        const double reach         = store.radius[i];
+        const auto   bent_slightly = [&](const Vec2 &p0, const Vec2 &p1) {
+          return dot(b - a, p1 - p0) > 0.984807753 * length * norm(p1 - p0);
+        };
+        ContactGeometry neighbour;
+        if (wall.has_previous(k) && t * length < reach)
+          {
+            const std::size_t kp = k == 0 ? wall.n_segments() - 1 : k - 1;
+            const Vec2        p0 = wall.segment_start(kp);
+            const double      tp = parameter(p0, a, neighbour);
+            if (tp > 0 && tp < 1 && bent_slightly(p0, a))
+              {
+                const double here = t * length, there = (1 - tp) * norm(a - p0);
+                share *= here / (here + there);
+              }
+          }
+        if (wall.has_next(k) && (1 - t) * length < reach)
+          {
+            const std::size_t kn = k + 1 == wall.n_segments() ? 0 : k + 1;
+            const Vec2        p1 = wall.segment_end(kn);
+            const double      tn = parameter(b, p1, neighbour);
+            if (tn > 0 && tn < 1 && bent_slightly(b, p1))
+              {
+                const double here = (1 - t) * length, there = tn * norm(p1 - b);
+                share *= here / (here + there);
+              }
+          }
         if (!disk)
           {
             g = line;
@@ -729,7 +767,8 @@ namespace dem
   bool
   System::wall_geometry(const std::size_t c,
                         ContactGeometry  &g,
-                        double           &t) const
+                        double           &t,
+                        double           &share) const
   {
     Vec2 normal   = wall_pair_normal[c];
     bool too_deep = false;
@@ -739,7 +778,8 @@ namespace dem
                          g,
                          t,
                          normal,
-                         too_deep);
+                         too_deep,
+                         share);
   }
 
 
@@ -912,8 +952,9 @@ namespace dem
         ContactGeometry     g;
         double              t;
         bool                deep = false;
+        double              share;
         const bool          touching =
-          wall_geometry(i, wall, k, g, t, wall_pair_normal[c], deep);
+          wall_geometry(i, wall, k, g, t, wall_pair_normal[c], deep, share);
         if (deep)
           fail_too_deep(c, true);
         if (!touching)
@@ -953,7 +994,9 @@ namespace dem
                                   pp);
         else
           wall_pair_displacement[c] = 0;
-        const Vec2 f = f_n * g.normal + f_t * tt; // on the wall
+        // On the wall; a contact shared by two segments at a vertex
+        // (wall_geometry) counts with its share on each.
+        const Vec2 f = share * (f_n * g.normal + f_t * tt);
         s.fx[i] -= f.x;
         s.fy[i] -= f.y;
         s.torque[i] -= cross(r_i, f);
@@ -963,7 +1006,7 @@ namespace dem
         wall_pair_py[c] = g.point.y;
         wall.force += f;
         wall.segment_forces[k] += f;
-        wall.contact_stiffness += nr.stiffness;
+        wall.contact_stiffness += share * nr.stiffness;
         ++wall.n_contacts;
         if (wall.record_contacts)
           wall.contacts.push_back({k, t, g.point, f, s.id[i]});
@@ -995,17 +1038,19 @@ namespace dem
       if (wall_pair_touching[c])
         {
           ContactGeometry   g;
-          double            t;
+          double            t, share;
           const std::size_t i = wall_pair_particle[c];
-          if (!wall_geometry(c, g, t))
+          if (!wall_geometry(c, g, t, share))
             continue;
           const PairProperties &pp = wall_properties(i, wall_pair_wall[c]);
           energy +=
-            Normal::elastic_energy(g.overlap, g.radius_a, g.radius_b, pp) +
-            Tangential::elastic_energy(
-              wall_pair_displacement[c],
-              Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp).stiffness,
-              pp);
+            share *
+            (Normal::elastic_energy(g.overlap, g.radius_a, g.radius_b, pp) +
+             Tangential::elastic_energy(
+               wall_pair_displacement[c],
+               Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp)
+                 .stiffness,
+               pp));
         }
     return energy;
   }

@@ -232,16 +232,11 @@ TEST(CoupledDynamics, RestitutionOnStiffPlatenMatchesRigidWall)
 
 
 // The same impact on a support point of the face (x = 10 mm, the vertex
-// between segments 9 and 10). Fails (ratio ≈ 1.23): once the loaded
-// platen sags by ~1e-10 m the vertex is concave and dem::System counts the
-// disk against both segments, each with the full overlap, doubling the
-// force in mid-contact (see the report).
-// KNOWN FAILURE, disabled: a disk over a support point of a platen that sags
-// by ~1e-10 m projects into both neighbouring segments and is pressed twice
-// (dem::System::wall_geometry counts a slightly concave vertex on both
-// segments); the rebound is 23 % too fast. Run with
-// --gtest_also_run_disabled_tests.
-TEST(CoupledDynamics, DISABLED_RestitutionOnStiffPlatenAtSupportPoint)
+// between segments 9 and 10): the platen sags by ~1e-10 m under the disk,
+// and the two segments at the vertex share the contact
+// (dem::System::wall_geometry) instead of pressing it twice (measured
+// ratio − 1 = −0.2 %; 23 % when the vertex counted the contact twice).
+TEST(CoupledDynamics, RestitutionOnStiffPlatenAtSupportPoint)
 {
   EXPECT_NEAR(stiff_platen_restitution_ratio(0.01), 1., 0.02);
 }

@@ -57,6 +57,33 @@ TEST(Walls, SharedVertexOfCollinearSegmentsCountsOnce)
     }
 }
 
+// A deformed FE face bends slightly towards a disk over one of its support
+// points (a valley of 1e-10 m … 1e-5 m over 10 mm segments): the disk then
+// projects into both segments' interiors, and the two share one contact. The
+// total force equals the force on a straight wall to the order of the bend
+// (the overlaps differ by less than the valley depth), never twice it.
+TEST(Walls, SlightlyConcaveVertexPressesTheDiskOnce)
+{
+  const double overlap = 1e-5;
+  for (const double depth : {1e-10, 1e-8, 1e-6})
+    for (const double dx : {0.0, 1e-9, -1e-9, 0.1 * r, -0.1 * r})
+      {
+        const dem::Vec2 center{0.01 + dx, r - overlap};
+        dem::System flat = disk_on(center, {polyline({{-0.01, 0}, {0.03, 0}})});
+        dem::System bent =
+          disk_on(center, {polyline({{-0.01, 0}, {0.01, -depth}, {0.03, 0}})});
+        const double f_flat = flat.walls()[0].force.y;
+        const double f_bent = bent.walls()[0].force.y;
+        ASSERT_LT(f_flat, 0);
+        // The force grows with the overlap, which the valley lowers by at
+        // most its depth: |ΔF| ≤ K depth with K ≈ F/δ · 2 (Hertz line
+        // contact is stiffer than linear by less than that).
+        EXPECT_NEAR(f_bent / f_flat, 1.0, 2 * depth / overlap + 1e-12)
+          << "depth " << depth << ", dx " << dx;
+        EXPECT_NEAR(bent.particles().fy[0], -f_bent, 1e-12 * std::abs(f_bent));
+      }
+}
+
 // At a convex bend the disk beyond both segments touches the vertex only,
 // with the normal from the vertex; in a concave corner it touches both
 // segments' interiors.

@@ -367,8 +367,14 @@ namespace dem
     bool
     pair_geometry(std::size_t p, ContactGeometry &g) const;
 
-    /// Geometry of a particle against one segment of a wall with the
-    /// polyline vertex rule (§2.2); false if not in touch or too deep.
+    /**
+     * Geometry of a particle against one segment of a wall with the
+     * polyline vertex rule (§2.2); false if not in touch or too deep.
+     * @p share is the segment's part of the contact: 1, except where the
+     * particle lies in the interior of two neighbouring segments that bend
+     * slightly towards it (a deformed FE face), which then share one
+     * contact with weights that go smoothly from 1 to 0 across the vertex.
+     */
     bool
     wall_geometry(std::size_t      particle,
                   const Wall      &wall,
@@ -376,10 +382,14 @@ namespace dem
                   ContactGeometry &g,
                   double          &t,
                   Vec2            &normal,
-                  bool            &too_deep) const;
+                  bool            &too_deep,
+                  double          &share) const;
 
     bool
-    wall_geometry(std::size_t c, ContactGeometry &g, double &t) const;
+    wall_geometry(std::size_t      c,
+                  ContactGeometry &g,
+                  double          &t,
+                  double          &share) const;
 
     [[noreturn]] void
     fail_too_deep(std::size_t pair, bool wall) const;
