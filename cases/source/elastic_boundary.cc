@@ -195,7 +195,11 @@ namespace cases
         r["elastic pending loads " + face] = flatten(c.pending_loads[f]);
         r["elastic vertex forces " + face] = flatten(c.vertex_forces[f]);
       }
-    r["elastic frame size"]                 = {frame_width, frame_height};
+    r["elastic frame size"] = {frame_width, frame_height};
+    r["elastic face work"]  = {c.face_work.begin(), c.face_work.end()};
+    r["elastic time step"]  = {c.frame.body.time_step};
+    r["elastic window start particles"]     = flatten(c.window_start_particles);
+    r["elastic filtered velocity"]          = flatten(c.filtered_velocity);
     checkpoint.integers["elastic counters"] = {static_cast<std::uint64_t>(
                                                  c.frame.top_control),
                                                c.sub_step,
@@ -243,6 +247,15 @@ namespace cases
         c.pending_loads[f] = unflatten(real("elastic pending loads " + face));
         c.vertex_forces[f] = unflatten(real("elastic vertex forces " + face));
       }
+    const std::vector<double> face_work = real("elastic face work");
+    const std::vector<double> time_step = real("elastic time step");
+    if (face_work.size() != 4 || time_step.size() != 1)
+      throw dem::Error("checkpoint: the elastic frame state is malformed");
+    std::copy(face_work.begin(), face_work.end(), c.face_work.begin());
+    c.frame.body.time_step = time_step[0];
+    c.window_start_particles =
+      unflatten(real("elastic window start particles"));
+    c.filtered_velocity = unflatten(real("elastic filtered velocity"));
     c.frame.top_control = static_cast<fem::TopControl>(counters->second[0]);
     c.sub_step          = static_cast<unsigned>(counters->second[1]);
     c.n_windows         = counters->second[2];

@@ -670,16 +670,18 @@ namespace coupling
   {
     const Impl  &d = *impl;
     CouplerState state;
-    state.frame         = d.frame.get_state();
-    state.window_start  = d.window_start;
-    state.window_end    = d.window_end;
-    state.pending_loads = d.pending_loads;
-    state.sub_step      = d.sub_step;
-    state.n_windows     = d.n_windows;
-    state.dem_time_step = d.dem_time_step;
-    state.boundary_work = d.boundary_work;
-    state.face_work     = d.face_work;
-    state.vertex_forces = d.vertex_forces;
+    state.frame                  = d.frame.get_state();
+    state.window_start           = d.window_start;
+    state.window_end             = d.window_end;
+    state.pending_loads          = d.pending_loads;
+    state.sub_step               = d.sub_step;
+    state.n_windows              = d.n_windows;
+    state.dem_time_step          = d.dem_time_step;
+    state.boundary_work          = d.boundary_work;
+    state.face_work              = d.face_work;
+    state.vertex_forces          = d.vertex_forces;
+    state.window_start_particles = d.window_start_particles;
+    state.filtered_velocity      = d.filtered_velocity;
     return state;
   }
 
@@ -700,16 +702,18 @@ namespace coupling
       throw std::invalid_argument("coupling::FrameCoupler::set_state: the "
                                   "state has a different number of sub-steps");
     d.frame.set_state(state.frame);
-    d.window_start      = state.window_start;
-    d.window_end        = state.window_end;
-    d.pending_loads     = state.pending_loads;
-    d.sub_step          = state.sub_step;
-    d.n_windows         = state.n_windows;
-    d.dem_time_step     = state.dem_time_step;
-    d.boundary_work     = state.boundary_work;
-    d.face_work         = state.face_work;
-    d.vertex_forces     = state.vertex_forces;
-    const double window = d.parameters.sub_steps * d.dem_time_step;
+    d.window_start           = state.window_start;
+    d.window_end             = state.window_end;
+    d.pending_loads          = state.pending_loads;
+    d.sub_step               = state.sub_step;
+    d.n_windows              = state.n_windows;
+    d.dem_time_step          = state.dem_time_step;
+    d.boundary_work          = state.boundary_work;
+    d.face_work              = state.face_work;
+    d.vertex_forces          = state.vertex_forces;
+    d.window_start_particles = state.window_start_particles;
+    d.filtered_velocity      = state.filtered_velocity;
+    const double window      = d.parameters.sub_steps * d.dem_time_step;
     for (unsigned int f = 0; f < 4; ++f)
       for (std::size_t a = 0; a < d.window_end[f].size(); ++a)
         d.window_velocity[f][a] =

@@ -21,16 +21,12 @@ add_test(NAME RestartAfterKillRigid
           ${CMAKE_CURRENT_BINARY_DIR}/restart_rigid 3)
 set_tests_properties(RestartAfterKillRigid PROPERTIES LABELS case)
 
-# The same for the coupled model (DEM grains in the deal.II frame).
-# KNOWN FAILURE, disabled: a restart in the cyclic phase of a coupled run is
-# not yet bitwise (the coupler's grain-velocity filter of the implicit
-# contact springs is not in the checkpoint); restarts before the frame takes
-# over are bitwise. Remove the DISABLED property to run it.
+# The same for the coupled model (DEM grains in the deal.II frame); the kills
+# come 3 s or more after the first checkpoint, mostly in the cyclic phase.
 if(TARGET coupling)
   add_test(NAME RestartAfterKillElastic
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:demfem>
             ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm
             ${CMAKE_CURRENT_BINARY_DIR}/restart_elastic 2 3)
-  set_tests_properties(RestartAfterKillElastic PROPERTIES LABELS "case;coupling"
-    DISABLED TRUE)
+  set_tests_properties(RestartAfterKillElastic PROPERTIES LABELS "case;coupling")
 endif()

@@ -98,6 +98,10 @@ namespace coupling
     /// The grain forces of the last step at the wall vertices (the linear
     /// split of each contact force), for the trapezoidal power.
     std::array<std::vector<dem::Vec2>, 4> vertex_forces;
+    /// The implicit contact springs' prediction of the grains' motion: the
+    /// particle positions at the start of the last window and the filtered
+    /// velocities (both by persistent id; empty before the first window).
+    std::vector<dem::Vec2> window_start_particles, filtered_velocity;
   };
 
   /**
