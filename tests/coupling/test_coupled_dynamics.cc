@@ -287,87 +287,118 @@ namespace
 
 
 
-// Total energy with e = 1, μ = 0, no FE damping, no gravity: grain kinetic
-// + contact elastic + the frame's stored energy, sampled at window ends,
-// drifts less than 1 % over 1e5 DEM steps. The same disks in a rigid box
-// of the same materials first show the DEM's own drift.
-// KNOWN FAILURE, disabled: with the default coupling (implicit contact
-// springs whose reference follows the grains' filtered velocity) the total
-// energy drifts by 18 % over 1e5 steps; without the velocity prediction
-// 6 %, without implicit springs 2.4 %, and explicit with m = 1 0.6 %. Run
-// with --gtest_also_run_disabled_tests.
-TEST(CoupledDynamics, DISABLED_EnergyConservedWithElasticRestitution)
+namespace
 {
-  const auto                       start     = std::chrono::steady_clock::now();
-  const fem::FrameParameters       f         = box_frame();
-  const std::vector<dem::Material> materials = dem_materials(f, 1., 0.);
-  const dem::SystemParameters      sp        = box_parameters();
-
-  double rigid_drift = 0;
+  struct EnergyDrift
   {
-    // Walls along the frame's inner faces with the faces' materials and
-    // compliance (rigid = false: the same E* as the coupled walls).
-    std::vector<dem::Wall> walls = {
-      dem::make_straight_wall("bottom", {0, 0}, {f.width, 0}, 1, false),
-      dem::make_straight_wall(
-        "top", {f.width, f.height}, {0, f.height}, 1, false),
-      dem::make_straight_wall("left", {0, f.height}, {0, 0}, 2, false),
-      dem::make_straight_wall(
-        "right", {f.width, 0}, {f.width, f.height}, 2, false)};
-    for (dem::Wall &w : walls)
-      w.rigid = false;
-    dem::System s(box_disks(), materials, walls, sp);
-    const auto  total = [&] {
-      const dem::Energies e = s.energies();
-      return e.kinetic() + e.elastic;
+    double rigid = 0, coupled = 0;
+  };
+
+  /**
+   * Total energy with e = 1, μ = 0, no FE damping, no gravity: grain
+   * kinetic + contact elastic + the frame's stored energy, sampled at window
+   * ends, over 1e5 DEM steps (the largest |E/E0 − 1|). The same disks in a
+   * rigid box of the same materials first give the DEM's own drift.
+   */
+  EnergyDrift
+  energy_drift(const coupling::CouplingParameters &c)
+  {
+    const auto                       start = std::chrono::steady_clock::now();
+    const fem::FrameParameters       f     = box_frame();
+    const std::vector<dem::Material> materials = dem_materials(f, 1., 0.);
+    const dem::SystemParameters      sp        = box_parameters();
+    EnergyDrift                      drift;
+    {
+      // Walls along the frame's inner faces with the faces' materials and
+      // compliance (rigid = false: the same E* as the coupled walls).
+      std::vector<dem::Wall> walls = {
+        dem::make_straight_wall("bottom", {0, 0}, {f.width, 0}, 1, false),
+        dem::make_straight_wall(
+          "top", {f.width, f.height}, {0, f.height}, 1, false),
+        dem::make_straight_wall("left", {0, f.height}, {0, 0}, 2, false),
+        dem::make_straight_wall(
+          "right", {f.width, 0}, {f.width, f.height}, 2, false)};
+      for (dem::Wall &w : walls)
+        w.rigid = false;
+      dem::System s(box_disks(), materials, walls, sp);
+      const auto  total = [&] {
+        const dem::Energies e = s.energies();
+        return e.kinetic() + e.elastic;
+      };
+      const double e0 = total();
+      for (unsigned long k = 1; k <= energy_steps; ++k)
+        {
+          s.step();
+          if (k % energy_interval == 0)
+            drift.rigid = std::max(drift.rigid, std::abs(total() / e0 - 1.));
+        }
+    }
+
+    Coupled    s(f, c, box_disks(), materials, sp);
+    const auto total = [&] {
+      const dem::Energies e = s.system.energies();
+      return e.kinetic() + e.elastic + s.coupler.stored_energy();
     };
-    const double e0 = total();
+    const double  e0                 = total();
+    unsigned long wall_contact_steps = 0;
     for (unsigned long k = 1; k <= energy_steps; ++k)
       {
         s.step();
+        for (unsigned int w = 0; w < 4; ++w)
+          if (s.system.walls()[w].n_contacts > 0)
+            {
+              ++wall_contact_steps;
+              break;
+            }
         if (k % energy_interval == 0)
-          rigid_drift = std::max(rigid_drift, std::abs(total() / e0 - 1.));
+          {
+            EXPECT_EQ(s.coupler.sub_step(), 0u); // a window end
+            drift.coupled =
+              std::max(drift.coupled, std::abs(total() / e0 - 1.));
+          }
       }
+    // The grains must actually load the frame for the test to mean anything.
+    EXPECT_GT(wall_contact_steps, 50u);
+    std::cout << "energy over " << energy_steps << " steps (dt "
+              << s.system.time_step() << " s, m = " << c.sub_steps
+              << ", implicit contacts " << c.implicit_contacts
+              << "): rigid box max drift " << drift.rigid
+              << ", coupled max drift " << drift.coupled << " (final "
+              << total() / e0 - 1. << ", FE " << s.coupler.stored_energy() / e0
+              << " e0, boundary work " << s.coupler.boundary_work() / e0
+              << " e0), " << wall_contact_steps << " steps with wall contacts, "
+              << seconds_since(start) << " s" << std::endl;
+    return drift;
   }
+} // namespace
+
+
+// Energy with the explicit staggered scheme (DESIGN.md §2.8 as written:
+// window-averaged loads, no implicit contact springs) and m = 1: the total
+// energy of grains and frame drifts less than 1 % over 1e5 steps.
+TEST(CoupledDynamics, EnergyConservedByTheExplicitScheme)
+{
+  coupling::CouplingParameters c = coupling_parameters();
+  c.sub_steps                    = 1;
+  c.implicit_contacts            = false;
+  const EnergyDrift drift        = energy_drift(c);
   // The DEM's own integration error (measured 4e-4): the coupled bound
   // below is meaningful only if this is well under it.
-  EXPECT_LT(rigid_drift, 1e-3);
-
-  Coupled    s(f, coupling_parameters(), box_disks(), materials, sp);
-  const auto total = [&] {
-    const dem::Energies e = s.system.energies();
-    return e.kinetic() + e.elastic + s.coupler.stored_energy();
-  };
-  const double  e0                 = total();
-  double        coupled_drift      = 0;
-  unsigned long wall_contact_steps = 0;
-  for (unsigned long k = 1; k <= energy_steps; ++k)
-    {
-      s.step();
-      for (unsigned int w = 0; w < 4; ++w)
-        if (s.system.walls()[w].n_contacts > 0)
-          {
-            ++wall_contact_steps;
-            break;
-          }
-      if (k % energy_interval == 0)
-        {
-          EXPECT_EQ(s.coupler.sub_step(), 0u); // a window end
-          coupled_drift = std::max(coupled_drift, std::abs(total() / e0 - 1.));
-        }
-    }
-  // The grains must actually load the frame for the test to mean anything.
-  EXPECT_GT(wall_contact_steps, 50u);
+  EXPECT_LT(drift.rigid, 1e-3);
   // The brief's 1 %, over a DEM error of ~4e-4.
-  EXPECT_LT(coupled_drift, 1e-2);
-  std::cout << "energy over " << energy_steps << " steps (dt "
-            << s.system.time_step() << " s): rigid box max drift "
-            << rigid_drift << ", coupled max drift " << coupled_drift
-            << " (final " << total() / e0 - 1. << ", FE "
-            << s.coupler.stored_energy() / e0 << " e0, boundary work "
-            << s.coupler.boundary_work() / e0 << " e0), " << wall_contact_steps
-            << " steps with wall contacts, " << seconds_since(start) << " s"
-            << std::endl;
+  EXPECT_LT(drift.coupled, 1e-2);
+}
+
+
+// KNOWN FAILURE, disabled: the default coupling (m = 4, implicit contact
+// springs whose reference follows the grains' filtered velocity, needed for
+// the light membrane) drifts by 18 % over 1e5 steps of these impacts;
+// without the velocity prediction 6 %, without implicit springs 2.4 %. Run
+// with --gtest_also_run_disabled_tests.
+TEST(CoupledDynamics, DISABLED_EnergyConservedByTheDefaultScheme)
+{
+  const EnergyDrift drift = energy_drift(coupling_parameters());
+  EXPECT_LT(drift.coupled, 1e-2);
 }
 
 
