@@ -711,7 +711,12 @@ namespace cases
         << "  \"particles\": " << system.particles().size() << ",\n"
         << "  \"time_step\": " << json_number(system.time_step()) << ",\n"
         << "  \"wall_seconds\": " << json_number(result.wall_seconds)
-        << "\n}\n";
+        << ",\n  \"boundary_seconds\": {";
+      const auto timings = state.boundary->timings();
+      for (std::size_t k = 0; k < timings.size(); ++k)
+        file.stream() << (k ? ", " : "") << '"' << timings[k].first
+                      << "\": " << json_number(timings[k].second);
+      file.stream() << "}\n}\n";
       file.commit();
     }
     run_plot("plot_loops.py",

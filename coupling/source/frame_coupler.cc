@@ -2,6 +2,7 @@
 #include <dem/contact_law.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -116,7 +117,19 @@ namespace coupling
     double                 dem_time_step = 0;
     double                 boundary_work = 0;
     std::array<double, 4>  face_work{};
+    CouplingTimings        timings;
   };
+
+  namespace
+  {
+    using Clock = std::chrono::steady_clock;
+
+    double
+    seconds(const Clock::time_point &from, const Clock::time_point &to)
+    {
+      return std::chrono::duration<double>(to - from).count();
+    }
+  } // namespace
 
 
 
@@ -182,6 +195,7 @@ namespace coupling
         top_displacement)
       frame.set_top_displacement(top_displacement(system.time() + window));
 
+    const Clock::time_point assembly_start = Clock::now();
     // Window-averaged consistent nodal loads. A node's load enters at the
     // start (t = 0) of the segment beginning there (the last node: the end
     // of the last segment), where the shape functions are 1 and 0.
@@ -218,8 +232,12 @@ namespace coupling
 
     for (unsigned int f = 0; f < 4; ++f)
       window_start[f] = positions(f);
+    const Clock::time_point solve_start = Clock::now();
     frame.advance(window);
     ++n_windows;
+    const Clock::time_point solve_end = Clock::now();
+    timings.load_assembly += seconds(assembly_start, solve_start);
+    timings.fe_solve += seconds(solve_start, solve_end);
     for (unsigned int f = 0; f < 4; ++f)
       {
         window_end[f] = positions(f);
@@ -227,6 +245,7 @@ namespace coupling
           window_velocity[f][a] =
             (1. / window) * (window_end[f][a] - window_start[f][a]);
       }
+    timings.segment_update += seconds(solve_end, Clock::now());
   }
 
 
@@ -410,6 +429,7 @@ namespace coupling
                              "frame walls at first_wall");
     if (d.sub_step == 0)
       d.start_window(system);
+    const Clock::time_point update_start = Clock::now();
     // The sub-step starts at x_n + (k/m)(x_{n+1} − x_n); the DEM's drift
     // then moves the vertices by Δt_DEM × velocity.
     const double s = static_cast<double>(d.sub_step) / d.parameters.sub_steps;
@@ -423,6 +443,7 @@ namespace coupling
             w.velocities[a] = d.window_velocity[f][a];
           }
       }
+    d.timings.segment_update += seconds(update_start, Clock::now());
   }
 
 
@@ -430,9 +451,10 @@ namespace coupling
   void
   FrameCoupler::after_dem_step(const dem::System &system)
   {
-    Impl        &d    = *impl;
-    const double h    = system.time_step();
-    double       work = 0;
+    const Clock::time_point start = Clock::now();
+    Impl                   &d     = *impl;
+    const double            h     = system.time_step();
+    double                  work  = 0;
     for (unsigned int f = 0; f < 4; ++f)
       {
         const dem::Wall          &w  = d.wall(system, f);
@@ -462,6 +484,15 @@ namespace coupling
       }
     d.boundary_work += work;
     d.sub_step = (d.sub_step + 1) % d.parameters.sub_steps;
+    d.timings.load_accumulation += seconds(start, Clock::now());
+  }
+
+
+
+  const CouplingTimings &
+  FrameCoupler::timings() const
+  {
+    return impl->timings;
   }
 
 

@@ -3,7 +3,9 @@
 # file with `boundary = elastic` and with `boundary = rigid` (same specimen,
 # same number of DEM steps), REPETITIONS times each, alternating. Prints the
 # cyclic-phase wall seconds of every run (run.json: wall_seconds), the
-# medians and their ratio.
+# medians and their ratio, and where the elastic runs' extra time went
+# (run.json: boundary_seconds: FE solve, load assembly, segment update, load
+# accumulation; medians).
 #   tests/bench/bench_coupled.sh [DEMFEM] [FILE.prm] [REPETITIONS]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -29,3 +31,15 @@ median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{a[NR]=$1} END {print (NR%
 r=$(echo "${times[rigid]}" | median)
 e=$(echo "${times[elastic]}" | median)
 echo "median cyclic phase: rigid $r s, elastic $e s, elastic/rigid $(awk -v e="$e" -v r="$r" 'BEGIN {printf "%.2f", e/r}')"
+/usr/bin/python3 - "$work" "$repetitions" <<'PY'
+import json, statistics, sys
+work, n = sys.argv[1], int(sys.argv[2])
+runs = [json.load(open(f"{work}/elastic-{k}/run.json")) for k in range(1, n + 1)]
+total = statistics.median(r["wall_seconds"] for r in runs)
+parts = runs[0]["boundary_seconds"].keys()
+line = ", ".join(
+    f"{p} {statistics.median(r['boundary_seconds'][p] for r in runs):.3g} s"
+    f" ({100 * statistics.median(r['boundary_seconds'][p] / r['wall_seconds'] for r in runs):.0f} %)"
+    for p in parts)
+print(f"elastic runs, median of the parts: {line}")
+PY

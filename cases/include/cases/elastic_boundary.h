@@ -68,6 +68,16 @@ namespace cases
     void
     restore(const dem::Checkpoint &checkpoint) override;
 
+    std::vector<std::pair<std::string, double>>
+    timings() const override
+    {
+      const coupling::CouplingTimings &t = coupler->timings();
+      return {{"fe_solve", t.fe_solve},
+              {"load_assembly", t.load_assembly},
+              {"segment_update", t.segment_update},
+              {"load_accumulation", t.load_accumulation}};
+    }
+
     void
     write_fields(const std::string &directory,
                  unsigned int       index,

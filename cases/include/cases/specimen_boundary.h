@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cases
@@ -120,6 +121,15 @@ namespace cases
     /// ... and takes it back (the walls themselves are in the DEM state).
     virtual void
     restore(const dem::Checkpoint &checkpoint) = 0;
+
+    /// Wall-clock seconds the boundary spent in its own work since it was
+    /// made or copied, by part (run.json: boundary_seconds); none for rigid
+    /// walls.
+    virtual std::vector<std::pair<std::string, double>>
+    timings() const
+    {
+      return {};
+    }
 
     /// Writes fields for ParaView (the FE frame), if any.
     virtual void

@@ -69,6 +69,23 @@ namespace coupling
     double grain_velocity_filter_time = 2e-4;
   };
 
+  /// Wall-clock seconds spent in the coupling, by part (benchmarks).
+  struct CouplingTimings
+  {
+    /// fem::ElasticFrame::advance(): the Newmark step with the implicit
+    /// contact springs (the two solves).
+    double fe_solve = 0;
+    /// Window-averaged consistent nodal loads and contact springs handed to
+    /// the frame at a window start.
+    double load_assembly = 0;
+    /// Reading the face polylines after a solve and moving the DEM walls'
+    /// vertices every sub-step.
+    double segment_update = 0;
+    /// Mapping every step's grain–face contact forces to nodal loads and the
+    /// boundary work.
+    double load_accumulation = 0;
+  };
+
   /// A force and its moment about the origin (N/m and N·m/m, per unit
   /// thickness).
   struct LoadResultant
@@ -264,6 +281,11 @@ namespace coupling
     /// Persistent ids of the particles whose centre is not inside.
     std::vector<std::uint32_t>
     particles_outside(const dem::System &system) const;
+
+    /// Where the coupling's time went since construction (a clone starts at
+    /// zero).
+    const CouplingTimings &
+    timings() const;
 
     /// @}
     /// @name Checkpoints
