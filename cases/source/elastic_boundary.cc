@@ -38,6 +38,7 @@ namespace cases
     frame.membrane            = fe_material(p.materials[f.membrane_material]);
     frame.degree              = f.degree;
     frame.platen_grading      = f.platen_grading;
+    frame.guided_top          = f.guided_top;
     frame.rayleigh_mass       = f.rayleigh_mass;
     frame.rayleigh_stiffness  = f.rayleigh_stiffness;
     frame.integration         = fem::TimeIntegration::newmark;

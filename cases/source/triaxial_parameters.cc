@@ -157,6 +157,13 @@ namespace cases
                         "0",
                         Patterns::Double(0),
                         "alpha_K of the Rayleigh damping, in s.");
+      prm.declare_entry("guided top platen",
+                        "true",
+                        Patterns::Bool(),
+                        "The top platen's outer face cannot move sideways "
+                        "(the loading piston of a triaxial cell; the rigid "
+                        "top wall moves only vertically too); false lets it "
+                        "translate and tilt, held by the membranes only.");
       prm.declare_entry("platen grading",
                         "2",
                         Patterns::Double(1, 10),
@@ -433,6 +440,7 @@ namespace cases
     f.rayleigh_mass        = prm.get_double("rayleigh mass");
     f.rayleigh_stiffness   = prm.get_double("rayleigh stiffness");
     f.platen_grading       = prm.get_double("platen grading");
+    f.guided_top           = prm.get_bool("guided top platen");
     const double sub_steps = parse_auto_or_number(prm.get("sub steps"),
                                                   "elastic frame/sub steps",
                                                   1,

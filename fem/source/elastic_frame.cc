@@ -182,6 +182,9 @@ namespace fem
 
     bottom_group =
       body->add_dirichlet_boundary(frame_ids::bottom, ComponentMask(2, true));
+    if (prm.guided_top)
+      body->add_dirichlet_boundary(
+        frame_ids::top, ComponentMask(std::vector<bool>{true, false}));
     polylines = {{body->add_boundary_polyline(frame_ids::bottom_inner, 0),
                   body->add_boundary_polyline(frame_ids::top_inner, 0),
                   body->add_boundary_polyline(frame_ids::left_inner, 1),

@@ -67,6 +67,16 @@ namespace
   }
 } // namespace
 
+/// The process's peak resident memory (getrusage; Linux reports kB).
+long long
+max_rss_bytes()
+{
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return 1024LL * usage.ru_maxrss;
+}
+
+
 int
 main(int argc, char **argv)
 {
@@ -172,7 +182,8 @@ main(int argc, char **argv)
             << double(system.particles().size()) * double(o.steps) / elapsed
             << " contacts_per_particle " << contacts << " neighbor_pairs "
             << system.n_neighbor_pairs() << " rebuilds "
-            << system.n_rebuilds() - rebuilds_before << '\n';
+            << system.n_rebuilds() - rebuilds_before << " max_rss_bytes "
+            << max_rss_bytes() << '\n';
 
   if (!o.lammps_data.empty())
     {

@@ -107,6 +107,8 @@ namespace cases
     /// Rayleigh damping C = α_M M + α_K K.
     double rayleigh_mass      = 0;
     double rayleigh_stiffness = 0;
+    /// The top platen cannot move sideways (fem::FrameParameters).
+    bool guided_top = true;
     /// Row height ratio through the platens (fem::FrameParameters).
     double platen_grading = 2;
     /// DEM steps per FE step m; 0 means the default of the coupler.

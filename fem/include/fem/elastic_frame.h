@@ -71,6 +71,11 @@ namespace fem
     TimeIntegration integration         = TimeIntegration::newmark;
     LoadTiming      load_timing         = LoadTiming::step_end;
     TopControl      initial_top_control = TopControl::load;
+    /// The top face cannot move sideways (u_x = 0 on it, in load and in
+    /// displacement control): a top platen guided by the loading piston.
+    /// false: the top platen may translate and tilt (held only by the
+    /// membranes).
+    bool guided_top = false;
   };
 
   /**
