@@ -27,8 +27,9 @@ namespace coupling
   /// How the elastic frame is coupled to the grains (DESIGN.md §2.8).
   struct CouplingParameters
   {
-    /// m: DEM sub-steps per FE window, Δt_FE = m Δt_DEM (m ≥ 1). See
-    /// tests/bench/README-coupling.md for how the default was chosen.
+    /// m: DEM sub-steps per FE window, Δt_FE = m Δt_DEM (m ≥ 1). 4 is
+    /// stable on the cases tried; 8 and 16 were not on some (windows of
+    /// 16 µs and more; cases/README.md, tests/bench/README.md).
     unsigned int sub_steps = 4;
     /// Index of the bottom face's wall in the dem::System's wall list; the
     /// four faces are consecutive walls in frame_faces order.
@@ -48,8 +49,8 @@ namespace coupling
      * add_point_spring()): the FE load of a window is then the previous
      * window's mean contact force plus its linear change with the face's
      * own motion since then. Without it the scheme is the plain explicit
-     * staggering, which is unstable for the light latex membrane (see
-     * tests/bench/README-coupling.md).
+     * staggering, which is unstable for the light membrane at m = 4; it
+     * conserves energy better (tests/coupling/test_coupled_dynamics.cc).
      */
     bool implicit_contacts = true;
     /**

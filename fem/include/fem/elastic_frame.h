@@ -57,7 +57,7 @@ namespace fem
      * fill t_p, n the fewest with h ≤ max_inner_element_length: fine next to
      * the grains, coarse at the outer face. 2 makes 4 rows for t_p = 10 mm
      * (0.67 … 5.3 mm) instead of 10 and halves the DOFs of the default
-     * frame; the coupled model uses it (tests/bench/README-coupling.md).
+     * frame; the coupled model uses it (cases/README.md).
      */
     double platen_grading = 1.;
 
