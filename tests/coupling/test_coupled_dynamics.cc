@@ -391,10 +391,10 @@ TEST(CoupledDynamics, EnergyConservedByTheExplicitScheme)
 
 
 // KNOWN FAILURE, disabled: the default coupling (m = 4, implicit contact
-// springs whose reference follows the grains' filtered velocity, needed for
-// the light membrane) drifts by 18 % over 1e5 steps of these impacts;
-// without the velocity prediction 6 %, without implicit springs 2.4 %. Run
-// with --gtest_also_run_disabled_tests.
+// springs, needed for the light membrane) loses 6.1 % of the energy over
+// 1e5 steps of these impacts (with the grain-velocity prediction of the
+// springs it gained 18 %; without implicit springs 2.4 %). Run with
+// --gtest_also_run_disabled_tests.
 TEST(CoupledDynamics, DISABLED_EnergyConservedByTheDefaultScheme)
 {
   const EnergyDrift drift = energy_drift(coupling_parameters());

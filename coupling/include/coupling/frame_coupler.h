@@ -66,8 +66,12 @@ namespace coupling
       fem::PointInterpolation::segment;
     /// Time constant (s) of the low-pass filter on the grains' velocity
     /// with which implicit_contacts predicts their motion over a window;
-    /// 0: the grains are taken to stand still.
-    double grain_velocity_filter_time = 2e-4;
+    /// 0 (default): the grains are taken to stand still. The prediction
+    /// (e.g. 2e-4 s) makes the frame follow impacting grains as if they
+    /// were infinitely heavy: the grains-plus-frame energy then grows by
+    /// 18 % over 1e5 steps of a bouncing gas, against a 6 % loss without it
+    /// (tests/coupling/test_coupled_dynamics.cc).
+    double grain_velocity_filter_time = 0;
   };
 
   /// Wall-clock seconds spent in the coupling, by part (benchmarks).
