@@ -32,15 +32,6 @@ namespace cases
           return std::nullopt;
         }
     }
-
-    std::string
-    amplitude_directory(const std::string &sweep, const std::size_t k)
-    {
-      std::ostringstream name;
-      name << sweep << "/amplitude_" << std::setw(2) << std::setfill('0')
-           << k + 1;
-      return name.str();
-    }
   } // namespace
 
 

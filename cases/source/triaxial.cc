@@ -725,6 +725,16 @@ namespace cases
   }
 
 
+  std::string
+  amplitude_directory(const std::string &sweep, const std::size_t k)
+  {
+    std::ostringstream name;
+    name << sweep << "/amplitude_" << std::setw(2) << std::setfill('0')
+         << k + 1;
+    return name.str();
+  }
+
+
   std::vector<BackbonePoint>
   run_sweep(const TriaxialParameters &p)
   {
@@ -790,11 +800,9 @@ namespace cases
           }
           try
             {
-              std::ostringstream name;
-              name << dir << "/amplitude_" << std::setw(2) << std::setfill('0')
-                   << k + 1;
-              prepare_output_directory(name.str());
-              results[k] = run_cyclic(state, amplitudes[k], p, name.str());
+              const std::string run_dir = amplitude_directory(dir, k);
+              prepare_output_directory(run_dir);
+              results[k] = run_cyclic(state, amplitudes[k], p, run_dir);
               say("sweep: s0 = " + format(amplitudes[k]) +
                   " m: strain amplitude " +
                   format(results[k].backbone.strain_amplitude) +
@@ -881,12 +889,7 @@ namespace cases
           }
         std::vector<std::string> runs;
         for (std::size_t k = 0; k < amplitudes.size(); ++k)
-          {
-            std::ostringstream name;
-            name << dir << "/amplitude_" << std::setw(2) << std::setfill('0')
-                 << k + 1;
-            runs.push_back(name.str());
-          }
+          runs.push_back(amplitude_directory(dir, k));
         runs.push_back("--output");
         runs.push_back(dir + "/loops.png");
         run_plot("plot_loops.py", runs);

@@ -300,7 +300,8 @@ namespace cases
     cursor.snapshots    = static_cast<std::uint64_t>(run[10]);
 
     // The specimen as the run built it, then in the state saved.
-    SpecimenState state = build_specimen(p);
+    SpecimenState state             = build_specimen(p);
+    bool          boundary_restored = false;
 #ifdef DEMFEM_WITH_COUPLING
     if (cursor.frame_fitted)
       {
@@ -320,14 +321,16 @@ namespace cases
                            p.materials,
                            boundary->walls(),
                            restored);
-        state.system   = std::move(system);
-        state.boundary = std::move(boundary);
+        state.system      = std::move(system);
+        state.boundary    = std::move(boundary);
+        boundary_restored = true;
       }
 #endif
 
     state.system.restore_state(c.state);
     state.system.set_velocity_damping(run[9]);
-    state.boundary->restore(c);
+    if (!boundary_restored)
+      state.boundary->restore(c);
     state.cursor                    = cursor;
     state.reference_width           = run[0];
     state.reference_height          = run[1];

@@ -224,10 +224,15 @@ namespace coupling
     if (parameters.implicit_contacts)
       {
         add_contact_springs(system);
-        const dem::ParticleStore &s = system.particles();
-        window_start_particles.resize(s.size());
-        for (std::size_t i = 0; i < s.size(); ++i)
-          window_start_particles[s.id[i]] = s.position(i);
+        // The grains' mean velocity over the next window needs where they
+        // start it (only for the velocity prediction).
+        if (parameters.grain_velocity_filter_time > 0)
+          {
+            const dem::ParticleStore &s = system.particles();
+            window_start_particles.resize(s.size());
+            for (std::size_t i = 0; i < s.size(); ++i)
+              window_start_particles[s.id[i]] = s.position(i);
+          }
       }
 
     for (unsigned int f = 0; f < 4; ++f)
@@ -267,7 +272,8 @@ namespace coupling
     // the specimen, without the grains' own rattling.
     const bool   have_previous = window_start_particles.size() == index.size();
     const double tau           = parameters.grain_velocity_filter_time;
-    filtered_velocity.resize(index.size());
+    if (tau > 0)
+      filtered_velocity.resize(index.size());
     if (have_previous && tau > 0)
       {
         const double a = window / (window + tau);

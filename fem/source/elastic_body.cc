@@ -265,6 +265,14 @@ namespace fem
     assemble_load(LA::MPI::Vector &load) const;
     void
     compute_residual() const;
+
+    /// Sum and moment about @p center of the owned entries of a nodal load
+    /// vector, at the reference support points of the DOFs. Collective.
+    void
+    load_resultant(const std::vector<double> &load,
+                   const Point<dim>          &center,
+                   Tensor<1, dim>            &force,
+                   double                    &moment) const;
     void
     update_ghosts() const;
     void
@@ -887,6 +895,33 @@ namespace fem
       stiffness_matrix.vmult(residual, tmp);
     residual.add(-1., load);
     residual_valid = true;
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::load_resultant(const std::vector<double> &load,
+                                         const Point<dim>          &center,
+                                         Tensor<1, dim>            &force,
+                                         double &moment) const
+  {
+    double sums[3] = {0., 0., 0.};
+    for (unsigned int k = 0; k < n_owned; ++k)
+      {
+        const unsigned int c = owned_components[k];
+        const double       f = load[k];
+        sums[c] += f;
+        // (x − center) × f e_c
+        sums[2] += c == 0 ? -(owned_support_points[k][1] - center[1]) * f :
+                            (owned_support_points[k][0] - center[0]) * f;
+      }
+    Utilities::MPI::sum(ArrayView<const double>(sums, 3),
+                        mpi_communicator,
+                        ArrayView<double>(sums, 3));
+    force[0] = sums[0];
+    force[1] = sums[1];
+    moment   = sums[2];
   }
 
 
@@ -1583,23 +1618,7 @@ namespace fem
                                          Tensor<1, dim>   &force,
                                          double           &moment) const
   {
-    const Impl &d       = *impl;
-    double      sums[3] = {0., 0., 0.};
-    for (unsigned int k = 0; k < d.n_owned; ++k)
-      {
-        const unsigned int c = d.owned_components[k];
-        const double       f = d.point_load[k];
-        sums[c] += f;
-        // (x − center) × f e_c
-        sums[2] += c == 0 ? -(d.owned_support_points[k][1] - center[1]) * f :
-                            (d.owned_support_points[k][0] - center[0]) * f;
-      }
-    Utilities::MPI::sum(ArrayView<const double>(sums, 3),
-                        d.mpi_communicator,
-                        ArrayView<double>(sums, 3));
-    force[0] = sums[0];
-    force[1] = sums[1];
-    moment   = sums[2];
+    impl->load_resultant(impl->point_load, center, force, moment);
   }
 
 
@@ -1670,22 +1689,7 @@ namespace fem
                                            Tensor<1, dim>   &force,
                                            double           &moment) const
   {
-    const Impl &d       = *impl;
-    double      sums[3] = {0., 0., 0.};
-    for (unsigned int k = 0; k < d.n_owned; ++k)
-      {
-        const unsigned int c = d.owned_components[k];
-        const double       f = d.spring_load[k];
-        sums[c] += f;
-        sums[2] += c == 0 ? -(d.owned_support_points[k][1] - center[1]) * f :
-                            (d.owned_support_points[k][0] - center[0]) * f;
-      }
-    Utilities::MPI::sum(ArrayView<const double>(sums, 3),
-                        d.mpi_communicator,
-                        ArrayView<double>(sums, 3));
-    force[0] = sums[0];
-    force[1] = sums[1];
-    moment   = sums[2];
+    impl->load_resultant(impl->spring_load, center, force, moment);
   }
 
 

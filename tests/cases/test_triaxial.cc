@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "triaxial_case.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -17,50 +19,7 @@ namespace fs = std::filesystem;
 
 namespace
 {
-  /// A temporary directory holding one parameter file.
-  struct Case
-  {
-    fs::path dir;
-
-    explicit Case(const std::string &prm)
-    {
-      static int counter = 0;
-      dir                = fs::temp_directory_path() /
-            ("demfem_triaxial_" + std::to_string(::getpid()) + "_" +
-             std::to_string(counter++));
-      fs::remove_all(dir);
-      fs::create_directories(dir);
-      std::ofstream(dir / "case.prm") << prm;
-      setenv("DEMFEM_NO_PLOTS", "1", 1);
-    }
-
-    ~Case()
-    {
-      fs::remove_all(dir);
-    }
-
-    cases::TriaxialParameters
-    parameters(const bool sweep = false) const
-    {
-      return cases::read_triaxial_parameters((dir / "case.prm").string(),
-                                             sweep,
-                                             (dir / "out").string());
-    }
-
-    std::string
-    error(const bool sweep = false) const
-    {
-      try
-        {
-          parameters(sweep);
-        }
-      catch (const dem::Error &e)
-        {
-          return e.what();
-        }
-      return "";
-    }
-  };
+  using test_support::Case;
 
   /// A small frictional random packing of disks and ellipses (~200 grains).
   const std::string random_specimen = R"(

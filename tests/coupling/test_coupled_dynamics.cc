@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "coupling_test_support.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,16 +20,8 @@
 
 namespace
 {
-  fem::FrameParameters
-  small_frame()
-  {
-    fem::FrameParameters f;
-    f.width                    = 0.02;
-    f.height                   = 0.04;
-    f.max_inner_element_length = 0.002;
-    f.degree                   = 2;
-    return f;
-  }
+  using test_support::coupling_parameters;
+  using test_support::small_frame;
 
   /// DEM materials: 0 grains, 1 platens, 2 membranes, matching the frame's
   /// FE materials.
@@ -52,16 +46,6 @@ namespace
     membrane.restitution   = restitution;
     membrane.friction      = 0.;
     return {grain, platen, membrane};
-  }
-
-  coupling::CouplingParameters
-  coupling_parameters()
-  {
-    coupling::CouplingParameters c;
-    c.sub_steps         = 4;
-    c.platen_material   = 1;
-    c.membrane_material = 2;
-    return c;
   }
 
   /// A dem::System inside a FrameCoupler's frame.

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../cases/triaxial_case.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -19,36 +21,7 @@ namespace fs = std::filesystem;
 
 namespace
 {
-  /// A temporary directory with one parameter file.
-  struct Case
-  {
-    fs::path dir;
-
-    explicit Case(const std::string &prm)
-    {
-      static int counter = 0;
-      dir                = fs::temp_directory_path() /
-            ("demfem_coupled_" + std::to_string(::getpid()) + "_" +
-             std::to_string(counter++));
-      fs::remove_all(dir);
-      fs::create_directories(dir / "out");
-      std::ofstream(dir / "case.prm") << prm;
-      setenv("DEMFEM_NO_PLOTS", "1", 1);
-    }
-
-    ~Case()
-    {
-      fs::remove_all(dir);
-    }
-
-    cases::TriaxialParameters
-    parameters() const
-    {
-      return cases::read_triaxial_parameters((dir / "case.prm").string(),
-                                             false,
-                                             (dir / "out").string());
-    }
-  };
+  using test_support::Case;
 
   /// The frame of cases/coupled-backbone.prm around a small specimen.
   std::string
@@ -159,6 +132,7 @@ TEST(CoupledTriaxial, NoGrainLeavesTheFrameOverTenCycles)
     EXPECT_NE(mid.x, 0.0); // the membrane has deformed
   }
 
+  fs::create_directories(c.dir / "out");
   std::uint64_t steps = 0, violations = 0;
   state.after_step = [&](const cases::SpecimenState &s) {
     ++steps;
@@ -194,6 +168,7 @@ TEST(CoupledTriaxial, SubSteppingChangesTheStressAmplitudeByLessThanTwoPercent)
       const cases::TriaxialParameters p     = c.parameters();
       cases::SpecimenState            state = cases::build_specimen(p);
       cases::settle_and_consolidate(state, p, "");
+      fs::create_directories(c.dir / "out");
       const cases::CyclicResult r = cases::run_cyclic(state,
                                                       p.cyclic.amplitude,
                                                       p,

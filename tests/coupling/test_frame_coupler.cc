@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "coupling_test_support.h"
+
 #include <array>
 #include <cmath>
 #include <iostream>
@@ -15,15 +17,8 @@
 
 namespace
 {
-  fem::FrameParameters
-  small_frame()
-  {
-    fem::FrameParameters f;
-    f.width                    = 0.02;
-    f.height                   = 0.04;
-    f.max_inner_element_length = 0.002;
-    return f;
-  }
+  using test_support::coupling_parameters;
+  using test_support::small_frame;
 
   /// DEM materials: 0 grains, 1 platens, 2 membranes (the FE frame's
   /// materials by default).
@@ -41,16 +36,6 @@ namespace
     membrane.density       = 930.;
     membrane.friction      = 0.;
     return {grain, platen, membrane};
-  }
-
-  coupling::CouplingParameters
-  coupling_parameters()
-  {
-    coupling::CouplingParameters c;
-    c.sub_steps         = 4;
-    c.platen_material   = 1;
-    c.membrane_material = 2;
-    return c;
   }
 
   /// The reference position (1 − t) X_k + t X_{k+1} of a contact on the

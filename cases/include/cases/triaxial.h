@@ -203,6 +203,11 @@ namespace cases
    */
   std::vector<BackbonePoint>
   run_sweep(const TriaxialParameters &parameters);
+
+  /// The output directory of amplitude k (from 0) of a sweep:
+  /// SWEEP/amplitude_01, amplitude_02, …
+  std::string
+  amplitude_directory(const std::string &sweep, std::size_t k);
 } // namespace cases
 
 #endif
