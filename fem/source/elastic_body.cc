@@ -284,11 +284,15 @@ namespace fem
                   const PointInterpolation interpolation) const;
     void
     compute_interface_compliance();
+    /// Solves for the increment; @p shift (or nullptr) times
+    /// @p shift_factor is subtracted from the solution of A x = rhs.
     void
-    solve_with_springs(const double load_factor,
-                       const double cv,
-                       const double c4,
-                       const double c5);
+    solve_with_springs(const double           load_factor,
+                       const double           cv,
+                       const double           c4,
+                       const double           c5,
+                       const LA::MPI::Vector *shift        = nullptr,
+                       const double           shift_factor = 0.);
     /// M with the rows of the prescribed DOFs replaced by I, factorised:
     /// solves M x = b with x = 0 there (b must vanish there).
     struct MassSolver
@@ -335,8 +339,10 @@ namespace fem
     LA::MPI::SparseMatrix stiffness_matrix;
     LA::MPI::SparseMatrix effective_matrix;
 
-    LA::MPI::Vector         displacement, velocity, acceleration;
-    LA::MPI::Vector         load, next_load, rhs, increment, scratch;
+    LA::MPI::Vector displacement, velocity, acceleration;
+    LA::MPI::Vector load, next_load, rhs, increment, scratch;
+    /// z of the one-product right-hand side (see advance()).
+    LA::MPI::Vector         shifted_displacement;
     LA::MPI::Vector         dirichlet_offset;
     mutable LA::MPI::Vector residual;
     mutable LA::MPI::Vector ghosted_displacement, ghosted_velocity;
@@ -370,14 +376,16 @@ namespace fem
 
     std::vector<DirichletGroup> dirichlet_groups;
     /// Locally owned constrained DOFs and the group that prescribes each.
-    std::vector<unsigned int>                       constrained_local;
-    std::vector<unsigned int>                       constrained_group;
-    std::vector<double>                             prescribed_increment;
-    bool                                            needs_factorization = true;
-    double                                          factorized_dt       = 0.;
-    double                                          diagonal_scale      = 1.;
-    unsigned int                                    n_factorizations    = 0;
-    SolverControl                                   solver_control;
+    std::vector<unsigned int> constrained_local;
+    std::vector<unsigned int> constrained_group;
+    std::vector<double>       prescribed_increment;
+    bool                      needs_factorization = true;
+    double                    factorized_dt       = 0.;
+    double                    diagonal_scale      = 1.;
+    /// A = c_k K + c_m M before the prescribed rows are replaced.
+    double        effective_stiffness_factor = 1., effective_mass_factor = 0.;
+    unsigned int  n_factorizations = 0;
+    SolverControl solver_control;
     std::unique_ptr<TrilinosWrappers::SolverDirect> solver;
 
     std::vector<Polyline>     polylines;
@@ -489,6 +497,7 @@ namespace fem
                                &rhs,
                                &increment,
                                &scratch,
+                               &shifted_displacement,
                                &dirichlet_offset,
                                &residual})
       v->reinit(locally_owned_dofs, mpi_communicator);
@@ -815,6 +824,8 @@ namespace fem
         c_k = 1. + c1 * parameters.rayleigh_stiffness;
         c_m = c0 + c1 * parameters.rayleigh_mass;
       }
+    effective_stiffness_factor = c_k;
+    effective_mass_factor      = c_m;
     effective_matrix.copy_from(stiffness_matrix);
     effective_matrix *= c_k;
     if (c_m != 0.)
@@ -1035,16 +1046,23 @@ namespace fem
   // w·Δu = y/(φκ) and the force is −w (y/φ − β).
   template <int dim>
   void
-  ElasticBody<dim>::Impl::solve_with_springs(const double phi,
-                                             const double cv,
-                                             const double c4,
-                                             const double c5)
+  ElasticBody<dim>::Impl::solve_with_springs(const double           phi,
+                                             const double           cv,
+                                             const double           c4,
+                                             const double           c5,
+                                             const LA::MPI::Vector *shift,
+                                             const double shift_factor)
   {
     const unsigned int r = springs.size();
     std::fill(spring_load.begin(), spring_load.end(), 0.);
+    const auto solve_shifted = [&]() {
+      solver->solve(increment, rhs);
+      if (shift != nullptr)
+        increment.add(-shift_factor, *shift);
+    };
     if (r == 0)
       {
-        solver->solve(increment, rhs);
+        solve_shifted();
         return;
       }
     if (!compliance_valid)
@@ -1085,7 +1103,7 @@ namespace fem
           if (s.local[e] >= 0 && !interface_prescribed[s.interface[e]])
             b[s.local[e]] += phi * s.weight[e] * spring_beta[c];
       }
-    solver->solve(increment, rhs);
+    solve_shifted();
 
     const double *x0 = increment.begin();
     for (unsigned int c = 0; c < r; ++c)
@@ -1760,32 +1778,48 @@ namespace fem
     // (c2 = 4/Δt; the damping terms all sit in A).
     const bool step_mean =
       newmark && d.parameters.load_timing == LoadTiming::step_mean;
-    d.scratch = d.displacement;
-    if (step_mean)
+    // Newmark: on the free rows K = (A − c_m M)/c_k (A before its prescribed
+    // rows are replaced), so −s K z = s c_m M z − s A z and
+    //   Δu = A⁻¹ (F + M w) − s z,  w = (mass terms) + s c_m z,
+    // one product with M per step instead of one with K and one with M.
+    // Step means: F = 2 f̄, s = 2/c_k, z = u_n, mass terms c2 v_n.
+    // Otherwise: F = f, s = 1/c_k, z = u − α_K (c4 v + c5 a), mass terms
+    // (c2 + α_M c4) v + (c3 + α_M c5) a.
+    const LA::MPI::Vector *shift        = nullptr;
+    double                 shift_factor = 0.;
+    if (newmark)
       {
-        d.stiffness_matrix.vmult(d.rhs, d.scratch);
-        d.rhs.sadd(-2., 2., d.next_load);
-        d.scratch.equ(c2, d.velocity);
-        d.mass_matrix.vmult_add(d.rhs, d.scratch);
-      }
-    else
-      {
-        // rhs = f − K (u − α_K (c4 v + c5 a)) + M ((c2 + α_M c4) v +
-        // (c3 + α_M c5) a)
-        if (newmark && alpha_k != 0.)
+        const double c_m = d.effective_mass_factor;
+        shift_factor     = (step_mean ? 2. : 1.) / d.effective_stiffness_factor;
+        if (step_mean)
+          shift = &d.displacement;
+        else
           {
-            d.scratch.add(-alpha_k * c4, d.velocity);
-            if (c5 != 0.)
-              d.scratch.add(-alpha_k * c5, d.acceleration);
+            d.shifted_displacement = d.displacement;
+            if (alpha_k != 0.)
+              {
+                d.shifted_displacement.add(-alpha_k * c4, d.velocity);
+                if (c5 != 0.)
+                  d.shifted_displacement.add(-alpha_k * c5, d.acceleration);
+              }
+            shift = &d.shifted_displacement;
           }
-        d.stiffness_matrix.vmult(d.rhs, d.scratch);
-        d.rhs.sadd(-1., 1., d.next_load);
-        if (newmark)
+        if (step_mean)
+          d.scratch.equ(c2, d.velocity);
+        else
           {
             d.scratch.equ(c2 + alpha_m * c4, d.velocity);
             d.scratch.add(c3 + alpha_m * c5, d.acceleration);
-            d.mass_matrix.vmult_add(d.rhs, d.scratch);
           }
+        d.scratch.add(shift_factor * c_m, *shift);
+        d.mass_matrix.vmult(d.rhs, d.scratch);
+        d.rhs.add(step_mean ? 2. : 1., d.next_load);
+      }
+    else
+      {
+        // Quasi-static: rhs = f − K u.
+        d.stiffness_matrix.vmult(d.rhs, d.displacement);
+        d.rhs.sadd(-1., 1., d.next_load);
       }
 
     // Prescribed increments Δu_D = offset + value − u_D.
@@ -1793,6 +1827,7 @@ namespace fem
     const double        *u          = d.displacement.begin();
     const double        *offset     = d.dirichlet_offset.begin();
     std::vector<double> &prescribed = d.prescribed_increment;
+    const double        *z          = shift ? shift->begin() : nullptr;
     prescribed.resize(d.constrained_local.size());
     for (unsigned int i = 0; i < d.constrained_local.size(); ++i)
       {
@@ -1800,11 +1835,14 @@ namespace fem
         prescribed[i] =
           offset[k] + d.dirichlet_groups[d.constrained_group[i]].value - u[k];
         r[k] = d.diagonal_scale * prescribed[i];
+        // A x = rhs gives x = Δu + s z there as well.
+        if (z != nullptr)
+          r[k] += d.diagonal_scale * shift_factor * z[k];
       }
     if (step_mean)
-      d.solve_with_springs(2., 1. / dt, 0., 0.);
+      d.solve_with_springs(2., 1. / dt, 0., 0., shift, shift_factor);
     else if (newmark)
-      d.solve_with_springs(1., c1, c4, c5);
+      d.solve_with_springs(1., c1, c4, c5, shift, shift_factor);
     else
       d.solve_with_springs(1., 1. / dt, 0., 0.);
     double *du = d.increment.begin();
