@@ -119,13 +119,8 @@ TEST(Triaxial, ConsolidatedSpecimenIsInForceBalance)
 // cycles, at every recorded sample of the cyclic phase.
 TEST(Triaxial, ServoHoldsConfiningPressureDuringCycles)
 {
-  const Case                      c(random_specimen);
-  const cases::TriaxialParameters p     = c.parameters();
-  cases::SpecimenState            state = cases::build_specimen(p);
-  cases::settle_and_consolidate(state, p, "");
-  fs::create_directories(c.dir / "out");
-  const cases::CyclicResult r =
-    cases::run_cyclic(state, p.cyclic.amplitude, p, (c.dir / "out").string());
+  const Case                c(random_specimen);
+  const cases::CyclicResult r = c.run_cyclic();
   ASSERT_EQ(r.loops.size(), 2u);
   // run_cyclic works on a copy: read its history back.
   std::ifstream in(c.dir / "out" / "history.csv");
@@ -160,13 +155,8 @@ TEST(Triaxial, ServoHoldsConfiningPressureDuringCycles)
 // between cycles.
 TEST(Triaxial, ElasticLatticeHasNoDampingAndAStableModulus)
 {
-  const Case                      c(elastic_lattice);
-  const cases::TriaxialParameters p     = c.parameters();
-  cases::SpecimenState            state = cases::build_specimen(p);
-  cases::settle_and_consolidate(state, p, "");
-  fs::create_directories(c.dir / "out");
-  const cases::CyclicResult r =
-    cases::run_cyclic(state, p.cyclic.amplitude, p, (c.dir / "out").string());
+  const Case                c(elastic_lattice);
+  const cases::CyclicResult r = c.run_cyclic();
   ASSERT_EQ(r.loops.size(), 3u);
   for (std::size_t k = 0; k < r.loops.size(); ++k)
     {

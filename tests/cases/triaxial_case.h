@@ -3,6 +3,7 @@
 #ifndef tests_cases_triaxial_case_h
 #define tests_cases_triaxial_case_h
 
+#include <cases/triaxial.h>
 #include <cases/triaxial_parameters.h>
 #include <dem/exceptions.h>
 
@@ -44,6 +45,21 @@ namespace test_support
       return cases::read_triaxial_parameters((dir / "case.prm").string(),
                                              sweep,
                                              (dir / "out").string());
+    }
+
+    /// The case's specimen built, settled and consolidated, and its
+    /// cyclic phase run into out/.
+    cases::CyclicResult
+    run_cyclic() const
+    {
+      const cases::TriaxialParameters p     = parameters();
+      cases::SpecimenState            state = cases::build_specimen(p);
+      cases::settle_and_consolidate(state, p, "");
+      std::filesystem::create_directories(dir / "out");
+      return cases::run_cyclic(state,
+                               p.cyclic.amplitude,
+                               p,
+                               (dir / "out").string());
     }
 
     /// The input error of the file, or "" if it reads.

@@ -1,6 +1,7 @@
 // The coupled triaxial protocol (DESIGN.md §2.6–2.8): grains in the deal.II
 // frame of platens and membranes through settling, consolidation and
-// cycling. Containment over ten cycles and the effect of FE sub-stepping.
+// cycling. Containment over ten cycles, the effect of FE sub-stepping, and
+// the frame's stiffness limits against the rigid walls.
 
 #include <deal.II/base/mpi.h>
 
@@ -16,6 +17,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 namespace fs = std::filesystem;
 
@@ -164,21 +167,119 @@ TEST(CoupledTriaxial, SubSteppingChangesTheStressAmplitudeByLessThanTwoPercent)
   const char *m[2]         = {"1", "auto"};
   for (unsigned k = 0; k < 2; ++k)
     {
-      const Case c(coupled_case(lattice_specimen, 2, m[k], "0.0007"));
-      const cases::TriaxialParameters p     = c.parameters();
-      cases::SpecimenState            state = cases::build_specimen(p);
-      cases::settle_and_consolidate(state, p, "");
-      fs::create_directories(c.dir / "out");
-      const cases::CyclicResult r = cases::run_cyclic(state,
-                                                      p.cyclic.amplitude,
-                                                      p,
-                                                      (c.dir / "out").string());
-      amplitude[k]                = r.backbone.stress_amplitude;
+      const cases::CyclicResult r =
+        Case(coupled_case(lattice_specimen, 2, m[k], "0.0007")).run_cyclic();
+      amplitude[k] = r.backbone.stress_amplitude;
       std::cout << "m = " << m[k] << ": stress amplitude " << amplitude[k]
                 << " Pa, D = " << r.backbone.damping_ratio << std::endl;
     }
   EXPECT_GT(amplitude[0], 1e3);
   EXPECT_NEAR(amplitude[1] / amplitude[0], 1.0, 0.02);
+}
+
+
+namespace
+{
+  /// The cyclic secant modulus of the parameter file's case.
+  double
+  secant_modulus(const std::string &prm, const std::string &label)
+  {
+    const cases::CyclicResult r = Case(prm).run_cyclic();
+    std::cout << label << ": secant modulus " << r.backbone.secant_modulus
+              << " Pa (stress amplitude " << r.backbone.stress_amplitude
+              << " Pa)" << std::endl;
+    return r.backbone.secant_modulus;
+  }
+
+  /// @p prm (of coupled_case()) with the membrane (material 4) and platen
+  /// (material 3) moduli replaced.
+  std::string
+  with_frame_moduli(std::string prm, const double membrane, const double platen)
+  {
+    const std::string membrane_entry =
+      "subsection material 4\n  set young modulus = 1e7\n";
+    const std::size_t at = prm.find(membrane_entry);
+    if (at == std::string::npos)
+      throw std::logic_error("no membrane modulus in the case");
+    std::ostringstream entries;
+    entries << "subsection material 4\n  set young modulus = " << membrane
+            << "\n";
+    prm.replace(at, membrane_entry.size(), entries.str());
+    std::ostringstream platen_entries;
+    platen_entries << "subsection material 3\n  set young modulus = " << platen
+                   << "\nend\n";
+    return prm + platen_entries.str();
+  }
+
+  std::string
+  with_rigid_walls(std::string prm)
+  {
+    const std::string entry = "set boundary = elastic";
+    const std::size_t at    = prm.find(entry);
+    if (at == std::string::npos)
+      throw std::logic_error("no boundary entry in the case");
+    return prm.replace(at, entry.size(), "set boundary = rigid");
+  }
+} // namespace
+
+
+// The stiffness limits of the frame (DESIGN.md §2.8), on the lattice
+// specimen (the same packing in every run). The rigid case's side walls are
+// servo-controlled at σ = p, so their flexible-boundary counterpart is the
+// soft membrane: as E_m → 0 a tied membrane passes the cell pressure to the
+// grains unchanged and carries no axial load, and the coupled secant
+// modulus tends to the rigid-wall one. A stiffer membrane moves it away: it
+// confines the sides and carries axial load (E_m → ∞ is a fixed side wall,
+// not a servo). The platens tend to the rigid ones as E_p grows.
+TEST(CoupledTriaxial, SofterMembranesAndStifferPlatensApproachTheRigidWalls)
+{
+  const std::string base  = coupled_case(lattice_specimen, 2, "auto", "0.0007");
+  const double      rigid = secant_modulus(with_rigid_walls(base), "rigid");
+  // Steel platens, membranes from 100 to 10 MPa.
+  const double membrane_moduli[3] = {1e8, 3e7, 1e7};
+  double       gap[3];
+  for (unsigned int k = 0; k < 3; ++k)
+    gap[k] = secant_modulus(with_frame_moduli(base, membrane_moduli[k], 2e11),
+                            "E_m = " + std::to_string(membrane_moduli[k])) /
+               rigid -
+             1.;
+  // Platens a thousand times softer than steel, 10 MPa membranes.
+  const double soft_platen_gap =
+    secant_modulus(with_frame_moduli(base, 1e7, 2e8), "E_p = 2e8") / rigid - 1.;
+  for (unsigned int k = 0; k < 3; ++k)
+    std::cout << "E_m = " << membrane_moduli[k]
+              << " Pa, E_p = 2e11 Pa: elastic/rigid - 1 = " << gap[k]
+              << std::endl;
+  std::cout << "E_m = 1e7 Pa, E_p = 2e8 Pa: elastic/rigid - 1 = "
+            << soft_platen_gap << std::endl;
+  EXPECT_GT(rigid, 1e6);
+
+  // The membrane's share is linear in E_m (measured 22.0, 6.5 and 2.3 %:
+  // 2.2e-9 per Pa each) and its straight-line fit passes through the rigid
+  // walls' modulus at E_m = 0 within 1 % (measured 0.06 %).
+  EXPECT_GT(gap[0], gap[1]);
+  EXPECT_GT(gap[1], gap[2]);
+  EXPECT_GT(gap[2], 0.);
+  double mean_e = 0, mean_gap = 0;
+  for (unsigned int k = 0; k < 3; ++k)
+    {
+      mean_e += membrane_moduli[k] / 3;
+      mean_gap += gap[k] / 3;
+    }
+  double sxy = 0, sxx = 0;
+  for (unsigned int k = 0; k < 3; ++k)
+    {
+      sxy += (membrane_moduli[k] - mean_e) * (gap[k] - mean_gap);
+      sxx += (membrane_moduli[k] - mean_e) * (membrane_moduli[k] - mean_e);
+    }
+  const double intercept = mean_gap - sxy / sxx * mean_e;
+  std::cout << "gap at E_m = 0 (straight-line fit): " << intercept << std::endl;
+  EXPECT_LT(std::abs(intercept), 0.01);
+
+  // Platens 1000 times softer than steel lower the modulus by ~20 %
+  // (measured −19.6 %); with steel ones only the membrane's share is left.
+  EXPECT_LT(soft_platen_gap, -0.1);
+  EXPECT_LT(std::abs(gap[2]), 0.2 * std::abs(soft_platen_gap));
 }
 
 
