@@ -1150,8 +1150,26 @@ namespace dem
 
     if (params.sort_interval > 0 && n_rebuilds_ % params.sort_interval == 0)
       {
-        sort_spatially(cell_of, n_cells);
-        std::sort(cell_of.begin(), cell_of.end());
+        // Sorted with the cell index across the shorter side of the grid
+        // varying fastest: neighbouring lines of cells then lie about
+        // min(nx, ny) cells apart in memory (a slab of 10^6 particles
+        // would otherwise put rows ~10^4 particles apart).
+        if (nx > ny)
+          {
+            std::vector<std::uint32_t> key(n);
+            for (std::size_t i = 0; i < n; ++i)
+              key[i] = static_cast<std::uint32_t>(cell_of[i] / nx +
+                                                  ny * (cell_of[i] % nx));
+            sort_spatially(key, n_cells);
+            for (std::size_t i = 0; i < n; ++i)
+              cell_of[i] = static_cast<std::uint32_t>(cell_x(store.x[i]) +
+                                                      nx * cell_y(store.y[i]));
+          }
+        else
+          {
+            sort_spatially(cell_of, n_cells);
+            std::sort(cell_of.begin(), cell_of.end());
+          }
       }
     ++n_rebuilds_;
 
