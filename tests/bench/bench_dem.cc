@@ -5,7 +5,11 @@
 // (tests/bench/compare_lammps.py runs both).
 //
 //   bench_dem --n 10000 --steps 2000 [--settle 2000] [--law paper]
-//             [--lammps-data FILE] [--scene disks]
+//             [--lammps-data FILE] [--scene disks] [--read-data FILE]
+//
+// --read-data starts from a packing written by --lammps-data (positions,
+// radii, velocities and spins; no contact history, as in LAMMPS), so that a
+// large packing settles once and both codes time the same state.
 
 #include <dem/specimen.h>
 #include <dem/system.h>
@@ -19,6 +23,8 @@
 #include <fstream>
 #include <iostream>
 #include <random>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace
@@ -31,6 +37,7 @@ namespace
     std::string law    = "paper";
     std::string lammps_data;
     std::string scene = "disks";
+    std::string read_data;
   };
 
   /// Radii uniform in [0.8, 1] r (r = 0.5 mm) on a triangular grid of
@@ -58,6 +65,72 @@ namespace
       }
     return s;
   }
+
+  /// A packing written by --lammps-data (atom_style sphere; the density
+  /// there is 3ρ/(4r), see below) and its box.
+  dem::ParticleStore
+  read_lammps_data(const std::string &file, double &width, double &height)
+  {
+    std::ifstream in(file);
+    if (!in)
+      throw std::runtime_error("bench_dem: cannot read " + file);
+    dem::ParticleStore s;
+    std::string        line;
+    std::size_t        n_atoms = 0;
+    while (std::getline(in, line))
+      {
+        std::istringstream words(line);
+        double             lo = 0, hi = 0;
+        std::string        a, b;
+        if (line.find(" atoms") != std::string::npos)
+          words >> n_atoms;
+        else if (line.find("xlo xhi") != std::string::npos)
+          {
+            words >> lo >> hi;
+            width = hi - lo;
+          }
+        else if (line.find("ylo yhi") != std::string::npos)
+          {
+            words >> lo >> hi;
+            height = 0.5 * (hi - lo);
+          }
+        else if (line == "Atoms")
+          {
+            std::getline(in, line);
+            for (std::size_t k = 0; k < n_atoms; ++k)
+              {
+                std::size_t id, type;
+                double      diameter, density, x, y, z;
+                if (!(in >> id >> type >> diameter >> density >> x >> y >> z))
+                  break;
+                const double r = 0.5 * diameter;
+                s.add_disk({x, y}, r, density * 4. * r / 3., 0);
+              }
+          }
+        else if (line == "Velocities")
+          {
+            std::getline(in, line);
+            for (std::size_t k = 0; k < n_atoms; ++k)
+              {
+                std::size_t id;
+                double      vx, vy, vz, wx, wy, wz;
+                if (!(in >> id >> vx >> vy >> vz >> wx >> wy >> wz) || id < 1 ||
+                    id > s.size())
+                  throw std::runtime_error("bench_dem: " + file +
+                                           ": bad Velocities line");
+                s.vx[id - 1]    = vx;
+                s.vy[id - 1]    = vy;
+                s.omega[id - 1] = wz;
+              }
+          }
+      }
+    if (!in.eof() || s.size() != n_atoms || n_atoms == 0 || !(width > 0))
+      throw std::runtime_error("bench_dem: " + file +
+                               " is not a packing written by --lammps-data");
+    return s;
+  }
+
+
 
   double
   seconds_since(const std::chrono::steady_clock::time_point t)
@@ -96,6 +169,8 @@ main(int argc, char **argv)
         o.lammps_data = value;
       else if (key == "--scene")
         o.scene = value;
+      else if (key == "--read-data")
+        o.read_data = value;
       else
         {
           std::cerr << "unknown option " << key << '\n';
@@ -106,7 +181,20 @@ main(int argc, char **argv)
   std::size_t        nx = 0, ny = 0;
   dem::ParticleStore particles;
   double             width = 0, height = 0;
-  if (o.scene == "disks")
+  if (!o.read_data.empty())
+    {
+      try
+        {
+          particles = read_lammps_data(o.read_data, width, height);
+        }
+      catch (const std::exception &e)
+        {
+          std::cerr << e.what() << '\n';
+          return 1;
+        }
+      o.scene = "read";
+    }
+  else if (o.scene == "disks")
     {
       particles = packing(o.n, nx, ny);
       width     = spacing * (double(nx) + 0.5);

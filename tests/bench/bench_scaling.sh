@@ -6,7 +6,9 @@
 # memory per particle (from the difference to the smallest N). SETTLE
 # (default 10000) settling steps before the 1000 timed ones: the packing of
 # compare_lammps.py settles 40000 steps and is denser (more contacts per
-# particle, lower throughput).
+# particle, lower throughput). SCENE (default disks) is bench_dem's --scene:
+# `SCENE=lattice0 SETTLE=0` times the regular lattice, dense from the first
+# step, so that N = 10^6 needs no settling.
 #   SETTLE=10000 tests/bench/bench_scaling.sh [BENCH_DEM] [REPETITIONS] [N ...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -15,13 +17,14 @@ repetitions=${2:-5}
 shift 2 2>/dev/null || shift $#
 sizes=${*:-1000 10000 100000 1000000}
 settle=${SETTLE:-10000}
+scene=${SCENE:-disks}
 printf "%9s %7s %16s %14s %9s %14s %16s\n" N threads particle_steps/s s_per_step contacts max_rss_MB bytes_per_particle
 first_rss=""; first_n=""
 for n in $sizes; do
   for threads in 1 2; do
     rates=(); rss=(); contacts=""
     for k in $(seq 1 "$repetitions"); do
-      line=$(OMP_NUM_THREADS=$threads "$bench" --n "$n" --steps 1000 --settle "$settle")
+      line=$(OMP_NUM_THREADS=$threads "$bench" --n "$n" --steps 1000 --settle "$settle" --scene "$scene")
       rates+=("$(sed -n 's/.*particle_steps_per_second \([^ ]*\).*/\1/p' <<< "$line")")
       rss+=("$(sed -n 's/.*max_rss_bytes \([^ ]*\).*/\1/p' <<< "$line")")
       contacts=$(sed -n 's/.*contacts_per_particle \([^ ]*\).*/\1/p' <<< "$line")

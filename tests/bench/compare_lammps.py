@@ -6,9 +6,11 @@ invocation, and prints particle-steps per second of both and their ratio.
   tests/bench/compare_lammps.py [--build build] [--n 1000,10000,100000]
                                 [--threads 1,2] [--steps 2000] [--repeat 5]
 
-bench_dem settles the packing, writes it as a LAMMPS data file, and times its
-own steps; LAMMPS then starts from exactly that state with the same N, radii,
-density, friction, time step, gravity, walls, neighbour skin and step count.
+bench_dem settles the packing once per N (40000 steps on all threads) and
+writes it as a LAMMPS data file; every timed run of either code then starts
+from exactly that state (positions, radii, velocities, no contact history)
+with the same N, radii, density, friction, time step, gravity, walls,
+neighbour skin and step count.
 Both codes time only the stepping loop (LAMMPS: "Loop time"). The stiffness of
 the LAMMPS laws is matched to the tangent stiffness of the `paper` law at the
 typical overlap of the packing (see stiffness() below). Threads: demfem uses
@@ -49,7 +51,7 @@ def stiffness():
     return k, kn_hertz
 
 
-def lammps_input(data, law, kn):
+def lammps_input(data, law, kn, steps):
     kt = 2.0 / 7.0 * kn  # the LAMMPS default ratio
     # gamma_n: damping for e = 0.5 with a linear spring of stiffness K and the
     # reduced mass of two mean disks (mass per unit thickness).
@@ -79,14 +81,20 @@ fix sides all wall/gran {wall} {coefficients} xplane 0 ${{width}}
 timestep ${{dt}}
 thermo_style custom step atoms ke
 thermo 1000000
-run ${{steps}}
+run {steps}
 """
+
+
+def settle_packing(build, n, data):
+    subprocess.run([os.path.join(build, "tests/bench/bench_dem"), "--n", str(n),
+                    "--steps", "0", "--lammps-data", data],
+                   check=True, capture_output=True, text=True)
 
 
 def run_demfem(build, n, threads, steps, data):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-    out = subprocess.run([os.path.join(build, "tests/bench/bench_dem"), "--n", str(n),
-                          "--steps", str(steps), "--lammps-data", data],
+    out = subprocess.run([os.path.join(build, "tests/bench/bench_dem"), "--read-data", data,
+                          "--settle", "0", "--steps", str(steps)],
                          env=env, check=True, capture_output=True, text=True).stdout
     fields = out.split()
     values = dict(zip(fields[0::2], fields[1::2]))
@@ -95,7 +103,7 @@ def run_demfem(build, n, threads, steps, data):
 
 def run_lammps(n, threads, steps, data, law, kn):
     with open(data + f".{law}.in", "w") as f:
-        f.write(lammps_input(data, law, kn))
+        f.write(lammps_input(data, law, kn, steps))
     command = ["lmp", "-in", data + f".{law}.in", "-log", "none", "-screen", "none"]
     if threads > 1:
         command = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(threads)] + command
@@ -131,10 +139,11 @@ def main():
     extra = [int(s) for s in args.demfem_only.split(",") if s]
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes + extra:
+            data = os.path.join(tmp, f"packing_{n}.data")
+            settle_packing(args.build, n, data)
             for threads in [int(t) for t in args.threads.split(",")]:
                 ours, hooke, hertz, ratio_hooke, ratio_hertz, z = [], [], [], [], [], 0
                 for k in range(args.repeat):
-                    data = os.path.join(tmp, f"packing_{n}.data")
                     pps, z = run_demfem(args.build, n, threads, args.steps, data)
                     ours.append(pps)
                     if n in sizes:
