@@ -257,9 +257,14 @@ namespace coupling
 
   // The contacts of the last sub-step, each as a spring k and dashpot
   // c = 2ζ sqrt(k m) along its normal n (into the grain), about the face's
-  // mean displacement and velocity of the previous window: the frame then
+  // motion extrapolated from the previous window (its mean displacement
+  // there advanced by one window at its mean velocity v̄): the frame then
   // feels F̄ − n [k (n·u − ū) + c (n·v − v̄)] at the window's end (DESIGN.md
-  // §2.8). k is the wall's summed contact stiffness shared equally.
+  // §2.8), so the springs resist only the change of the face's motion. k is
+  // the wall's summed contact stiffness shared equally. (About the previous
+  // window's mean displacement itself, ū lags by a window, and k (n·u − ū)
+  // ≈ k T n·v acts as a dashpot kT: the bouncing-gas test lost 6.1 % of its
+  // energy with it, 2.3 % with the extrapolation.)
   void
   FrameCoupler::Impl::add_contact_springs(const dem::System &system)
   {
@@ -329,16 +334,16 @@ namespace coupling
                           to_vec(pl.reference_positions[node]));
                 v += N * window_velocity[f][node];
               }
-            // The grain's mean position moves on by a window at its mean
-            // velocity.
-            const dem::Vec2 grain_motion = window * mean_velocity(i);
+            // The face moves on by a window at its mean velocity, and
+            // (with the velocity prediction) so does the grain.
+            const dem::Vec2 reference_motion = window * (v + mean_velocity(i));
             frame.add_point_spring(frame_faces[f],
                                    c.segment,
                                    c.t,
                                    {{n.x, n.y}},
                                    k,
                                    damping,
-                                   dem::dot(n, u + grain_motion),
+                                   dem::dot(n, u + reference_motion),
                                    dem::dot(n, v),
                                    parameters.load_interpolation,
                                    lag);
@@ -356,7 +361,7 @@ namespace coupling
                                      {{tangent.x, tangent.y}},
                                      pair.tangential_ratio * k,
                                      pair.sqrt_tangential_ratio * damping,
-                                     dem::dot(tangent, u + grain_motion),
+                                     dem::dot(tangent, u + reference_motion),
                                      dem::dot(tangent, v),
                                      parameters.load_interpolation,
                                      lag);

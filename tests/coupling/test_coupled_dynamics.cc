@@ -374,10 +374,23 @@ TEST(CoupledDynamics, EnergyConservedByTheExplicitScheme)
 }
 
 
+// The implicit contact springs (the default coupling, needed for the light
+// membrane) without sub-stepping: drift below 1 % (measured 0.63 %).
+TEST(CoupledDynamics, EnergyConservedByTheImplicitSchemeWithoutSubSteps)
+{
+  coupling::CouplingParameters c = coupling_parameters();
+  c.sub_steps                    = 1;
+  ASSERT_TRUE(c.implicit_contacts);
+  const EnergyDrift drift = energy_drift(c);
+  EXPECT_LT(drift.coupled, 1e-2);
+}
+
+
 // KNOWN FAILURE, disabled: the default coupling (m = 4, implicit contact
-// springs, needed for the light membrane) loses 6.1 % of the energy over
-// 1e5 steps of these impacts (with the grain-velocity prediction of the
-// springs it gained 18 %; without implicit springs 2.4 %). Run with
+// springs) loses 2.3 % of the energy over 1e5 steps of these impacts (m = 2:
+// 1.6 %; m = 4 without implicit springs: 2.4 %, so it is the sub-stepping;
+// 6.1 % while the springs held the face at its previous window's mean
+// position; with the grain-velocity prediction it gains 26 %). Run with
 // --gtest_also_run_disabled_tests.
 TEST(CoupledDynamics, DISABLED_EnergyConservedByTheDefaultScheme)
 {

@@ -48,9 +48,11 @@ namespace coupling
      * step as an implicit spring–dashpot (fem::ElasticFrame::
      * add_point_spring()): the FE load of a window is then the previous
      * window's mean contact force plus its linear change with the face's
-     * own motion since then. Without it the scheme is the plain explicit
-     * staggering, which is unstable for the light membrane at m = 4; it
-     * conserves energy better (tests/coupling/test_coupled_dynamics.cc).
+     * departure from its motion extrapolated over the window. Without it
+     * the scheme is the plain explicit staggering, which is unstable for
+     * the light membrane at m = 4. Energy of a bouncing gas over 1e5 steps
+     * (tests/coupling/test_coupled_dynamics.cc): 0.6 % with m = 1, 1.6 %
+     * with m = 2, 2.3 % with m = 4.
      */
     bool implicit_contacts = true;
     /**
@@ -69,8 +71,8 @@ namespace coupling
     /// 0 (default): the grains are taken to stand still. The prediction
     /// (e.g. 2e-4 s) makes the frame follow impacting grains as if they
     /// were infinitely heavy: the grains-plus-frame energy then grows by
-    /// 18 % over 1e5 steps of a bouncing gas, against a 6 % loss without it
-    /// (tests/coupling/test_coupled_dynamics.cc).
+    /// 26 % over 1e5 steps of a bouncing gas, against a 2.3 % loss without
+    /// it (tests/coupling/test_coupled_dynamics.cc).
     double grain_velocity_filter_time = 0;
   };
 
