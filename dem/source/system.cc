@@ -20,8 +20,11 @@ namespace dem
     /// and the arithmetic of contacts need a sane range.
     constexpr double max_coordinate = 1e9;
     /// Loops shorter than this run on one thread (fork/join costs more).
-    constexpr std::size_t   parallel_threshold = 4096;
-    constexpr std::uint32_t max_particles      = 0x80000000u;
+    constexpr std::size_t parallel_threshold = 4096;
+    /// Particle–wall candidates (heavier than a particle's update) that
+    /// make the wall contact loop worth threads.
+    constexpr std::size_t   wall_parallel_threshold = 1024;
+    constexpr std::uint32_t max_particles           = 0x80000000u;
 
     std::string
     to_string(const double value)
@@ -943,12 +946,21 @@ namespace dem
         wall.n_contacts        = 0;
         wall.contacts.clear();
       }
-    for (std::size_t c = 0; c < wall_pair_particle.size(); ++c)
+    // The contact laws per candidate (in parallel: each writes only its
+    // own slots), then the sums on particles and walls in candidate order,
+    // so the result does not depend on the thread count.
+    const std::size_t n_wall_pairs  = wall_pair_particle.size();
+    std::size_t       too_deep_wall = n_wall_pairs;
+#pragma omp parallel for schedule(static) if (n_wall_pairs >           \
+                                              wall_parallel_threshold) \
+  reduction(max                                                        \
+            : max_fraction)
+    for (std::size_t c = 0; c < n_wall_pairs; ++c)
       {
         const std::uint32_t i    = wall_pair_particle[c];
         const std::uint32_t w    = wall_pair_wall[c];
         const std::uint32_t k    = wall_pair_segment[c];
-        Wall               &wall = wall_list[w];
+        const Wall         &wall = wall_list[w];
         ContactGeometry     g;
         double              t;
         bool                deep = false;
@@ -956,7 +968,10 @@ namespace dem
         const bool          touching =
           wall_geometry(i, wall, k, g, t, wall_pair_normal[c], deep, share);
         if (deep)
-          fail_too_deep(c, true);
+          {
+#pragma omp critical(dem_too_deep_wall)
+            too_deep_wall = std::min(too_deep_wall, c);
+          }
         if (!touching)
           {
             wall_pair_touching[c]     = 0;
@@ -996,21 +1011,35 @@ namespace dem
           wall_pair_displacement[c] = 0;
         // On the wall; a contact shared by two segments at a vertex
         // (wall_geometry) counts with its share on each.
-        const Vec2 f = share * (f_n * g.normal + f_t * tt);
-        s.fx[i] -= f.x;
-        s.fy[i] -= f.y;
-        s.torque[i] -= cross(r_i, f);
-        wall_pair_fx[c] = -f.x;
-        wall_pair_fy[c] = -f.y;
-        wall_pair_px[c] = g.point.x;
-        wall_pair_py[c] = g.point.y;
-        wall.force += f;
-        wall.segment_forces[k] += f;
-        wall.contact_stiffness += share * nr.stiffness;
-        ++wall.n_contacts;
-        if (wall.record_contacts)
-          wall.contacts.push_back({k, t, g.point, f, s.id[i]});
+        const Vec2 f           = share * (f_n * g.normal + f_t * tt);
+        wall_pair_fx[c]        = -f.x;
+        wall_pair_fy[c]        = -f.y;
+        wall_pair_px[c]        = g.point.x;
+        wall_pair_py[c]        = g.point.y;
+        wall_pair_t[c]         = t;
+        wall_pair_stiffness[c] = share * nr.stiffness;
       }
+    if (too_deep_wall < n_wall_pairs)
+      fail_too_deep(too_deep_wall, true);
+
+    for (std::size_t c = 0; c < n_wall_pairs; ++c)
+      if (wall_pair_touching[c])
+        {
+          const std::uint32_t i     = wall_pair_particle[c];
+          const std::uint32_t k     = wall_pair_segment[c];
+          Wall               &wall  = wall_list[wall_pair_wall[c]];
+          const Vec2          f     = {-wall_pair_fx[c], -wall_pair_fy[c]};
+          const Vec2          point = {wall_pair_px[c], wall_pair_py[c]};
+          s.fx[i] -= f.x;
+          s.fy[i] -= f.y;
+          s.torque[i] -= cross(point - s.position(i), f);
+          wall.force += f;
+          wall.segment_forces[k] += f;
+          wall.contact_stiffness += wall_pair_stiffness[c];
+          ++wall.n_contacts;
+          if (wall.record_contacts)
+            wall.contacts.push_back({k, wall_pair_t[c], point, f, s.id[i]});
+        }
     max_overlap_fraction = max_fraction;
   }
 
@@ -1359,6 +1388,8 @@ namespace dem
     wall_pair_fx.assign(n_wall_pairs, 0.0);
     wall_pair_fy.assign(n_wall_pairs, 0.0);
     wall_pair_px.assign(n_wall_pairs, 0.0);
+    wall_pair_t.assign(n_wall_pairs, 0.0);
+    wall_pair_stiffness.assign(n_wall_pairs, 0.0);
     wall_pair_py.assign(n_wall_pairs, 0.0);
     for (std::size_t c = 0; c < n_wall_pairs; ++c)
       if (const SavedHistory *h =
@@ -1619,6 +1650,8 @@ namespace dem
     wall_pair_fx.assign(n_wall_pairs, 0.0);
     wall_pair_fy.assign(n_wall_pairs, 0.0);
     wall_pair_px.assign(n_wall_pairs, 0.0);
+    wall_pair_t.assign(n_wall_pairs, 0.0);
+    wall_pair_stiffness.assign(n_wall_pairs, 0.0);
     wall_pair_py.assign(n_wall_pairs, 0.0);
     build_pair_index();
     max_displacement_sq = 0;

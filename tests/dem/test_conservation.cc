@@ -258,3 +258,47 @@ TEST(Determinism, ThreadCountDoesNotChangeResults)
   EXPECT_EQ(one.omega, two.omega);
   EXPECT_EQ(one.id, two.id);
 }
+
+// The same with more than 1024 particle–wall candidates, where the wall
+// contact laws run in parallel too: a wide, four-row gas whose bottom and
+// top rows bounce on the floor and the lid. The wall forces agree bitwise.
+TEST(Determinism, ThreadCountDoesNotChangeWallContacts)
+{
+  struct Result
+  {
+    dem::ParticleStore particles;
+    dem::Vec2          floor_force;
+    std::size_t        wall_contacts = 0;
+  };
+  auto run = [](const int threads) {
+    omp_set_num_threads(threads);
+    dem::SystemParameters p = dem_test::parameters("paper");
+    p.gravity               = {0, -9.81};
+    dem::Material soft      = dem_test::glass(0.5, 0.5);
+    soft.young_modulus      = 1e7;
+    dem::System system(gas(1200, 4, 0.5, 17),
+                       {soft},
+                       gas_box(1200, 4, true),
+                       p);
+    std::size_t most = 0;
+    for (int k = 0; k < 100; ++k)
+      {
+        system.advance(100);
+        std::size_t n = 0;
+        for (const dem::Wall &w : system.walls())
+          n += w.n_contacts;
+        most = std::max(most, n);
+      }
+    return Result{system.particles(), system.walls()[0].force, most};
+  };
+  const Result one = run(1);
+  const Result two = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_GT(one.wall_contacts, 1024u); // so the wall loop ran in parallel
+  EXPECT_EQ(one.wall_contacts, two.wall_contacts);
+  EXPECT_EQ(one.particles.x, two.particles.x);
+  EXPECT_EQ(one.particles.vy, two.particles.vy);
+  EXPECT_EQ(one.particles.omega, two.particles.omega);
+  EXPECT_EQ(one.floor_force.x, two.floor_force.x);
+  EXPECT_EQ(one.floor_force.y, two.floor_force.y);
+}

@@ -451,6 +451,8 @@ namespace dem
     std::vector<std::uint8_t> wall_pair_touching;
     std::vector<double>       wall_pair_fx, wall_pair_fy; // on the particle
     std::vector<double>       wall_pair_px, wall_pair_py; // contact point
+    // Of the last force evaluation: segment parameter and shared stiffness.
+    std::vector<double> wall_pair_t, wall_pair_stiffness;
 
     // Positions at the last rebuild (skin criterion).
     std::vector<double>            reference_x, reference_y;
