@@ -232,18 +232,32 @@ TEST(ContactHistory, SurvivesSpatialSorting)
     }
 }
 
+namespace
+{
+  /// A soft frictional gas in its box under gravity, run on @p threads
+  /// threads.
+  dem::System
+  soft_gas(const int threads, const int nx, const int ny, const unsigned seed)
+  {
+    omp_set_num_threads(threads);
+    dem::SystemParameters p = dem_test::parameters("paper");
+    p.gravity               = {0, -9.81};
+    dem::Material soft      = dem_test::glass(0.5, 0.5);
+    soft.young_modulus      = 1e7;
+    return dem::System(gas(nx, ny, 0.5, seed),
+                       {soft},
+                       gas_box(nx, ny, true),
+                       p);
+  }
+} // namespace
+
 // One and two threads give bitwise identical results (forces are gathered
 // per particle over a fixed pair order). 4900 particles: above the size
 // from which the loops run in parallel.
 TEST(Determinism, ThreadCountDoesNotChangeResults)
 {
   auto run = [](const int threads) {
-    omp_set_num_threads(threads);
-    dem::SystemParameters p = dem_test::parameters("paper");
-    p.gravity               = {0, -9.81};
-    dem::Material soft      = dem_test::glass(0.5, 0.5);
-    soft.young_modulus      = 1e7;
-    dem::System system(gas(70, 70, 0.5, 13), {soft}, gas_box(70, 70, true), p);
+    dem::System system = soft_gas(threads, 70, 70, 13);
     system.advance(20000);
     EXPECT_GT(system.n_contacts(), 1000u);
     return system.particles();
@@ -271,16 +285,8 @@ TEST(Determinism, ThreadCountDoesNotChangeWallContacts)
     std::size_t        wall_contacts = 0;
   };
   auto run = [](const int threads) {
-    omp_set_num_threads(threads);
-    dem::SystemParameters p = dem_test::parameters("paper");
-    p.gravity               = {0, -9.81};
-    dem::Material soft      = dem_test::glass(0.5, 0.5);
-    soft.young_modulus      = 1e7;
-    dem::System system(gas(1200, 4, 0.5, 17),
-                       {soft},
-                       gas_box(1200, 4, true),
-                       p);
-    std::size_t most = 0;
+    dem::System system = soft_gas(threads, 1200, 4, 17);
+    std::size_t most   = 0;
     for (int k = 0; k < 100; ++k)
       {
         system.advance(100);
