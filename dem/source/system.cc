@@ -1388,9 +1388,9 @@ namespace dem
     wall_pair_fx.assign(n_wall_pairs, 0.0);
     wall_pair_fy.assign(n_wall_pairs, 0.0);
     wall_pair_px.assign(n_wall_pairs, 0.0);
+    wall_pair_py.assign(n_wall_pairs, 0.0);
     wall_pair_t.assign(n_wall_pairs, 0.0);
     wall_pair_stiffness.assign(n_wall_pairs, 0.0);
-    wall_pair_py.assign(n_wall_pairs, 0.0);
     for (std::size_t c = 0; c < n_wall_pairs; ++c)
       if (const SavedHistory *h =
             find_history(saved_walls,
@@ -1650,9 +1650,9 @@ namespace dem
     wall_pair_fx.assign(n_wall_pairs, 0.0);
     wall_pair_fy.assign(n_wall_pairs, 0.0);
     wall_pair_px.assign(n_wall_pairs, 0.0);
+    wall_pair_py.assign(n_wall_pairs, 0.0);
     wall_pair_t.assign(n_wall_pairs, 0.0);
     wall_pair_stiffness.assign(n_wall_pairs, 0.0);
-    wall_pair_py.assign(n_wall_pairs, 0.0);
     build_pair_index();
     max_displacement_sq = 0;
     for (std::size_t i = 0; i < store.size(); ++i)

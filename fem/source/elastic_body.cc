@@ -1792,7 +1792,10 @@ namespace fem
         const double c_m = d.effective_mass_factor;
         shift_factor     = (step_mean ? 2. : 1.) / d.effective_stiffness_factor;
         if (step_mean)
-          shift = &d.displacement;
+          {
+            shift = &d.displacement;
+            d.scratch.equ(c2, d.velocity);
+          }
         else
           {
             d.shifted_displacement = d.displacement;
@@ -1803,11 +1806,6 @@ namespace fem
                   d.shifted_displacement.add(-alpha_k * c5, d.acceleration);
               }
             shift = &d.shifted_displacement;
-          }
-        if (step_mean)
-          d.scratch.equ(c2, d.velocity);
-        else
-          {
             d.scratch.equ(c2 + alpha_m * c4, d.velocity);
             d.scratch.add(c3 + alpha_m * c5, d.acceleration);
           }
