@@ -264,7 +264,9 @@ namespace coupling
   // the wall's summed contact stiffness shared equally. (About the previous
   // window's mean displacement itself, ū lags by a window, and k (n·u − ū)
   // ≈ k T n·v acts as a dashpot kT: the bouncing-gas test lost 6.1 % of its
-  // energy with it, 2.3 % with the extrapolation.)
+  // energy with it, 2.3 % with the extrapolation. Extrapolating with the
+  // grain's velocity instead, the window mean of the last window, made it
+  // gain 4.2 %.)
   void
   FrameCoupler::Impl::add_contact_springs(const dem::System &system)
   {
@@ -334,9 +336,10 @@ namespace coupling
                           to_vec(pl.reference_positions[node]));
                 v += N * window_velocity[f][node];
               }
-            // The face moves on by a window at its mean velocity, and
-            // (with the velocity prediction) so does the grain.
-            const dem::Vec2 reference_motion = window * (v + mean_velocity(i));
+            // The face moves on by a window at its mean velocity (with the
+            // velocity prediction: the grain at its filtered velocity).
+            const dem::Vec2 reference_motion =
+              window * (tau > 0 ? mean_velocity(i) : v);
             frame.add_point_spring(frame_faces[f],
                                    c.segment,
                                    c.t,

@@ -390,7 +390,7 @@ TEST(CoupledDynamics, EnergyConservedByTheImplicitSchemeWithoutSubSteps)
 // springs) loses 2.3 % of the energy over 1e5 steps of these impacts (m = 2:
 // 1.6 %; m = 4 without implicit springs: 2.4 %, so it is the sub-stepping;
 // 6.1 % while the springs held the face at its previous window's mean
-// position; with the grain-velocity prediction it gains 26 %). Run with
+// position; with the grain-velocity prediction it gains 18 %). Run with
 // --gtest_also_run_disabled_tests.
 TEST(CoupledDynamics, DISABLED_EnergyConservedByTheDefaultScheme)
 {

@@ -69,10 +69,11 @@ namespace coupling
     /// Time constant (s) of the low-pass filter on the grains' velocity
     /// with which implicit_contacts predicts their motion over a window;
     /// 0 (default): the grains are taken to stand still. The prediction
-    /// (e.g. 2e-4 s) makes the frame follow impacting grains as if they
-    /// were infinitely heavy: the grains-plus-frame energy then grows by
-    /// 26 % over 1e5 steps of a bouncing gas, against a 2.3 % loss without
-    /// it (tests/coupling/test_coupled_dynamics.cc).
+    /// (e.g. 2e-4 s) replaces the face's own extrapolated motion as the
+    /// springs' reference and makes the frame follow impacting grains as
+    /// if they were infinitely heavy: the grains-plus-frame energy then
+    /// grows by 18 % over 1e5 steps of a bouncing gas (1e-6 s: 13 %), against
+    /// a 2.3 % loss without it (tests/coupling/test_coupled_dynamics.cc).
     double grain_velocity_filter_time = 0;
   };
 
