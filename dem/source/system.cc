@@ -679,29 +679,30 @@ namespace dem
         const auto   bent_slightly = [&](const Vec2 &p0, const Vec2 &p1) {
           return dot(b - a, p1 - p0) > 0.984807753 * length * norm(p1 - p0);
         };
-        ContactGeometry neighbour;
+        // The neighbour q0 → q1 and the particle's distance past the
+        // vertex along this segment; before: the neighbour precedes it.
+        const auto share_with = [&](const Vec2  &q0,
+                                    const Vec2  &q1,
+                                    const double here,
+                                    const bool   before) {
+          ContactGeometry neighbour;
+          const double    along = parameter(q0, q1, neighbour);
+          if (along > 0 && along < 1 && bent_slightly(q0, q1))
+            {
+              const double there = (before ? 1 - along : along) * norm(q1 - q0);
+              share *= here / (here + there);
+            }
+        };
         if (wall.has_previous(k) && t * length < reach)
-          {
-            const std::size_t kp = k == 0 ? wall.n_segments() - 1 : k - 1;
-            const Vec2        p0 = wall.segment_start(kp);
-            const double      tp = parameter(p0, a, neighbour);
-            if (tp > 0 && tp < 1 && bent_slightly(p0, a))
-              {
-                const double here = t * length, there = (1 - tp) * norm(a - p0);
-                share *= here / (here + there);
-              }
-          }
+          share_with(wall.segment_start(k == 0 ? wall.n_segments() - 1 : k - 1),
+                     a,
+                     t * length,
+                     true);
         if (wall.has_next(k) && (1 - t) * length < reach)
-          {
-            const std::size_t kn = k + 1 == wall.n_segments() ? 0 : k + 1;
-            const Vec2        p1 = wall.segment_end(kn);
-            const double      tn = parameter(b, p1, neighbour);
-            if (tn > 0 && tn < 1 && bent_slightly(b, p1))
-              {
-                const double here = (1 - t) * length, there = tn * norm(p1 - b);
-                share *= here / (here + there);
-              }
-          }
+          share_with(b,
+                     wall.segment_end(k + 1 == wall.n_segments() ? 0 : k + 1),
+                     (1 - t) * length,
+                     false);
         if (!disk)
           {
             g = line;

@@ -30,22 +30,23 @@ namespace
                 const double                restitution,
                 const double                friction)
   {
-    dem::Material grain;
-    grain.restitution = restitution;
-    grain.friction    = friction;
-    dem::Material platen;
-    platen.young_modulus = f.platen.young_modulus;
-    platen.poisson_ratio = f.platen.poisson_ratio;
-    platen.density       = f.platen.density;
-    platen.restitution   = restitution;
-    platen.friction      = friction;
-    dem::Material membrane;
-    membrane.young_modulus = f.membrane.young_modulus;
-    membrane.poisson_ratio = f.membrane.poisson_ratio;
-    membrane.density       = f.membrane.density;
-    membrane.restitution   = restitution;
-    membrane.friction      = 0.;
-    return {grain, platen, membrane};
+    // The DEM side of a frame material, or a grain for nullptr.
+    const auto dem_material = [&](const fem::ElasticMaterial *e,
+                                  const double                mu) {
+      dem::Material m;
+      if (e != nullptr)
+        {
+          m.young_modulus = e->young_modulus;
+          m.poisson_ratio = e->poisson_ratio;
+          m.density       = e->density;
+        }
+      m.restitution = restitution;
+      m.friction    = mu;
+      return m;
+    };
+    return {dem_material(nullptr, friction),
+            dem_material(&f.platen, friction),
+            dem_material(&f.membrane, 0.)};
   }
 
   /// A dem::System inside a FrameCoupler's frame.
