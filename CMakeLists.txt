@@ -52,6 +52,9 @@ add_compile_options(${DEMFEM_OPTIMISE})
 # every translation unit, so a result does not depend on which copy of an
 # inline function the linker keeps (tests and the executable agree bitwise).
 add_compile_options(-ffp-contract=off)
+# Math functions do not set errno (nothing reads it after them), so loops
+# that call std::sqrt vectorise.
+add_compile_options(-fno-math-errno)
 if(DEMFEM_SANITIZE)
   add_compile_options(-g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -554,6 +554,62 @@ namespace dem
       e.axis   = {s.axis_x[i], s.axis_y[i]};
       return e;
     }
+
+
+    /// The force on j and the torques on i and j of one particle pair.
+    struct PairResponse
+    {
+      double fx, fy, torque_i, torque_j;
+    };
+
+    /**
+     * One pair contact's laws (DESIGN.md §2.3–2.4) from its geometry: normal
+     * n (from i to j), overlap, the contact point's arms r_i and r_j from
+     * the centres, the relative centre velocity v_j − v_i. Branch-free: a
+     * pair that does not touch (`on` false) returns zero and clears its
+     * tangential history, so the loops that call it vectorise.
+     */
+    template <typename Normal, typename Damping, typename Tangential>
+    inline PairResponse
+    pair_response(const bool            on,
+                  const double          overlap,
+                  const double          radius_a,
+                  const double          radius_b,
+                  const double          nx,
+                  const double          ny,
+                  const double          rix,
+                  const double          riy,
+                  const double          rjx,
+                  const double          rjy,
+                  const double          dvx,
+                  const double          dvy,
+                  const double          omega_i,
+                  const double          omega_j,
+                  const double          effective_mass,
+                  const PairProperties &pp,
+                  const double          dt_spring,
+                  double               &displacement)
+    {
+      const NormalResponse nr =
+        Normal::evaluate(overlap, radius_a, radius_b, pp);
+      // v_rel = v_j + ω_j ẑ×r_j − v_i − ω_i ẑ×r_i
+      const double vrx = dvx - omega_j * rjy + omega_i * riy;
+      const double vry = dvy + omega_j * rjx - omega_i * rix;
+      const double v_n = vrx * nx + vry * ny;
+      const double v_t = -vrx * ny + vry * nx; // along t = (−n_y, n_x)
+      const double c_n = Damping::coefficient(nr.stiffness, effective_mass, pp);
+      const double f_push = nr.force - c_n * v_n;
+      const double f_n    = on && f_push > 0 ? f_push : 0.0; // no pulling
+      double       slip   = displacement;
+      const double f_tang =
+        Tangential::force(slip, v_t, dt_spring, f_n, nr.stiffness, c_n, pp);
+      const bool   sticks = on && pp.friction > 0;
+      const double f_t    = sticks ? f_tang : 0.0;
+      displacement        = sticks ? slip : 0.0;
+      const double fx     = f_n * nx - f_t * ny;
+      const double fy     = f_n * ny + f_t * nx;
+      return {fx, fy, -(rix * fy - riy * fx), rjx * fy - rjy * fx};
+    }
   } // namespace
 
 
@@ -805,6 +861,123 @@ namespace dem
   }
 
 
+
+  template <typename Normal,
+            typename Damping,
+            typename Tangential,
+            bool one_material,
+            bool indexed>
+  double
+  System::disk_pair_loop(const double dt_spring)
+  {
+    // The disk pair of §2.3 with n = (x_j − x_i)/d, δ = R_i + R_j − d and
+    // the contact point at the arm a_i = R_i − δ/2 from i (a_j = R_j − δ/2
+    // from j): r_i = a_i n and r_j = −a_j n. Every pair runs the same
+    // arithmetic, touching or not, and selects the result (pair_response):
+    // no branch, so the loop vectorises. With one material the properties are
+    // the same for every pair and need no per-pair gather from the table.
+    // `indexed`: the disk pairs are those of disk_pair_list (a specimen with
+    // ellipses), else all pairs.
+    const ParticleStore &s    = store;
+    const std::size_t n_pairs = indexed ? disk_pair_list.size() : pair_i.size();
+    const std::uint32_t *const  list         = disk_pair_list.data();
+    const std::uint32_t *const  pi           = pair_i.data();
+    const std::uint32_t *const  pj           = pair_j.data();
+    const double *const         x            = s.x.data();
+    const double *const         y            = s.y.data();
+    const double *const         vx           = s.vx.data();
+    const double *const         vy           = s.vy.data();
+    const double *const         omega        = s.omega.data();
+    const double *const         radius       = s.radius.data();
+    const double *const         inv_mass     = s.inv_mass.data();
+    const std::uint32_t *const  mat          = s.material.data();
+    const PairProperties *const tab          = pair_table.data();
+    const std::size_t           n_materials  = material_list.size();
+    double *const               xi           = pair_displacement.data();
+    std::uint8_t *const         touching     = pair_touching.data();
+    double *const               out_fx       = pair_fx.data();
+    double *const               out_fy       = pair_fy.data();
+    double *const               out_ti       = pair_torque_i.data();
+    double *const               out_tj       = pair_torque_j.data();
+    Vec2 *const                 out_point    = pair_point.data();
+    double                      max_fraction = 0;
+
+#pragma omp parallel for simd schedule(                   \
+  static) if (n_pairs > parallel_threshold) reduction(max \
+                                                      : max_fraction)
+    for (std::size_t q = 0; q < n_pairs; ++q)
+      {
+        const std::size_t   p   = indexed ? list[q] : q;
+        const std::uint32_t i   = pi[p];
+        const std::uint32_t j   = pj[p];
+        const double        dx  = x[j] - x[i];
+        const double        dy  = y[j] - y[i];
+        const double        sum = radius[i] + radius[j];
+        const double        d   = std::sqrt(dx * dx + dy * dy);
+        const bool          on  = d < sum;
+        // A pair apart evaluates the law at a harmless overlap.
+        const double          overlap = on ? sum - d : 0.5 * sum;
+        const double          inv_d   = 1.0 / d;
+        const double          nx      = dx * inv_d;
+        const double          ny      = dy * inv_d;
+        const double          arm_i   = radius[i] - 0.5 * overlap;
+        const double          arm_j   = radius[j] - 0.5 * overlap;
+        const PairProperties &pp =
+          one_material ? tab[0] : tab[mat[i] * n_materials + mat[j]];
+        const PairResponse r =
+          pair_response<Normal, Damping, Tangential>(on,
+                                                     overlap,
+                                                     radius[i],
+                                                     radius[j],
+                                                     nx,
+                                                     ny,
+                                                     arm_i * nx,
+                                                     arm_i * ny,
+                                                     -arm_j * nx,
+                                                     -arm_j * ny,
+                                                     vx[j] - vx[i],
+                                                     vy[j] - vy[i],
+                                                     omega[i],
+                                                     omega[j],
+                                                     1.0 / (inv_mass[i] +
+                                                            inv_mass[j]),
+                                                     pp,
+                                                     dt_spring,
+                                                     xi[p]);
+        out_fx[p]      = r.fx;
+        out_fy[p]      = r.fy;
+        out_ti[p]      = r.torque_i;
+        out_tj[p]      = r.torque_j;
+        out_point[p].x = x[i] + arm_i * nx;
+        out_point[p].y = y[i] + arm_i * ny;
+        touching[p]    = on ? 1 : 0;
+        const double fraction =
+          on ? overlap / std::min(radius[i], radius[j]) : 0.0;
+        max_fraction = std::max(max_fraction, fraction);
+      }
+    return max_fraction;
+  }
+
+
+  template <typename Normal, typename Damping, typename Tangential>
+  double
+  System::disk_pair_forces(const double dt_spring)
+  {
+    const bool one_material = material_list.size() == 1;
+    if (all_disk_pairs)
+      return one_material ?
+               disk_pair_loop<Normal, Damping, Tangential, true, false>(
+                 dt_spring) :
+               disk_pair_loop<Normal, Damping, Tangential, false, false>(
+                 dt_spring);
+    return one_material ?
+             disk_pair_loop<Normal, Damping, Tangential, true, true>(
+               dt_spring) :
+             disk_pair_loop<Normal, Damping, Tangential, false, true>(
+               dt_spring);
+  }
+
+
   template <typename Normal, typename Damping, typename Tangential>
   void
   System::compute_forces(const double dt_spring)
@@ -812,118 +985,99 @@ namespace dem
     ParticleStore    &s             = store;
     const std::size_t n_pairs       = pair_i.size();
     std::size_t       too_deep_pair = n_pairs;
-    double            max_fraction  = 0;
 
-    // Particle pairs (§2.3–2.4), by owner: the pairs of particle i (i is
-    // their first member) are contiguous, so i's share is summed here and
-    // j's share is stored per pair for the gather below. Each thread writes
-    // only its own particles' sums and its own pairs' slots.
-    const std::size_t n = s.size();
-#pragma omp parallel for schedule(static) if (n > parallel_threshold) \
-  reduction(max                                                       \
-            : max_fraction)
-    for (std::size_t i = 0; i < n; ++i)
+    // Particle pairs (§2.3–2.4): every pair writes the force on j and both
+    // torques into its own slots; the sums per particle follow in pair
+    // order, so the result does not depend on the thread count. Disk pairs
+    // take the vectorised kernel, pairs with an ellipse the general one.
+    double max_fraction =
+      disk_pair_forces<Normal, Damping, Tangential>(dt_spring);
+    // Pairs with an ellipse: the geometry first (the common-normal solve,
+    // §2.2), then the laws in a loop like the disks'.
+    const std::size_t n_shape_pairs = shape_pair_list.size();
+    shape_geometry.resize(n_shape_pairs);
+#pragma omp parallel for schedule(static) if (n_shape_pairs > \
+                                              parallel_threshold)
+    for (std::size_t q = 0; q < n_shape_pairs; ++q)
       {
-        double fx_i = 0, fy_i = 0, torque_i = 0;
-        for (std::uint32_t p = pair_start[i]; p < pair_start[i + 1]; ++p)
+        const std::uint32_t p    = shape_pair_list[q];
+        ContactGeometry    &g    = shape_geometry[q];
+        bool                deep = false;
+        const bool touching      = pair_geometry(p, g, pair_normal[p], deep);
+        if (deep)
           {
-            const std::uint32_t j = pair_j[p];
-            ContactGeometry     g;
-            bool                touching;
-            if (s.shape[i] == Shape::disk && s.shape[j] == Shape::disk)
-              {
-                const double dx  = s.x[j] - s.x[i];
-                const double dy  = s.y[j] - s.y[i];
-                const double d2  = dx * dx + dy * dy;
-                const double sum = s.radius[i] + s.radius[j];
-                touching         = d2 < sum * sum;
-                if (touching)
-                  {
-                    const double d   = std::sqrt(d2);
-                    const double inv = 1.0 / d;
-                    g.normal         = {dx * inv, dy * inv};
-                    g.overlap        = sum - d;
-                    g.radius_a       = s.radius[i];
-                    g.radius_b       = s.radius[j];
-                    const double arm = s.radius[i] - 0.5 * g.overlap;
-                    g.point          = {s.x[i] + arm * g.normal.x,
-                                        s.y[i] + arm * g.normal.y};
-                  }
-              }
-            else
-              {
-                bool deep = false;
-                touching  = pair_geometry(p, g, pair_normal[p], deep);
-                if (deep)
-                  {
 #pragma omp critical(dem_too_deep)
-                    too_deep_pair = std::min<std::size_t>(too_deep_pair, p);
-                  }
-              }
-
-            if (!touching)
-              {
-                pair_touching[p]     = 0;
-                pair_displacement[p] = 0;
-                pair_fx[p]           = 0;
-                pair_fy[p]           = 0;
-                pair_torque_j[p]     = 0;
-                continue;
-              }
-            pair_touching[p] = 1;
-            max_fraction =
-              std::max(max_fraction,
-                       g.overlap / std::min(s.semi_minor[i], s.semi_minor[j]));
-            const PairProperties &pp = pair_properties(i, j);
-            const NormalResponse  nr =
-              Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp);
-            const double m   = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
-            const Vec2   r_i = {g.point.x - s.x[i], g.point.y - s.y[i]};
-            const Vec2   r_j = {g.point.x - s.x[j], g.point.y - s.y[j]};
-            // v_rel = v_j + ω_j ẑ×r_j − v_i − ω_i ẑ×r_i
-            const Vec2   v_rel = {s.vx[j] - s.omega[j] * r_j.y - s.vx[i] +
-                                    s.omega[i] * r_i.y,
-                                  s.vy[j] + s.omega[j] * r_j.x - s.vy[i] -
-                                    s.omega[i] * r_i.x};
-            const Vec2   t     = perp(g.normal);
-            const double v_n   = dot(v_rel, g.normal);
-            const double v_t   = dot(v_rel, t);
-            const double c_n   = Damping::coefficient(nr.stiffness, m, pp);
-            double       f_n   = nr.force - c_n * v_n;
-            f_n                = f_n > 0 ? f_n : 0.0; // no pulling (§2.3)
-            double f_t         = 0;
-            if (pp.friction > 0)
-              f_t = Tangential::force(pair_displacement[p],
-                                      v_t,
-                                      dt_spring,
-                                      f_n,
-                                      nr.stiffness,
-                                      c_n,
-                                      pp);
-            else
-              pair_displacement[p] = 0;
-            const Vec2 f     = f_n * g.normal + f_t * t; // on j
-            pair_fx[p]       = f.x;
-            pair_fy[p]       = f.y;
-            pair_torque_j[p] = cross(r_j, f);
-            pair_point[p]    = g.point;
-            fx_i -= f.x;
-            fy_i -= f.y;
-            torque_i -= cross(r_i, f);
+            too_deep_pair = std::min<std::size_t>(too_deep_pair, p);
           }
-        s.fx[i]     = fx_i;
-        s.fy[i]     = fy_i;
-        s.torque[i] = torque_i;
+        pair_touching[p] = touching ? 1 : 0;
+        if (!touching)
+          {
+            // Finite values for the laws, whose result is discarded.
+            const std::uint32_t i = pair_i[p];
+            g.normal              = {1.0, 0.0};
+            g.overlap             = 0.5 * s.semi_minor[i];
+            g.point               = s.position(i);
+            g.radius_a            = s.radius[i];
+            g.radius_b            = s.radius[pair_j[p]];
+          }
       }
-
     if (too_deep_pair < n_pairs)
       fail_too_deep(too_deep_pair, false);
 
-      // Gather the j shares over each particle's fixed list of pairs.
+#pragma omp parallel for simd schedule(                         \
+  static) if (n_shape_pairs > parallel_threshold) reduction(max \
+                                                            : max_fraction)
+    for (std::size_t q = 0; q < n_shape_pairs; ++q)
+      {
+        const std::uint32_t    p  = shape_pair_list[q];
+        const std::uint32_t    i  = pair_i[p];
+        const std::uint32_t    j  = pair_j[p];
+        const ContactGeometry &g  = shape_geometry[q];
+        const bool             on = pair_touching[p] != 0;
+        const PairResponse     r =
+          pair_response<Normal, Damping, Tangential>(on,
+                                                     g.overlap,
+                                                     g.radius_a,
+                                                     g.radius_b,
+                                                     g.normal.x,
+                                                     g.normal.y,
+                                                     g.point.x - s.x[i],
+                                                     g.point.y - s.y[i],
+                                                     g.point.x - s.x[j],
+                                                     g.point.y - s.y[j],
+                                                     s.vx[j] - s.vx[i],
+                                                     s.vy[j] - s.vy[i],
+                                                     s.omega[i],
+                                                     s.omega[j],
+                                                     1.0 / (s.inv_mass[i] +
+                                                            s.inv_mass[j]),
+                                                     pair_properties(i, j),
+                                                     dt_spring,
+                                                     pair_displacement[p]);
+        pair_fx[p]       = r.fx;
+        pair_fy[p]       = r.fy;
+        pair_torque_i[p] = r.torque_i;
+        pair_torque_j[p] = r.torque_j;
+        pair_point[p]    = g.point;
+        const double fraction =
+          on ? g.overlap / std::min(s.semi_minor[i], s.semi_minor[j]) : 0.0;
+        max_fraction = std::max(max_fraction, fraction);
+      }
+
+
+    // Both shares per particle: its own pairs, then those where it is the
+    // second member, each in pair order.
+    const std::size_t n = s.size();
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t k = 0; k < n; ++k)
       {
         double fx = 0, fy = 0, torque = 0;
+        for (std::uint32_t p = pair_start[k]; p < pair_start[k + 1]; ++p)
+          {
+            fx -= pair_fx[p];
+            fy -= pair_fy[p];
+            torque += pair_torque_i[p];
+          }
         for (std::uint32_t e = j_pair_start[k]; e < j_pair_start[k + 1]; ++e)
           {
             const std::uint32_t p = j_pairs[e];
@@ -931,9 +1085,9 @@ namespace dem
             fy += pair_fy[p];
             torque += pair_torque_j[p];
           }
-        s.fx[k] += fx;
-        s.fy[k] += fy;
-        s.torque[k] += torque;
+        s.fx[k]     = fx;
+        s.fy[k]     = fy;
+        s.torque[k] = torque;
       }
 
     // Particle–wall contacts, in candidate order (few, serial).
@@ -1437,6 +1591,19 @@ namespace dem
                                     j_pair_start.end() - 1);
     for (std::uint32_t p = 0; p < pair_i.size(); ++p)
       j_pairs[fill[pair_j[p]]++] = p;
+
+    // Disk pairs for the vectorised kernel, pairs with an ellipse for the
+    // general one.
+    pair_torque_i.assign(pair_i.size(), 0.0);
+    disk_pair_list.clear();
+    shape_pair_list.clear();
+    for (std::uint32_t p = 0; p < pair_i.size(); ++p)
+      (store.shape[pair_i[p]] == Shape::disk &&
+           store.shape[pair_j[p]] == Shape::disk ?
+         disk_pair_list :
+         shape_pair_list)
+        .push_back(p);
+    all_disk_pairs = shape_pair_list.empty();
   }
 
 

@@ -96,10 +96,18 @@ end
 } // namespace
 
 // After consolidation the bottom carries the top load plus the grains'
-// weight (frictionless side walls), within 1% of the bottom force.
+// weight (frictionless side walls), within 1% of the bottom force. The
+// grains' forces are balanced to an unbalanced force ratio of 1e-4: the
+// default 0.01 bounds each grain's imbalance, not their sum, and lets the
+// column as a whole carry about 1 % of the load as inertia (measured: 1.0 %
+// at 0.01, 0.2 % at 1e-4).
 TEST(Triaxial, ConsolidatedSpecimenIsInForceBalance)
 {
-  const Case                      c(random_specimen);
+  const Case                      c(random_specimen + R"(
+subsection consolidation
+  set unbalanced force ratio = 1e-4
+end
+)");
   const cases::TriaxialParameters p     = c.parameters();
   cases::SpecimenState            state = cases::build_specimen(p);
   cases::settle_and_consolidate(state, p, "");

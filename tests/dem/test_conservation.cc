@@ -9,6 +9,7 @@
 #include "dem_test_helpers.h"
 #include <omp.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -307,4 +308,82 @@ TEST(Determinism, ThreadCountDoesNotChangeWallContacts)
   EXPECT_EQ(one.particles.omega, two.particles.omega);
   EXPECT_EQ(one.floor_force.x, two.floor_force.x);
   EXPECT_EQ(one.floor_force.y, two.floor_force.y);
+}
+
+// The disk pair kernel has variants: all pairs or the disk pairs of a
+// specimen with ellipses, one material or a table lookup per pair. All do
+// the same arithmetic per pair: a compressed frictional packing of disks
+// (overlaps up to 0.07 radii) gets the same forces with one material, with
+// two identical materials (bitwise), and beside ellipse–disk pairs outside
+// the box (to round-off: they move the cells, so the order of the sums).
+TEST(Determinism, DiskKernelVariantsAgree)
+{
+  const int nx = 16, ny = 30;
+  struct Forces
+  {
+    std::vector<double> fx, fy, torque;
+    std::size_t         contacts;
+  };
+  auto run = [](const bool two_materials, const bool with_ellipse) {
+    const dem::ParticleStore packing = gas(nx, ny, 1.0, 23, 0.0021, 0.00235);
+    dem::ParticleStore       s;
+    if (with_ellipse)
+      {
+        // Five, each overlapping by 0.05 mm, below the floor, and first:
+        // the disk pairs are then an offset list.
+        for (int k = 0; k < 5; ++k)
+          {
+            s.add_ellipse({0.01 + 0.01 * k, -0.003}, 0.002, 0.001, 0, 2800, 0);
+            s.add_disk({0.01315 + 0.01 * k, -0.003}, 0.0012, 2800, 0);
+          }
+      }
+    const std::size_t first = s.size();
+    for (std::size_t i = 0; i < packing.size(); ++i)
+      s.add_disk(packing.position(i),
+                 packing.radius[i],
+                 2800,
+                 two_materials ? i % 2 : 0,
+                 {packing.vx[i], packing.vy[i]});
+    dem::SystemParameters p    = dem_test::parameters("paper", 1e-6);
+    dem::Material         soft = dem_test::glass(0.5, 0.5);
+    soft.young_modulus         = 1e8;
+    std::vector<dem::Material> materials{soft};
+    if (two_materials)
+      materials.push_back(soft);
+    dem::System system(s, materials, gas_box(nx, ny, true), p);
+    system.advance(3); // the tangential springs load
+    const dem::ParticleStore &q = system.particles();
+    Forces                    f{std::vector<double>(nx * ny),
+             std::vector<double>(nx * ny),
+             std::vector<double>(nx * ny),
+             system.n_contacts()};
+    for (std::size_t i = 0; i < q.size(); ++i)
+      if (q.id[i] >= first)
+        {
+          f.fx[q.id[i] - first]     = q.fx[i];
+          f.fy[q.id[i] - first]     = q.fy[i];
+          f.torque[q.id[i] - first] = q.torque[i];
+        }
+    return f;
+  };
+  const Forces reference = run(false, false);
+  EXPECT_GT(reference.contacts, 200u); // one per two particles
+  const Forces two = run(true, false);
+  EXPECT_EQ(two.fx, reference.fx);
+  EXPECT_EQ(two.fy, reference.fy);
+  EXPECT_EQ(two.torque, reference.torque);
+  const Forces beside = run(false, true);
+  EXPECT_EQ(beside.contacts, reference.contacts + 5);
+  double largest = 0;
+  for (std::size_t k = 0; k < reference.fx.size(); ++k)
+    largest =
+      std::max({largest, std::abs(reference.fx[k]), std::abs(reference.fy[k])});
+  for (std::size_t k = 0; k < reference.fx.size(); ++k)
+    {
+      EXPECT_NEAR(beside.fx[k], reference.fx[k], 1e-12 * largest);
+      EXPECT_NEAR(beside.fy[k], reference.fy[k], 1e-12 * largest);
+      EXPECT_NEAR(beside.torque[k],
+                  reference.torque[k],
+                  1e-12 * largest * 0.0024);
+    }
 }

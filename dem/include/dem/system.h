@@ -325,6 +325,20 @@ namespace dem
     void
     compute_forces(double dt_spring);
 
+    /// The pair forces when every pair is two disks: one branch-free loop
+    /// over pairs that the compiler vectorises, then one gather per particle.
+    template <typename Normal, typename Damping, typename Tangential>
+    double
+    disk_pair_forces(double dt_spring);
+
+    template <typename Normal,
+              typename Damping,
+              typename Tangential,
+              bool one_material,
+              bool indexed>
+    double
+    disk_pair_loop(double dt_spring);
+
     template <typename Normal, typename Damping, typename Tangential>
     double
     elastic_energy() const;
@@ -438,7 +452,12 @@ namespace dem
     std::vector<std::uint8_t>  pair_touching;
     std::vector<double>        pair_fx, pair_fy; // force on j
     std::vector<double>        pair_torque_j;    // torque on j
-    std::vector<Vec2>          pair_point;       // contact point
+    std::vector<double>        pair_torque_i;    // on i (disk kernel only)
+    // Pairs of two disks, and pairs with an ellipse (build_pair_index).
+    std::vector<std::uint32_t>   disk_pair_list, shape_pair_list;
+    std::vector<ContactGeometry> shape_geometry; // per shape_pair_list entry
+    bool                         all_disk_pairs = false; // shape list empty
+    std::vector<Vec2>            pair_point;             // contact point
     // Pairs of particle i: [pair_start[i], pair_start[i+1]); pairs where a
     // particle is the second member: j_pairs[j_pair_start[k] ...].
     std::vector<std::uint32_t> pair_start, j_pair_start, j_pairs;
