@@ -1155,10 +1155,9 @@ namespace dem
           s.pair_normal.size() != n_pairs || s.pair_touching.size() != n_pairs)
         fail("the pair arrays differ in length");
       for (std::size_t k = 0; k < n_pairs; ++k)
-        if (s.pair_i[k] >= n || s.pair_j[k] >= n || s.pair_touching[k] > 1 ||
-            (k > 0 && s.pair_i[k] < s.pair_i[k - 1]))
+        if (s.pair_i[k] >= n || s.pair_j[k] >= n || s.pair_touching[k] > 1)
           fail("pair " + std::to_string(k) +
-               " has a particle index out of range or out of order");
+               " has a particle index out of range");
 
       const std::size_t n_wall_pairs = s.wall_pair_particle.size();
       if (s.wall_pair_wall.size() != n_wall_pairs ||

@@ -865,8 +865,7 @@ namespace dem
   template <typename Normal,
             typename Damping,
             typename Tangential,
-            bool one_material,
-            bool indexed>
+            bool one_material>
   double
   System::disk_pair_loop(const double dt_spring)
   {
@@ -876,11 +875,8 @@ namespace dem
     // arithmetic, touching or not, and selects the result (pair_response):
     // no branch, so the loop vectorises. With one material the properties are
     // the same for every pair and need no per-pair gather from the table.
-    // `indexed`: the disk pairs are those of disk_pair_list (a specimen with
-    // ellipses), else all pairs.
-    const ParticleStore &s    = store;
-    const std::size_t n_pairs = indexed ? disk_pair_list.size() : pair_i.size();
-    const std::uint32_t *const  list         = disk_pair_list.data();
+    const ParticleStore        &s            = store;
+    const std::size_t           n_pairs      = n_disk_pairs; // the first block
     const std::uint32_t *const  pi           = pair_i.data();
     const std::uint32_t *const  pj           = pair_j.data();
     const double *const         x            = s.x.data();
@@ -902,12 +898,13 @@ namespace dem
     Vec2 *const                 out_point    = pair_point.data();
     double                      max_fraction = 0;
 
-#pragma omp parallel for simd schedule(                   \
-  static) if (n_pairs > parallel_threshold) reduction(max \
-                                                      : max_fraction)
-    for (std::size_t q = 0; q < n_pairs; ++q)
+    // (`if (parallel: …)`: a bare `if` would turn the simd off too.)
+#pragma omp parallel for simd schedule(                     \
+  static) if (parallel                                      \
+              : n_pairs > parallel_threshold) reduction(max \
+                                                        : max_fraction)
+    for (std::size_t p = 0; p < n_pairs; ++p)
       {
-        const std::size_t   p   = indexed ? list[q] : q;
         const std::uint32_t i   = pi[p];
         const std::uint32_t j   = pj[p];
         const double        dx  = x[j] - x[i];
@@ -963,18 +960,84 @@ namespace dem
   double
   System::disk_pair_forces(const double dt_spring)
   {
-    const bool one_material = material_list.size() == 1;
-    if (all_disk_pairs)
-      return one_material ?
-               disk_pair_loop<Normal, Damping, Tangential, true, false>(
-                 dt_spring) :
-               disk_pair_loop<Normal, Damping, Tangential, false, false>(
-                 dt_spring);
-    return one_material ?
-             disk_pair_loop<Normal, Damping, Tangential, true, true>(
-               dt_spring) :
-             disk_pair_loop<Normal, Damping, Tangential, false, true>(
-               dt_spring);
+    return material_list.size() == 1 ?
+             disk_pair_loop<Normal, Damping, Tangential, true>(dt_spring) :
+             disk_pair_loop<Normal, Damping, Tangential, false>(dt_spring);
+  }
+
+
+  template <typename Normal, typename Damping, typename Tangential>
+  double
+  System::shape_pair_loop(const double dt_spring)
+  {
+    // The laws of the pairs with an ellipse, from the geometry that
+    // compute_forces has just solved; branch-free like disk_pair_loop.
+    const ParticleStore         &s            = store;
+    const std::size_t            first_shape  = n_disk_pairs;
+    const std::size_t            n_shape      = pair_i.size() - first_shape;
+    const std::uint32_t *const   pi           = pair_i.data();
+    const std::uint32_t *const   pj           = pair_j.data();
+    const ContactGeometry *const geometry     = shape_geometry.data();
+    const std::uint8_t *const    touching     = pair_touching.data();
+    const double *const          x            = s.x.data();
+    const double *const          y            = s.y.data();
+    const double *const          vx           = s.vx.data();
+    const double *const          vy           = s.vy.data();
+    const double *const          omega        = s.omega.data();
+    const double *const          inv_mass     = s.inv_mass.data();
+    const double *const          minor        = s.semi_minor.data();
+    const std::uint32_t *const   mat          = s.material.data();
+    const PairProperties *const  tab          = pair_table.data();
+    const std::size_t            n_materials  = material_list.size();
+    double *const                xi           = pair_displacement.data();
+    double *const                out_fx       = pair_fx.data();
+    double *const                out_fy       = pair_fy.data();
+    double *const                out_ti       = pair_torque_i.data();
+    double *const                out_tj       = pair_torque_j.data();
+    Vec2 *const                  out_point    = pair_point.data();
+    double                       max_fraction = 0;
+
+#pragma omp parallel for simd schedule(                     \
+  static) if (parallel                                      \
+              : n_shape > parallel_threshold) reduction(max \
+                                                        : max_fraction)
+    for (std::size_t q = 0; q < n_shape; ++q)
+      {
+        const std::size_t      p  = first_shape + q;
+        const std::uint32_t    i  = pi[p];
+        const std::uint32_t    j  = pj[p];
+        const ContactGeometry &g  = geometry[q];
+        const bool             on = touching[p] != 0;
+        const PairResponse     r  = pair_response<Normal, Damping, Tangential>(
+          on,
+          g.overlap,
+          g.radius_a,
+          g.radius_b,
+          g.normal.x,
+          g.normal.y,
+          g.point.x - x[i],
+          g.point.y - y[i],
+          g.point.x - x[j],
+          g.point.y - y[j],
+          vx[j] - vx[i],
+          vy[j] - vy[i],
+          omega[i],
+          omega[j],
+          1.0 / (inv_mass[i] + inv_mass[j]),
+          tab[mat[i] * n_materials + mat[j]],
+          dt_spring,
+          xi[p]);
+        out_fx[p]      = r.fx;
+        out_fy[p]      = r.fy;
+        out_ti[p]      = r.torque_i;
+        out_tj[p]      = r.torque_j;
+        out_point[p].x = g.point.x; // (a struct copy would not vectorise)
+        out_point[p].y = g.point.y;
+        const double fraction =
+          on ? g.overlap / std::min(minor[i], minor[j]) : 0.0;
+        max_fraction = std::max(max_fraction, fraction);
+      }
+    return max_fraction;
   }
 
 
@@ -994,16 +1057,17 @@ namespace dem
       disk_pair_forces<Normal, Damping, Tangential>(dt_spring);
     // Pairs with an ellipse: the geometry first (the common-normal solve,
     // §2.2), then the laws in a loop like the disks'.
-    const std::size_t n_shape_pairs = shape_pair_list.size();
+    const std::size_t first_shape   = n_disk_pairs;
+    const std::size_t n_shape_pairs = n_pairs - first_shape;
     shape_geometry.resize(n_shape_pairs);
 #pragma omp parallel for schedule(static) if (n_shape_pairs > \
                                               parallel_threshold)
     for (std::size_t q = 0; q < n_shape_pairs; ++q)
       {
-        const std::uint32_t p    = shape_pair_list[q];
-        ContactGeometry    &g    = shape_geometry[q];
-        bool                deep = false;
-        const bool touching      = pair_geometry(p, g, pair_normal[p], deep);
+        const std::size_t p        = first_shape + q;
+        ContactGeometry  &g        = shape_geometry[q];
+        bool              deep     = false;
+        const bool        touching = pair_geometry(p, g, pair_normal[p], deep);
         if (deep)
           {
 #pragma omp critical(dem_too_deep)
@@ -1024,46 +1088,9 @@ namespace dem
     if (too_deep_pair < n_pairs)
       fail_too_deep(too_deep_pair, false);
 
-#pragma omp parallel for simd schedule(                         \
-  static) if (n_shape_pairs > parallel_threshold) reduction(max \
-                                                            : max_fraction)
-    for (std::size_t q = 0; q < n_shape_pairs; ++q)
-      {
-        const std::uint32_t    p  = shape_pair_list[q];
-        const std::uint32_t    i  = pair_i[p];
-        const std::uint32_t    j  = pair_j[p];
-        const ContactGeometry &g  = shape_geometry[q];
-        const bool             on = pair_touching[p] != 0;
-        const PairResponse     r =
-          pair_response<Normal, Damping, Tangential>(on,
-                                                     g.overlap,
-                                                     g.radius_a,
-                                                     g.radius_b,
-                                                     g.normal.x,
-                                                     g.normal.y,
-                                                     g.point.x - s.x[i],
-                                                     g.point.y - s.y[i],
-                                                     g.point.x - s.x[j],
-                                                     g.point.y - s.y[j],
-                                                     s.vx[j] - s.vx[i],
-                                                     s.vy[j] - s.vy[i],
-                                                     s.omega[i],
-                                                     s.omega[j],
-                                                     1.0 / (s.inv_mass[i] +
-                                                            s.inv_mass[j]),
-                                                     pair_properties(i, j),
-                                                     dt_spring,
-                                                     pair_displacement[p]);
-        pair_fx[p]       = r.fx;
-        pair_fy[p]       = r.fy;
-        pair_torque_i[p] = r.torque_i;
-        pair_torque_j[p] = r.torque_j;
-        pair_point[p]    = g.point;
-        const double fraction =
-          on ? g.overlap / std::min(s.semi_minor[i], s.semi_minor[j]) : 0.0;
-        max_fraction = std::max(max_fraction, fraction);
-      }
-
+    max_fraction =
+      std::max(max_fraction,
+               shape_pair_loop<Normal, Damping, Tangential>(dt_spring));
 
     // Both shares per particle: its own pairs, then those where it is the
     // second member, each in pair order.
@@ -1071,13 +1098,18 @@ namespace dem
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t k = 0; k < n; ++k)
       {
-        double fx = 0, fy = 0, torque = 0;
-        for (std::uint32_t p = pair_start[k]; p < pair_start[k + 1]; ++p)
-          {
-            fx -= pair_fx[p];
-            fy -= pair_fy[p];
-            torque += pair_torque_i[p];
-          }
+        double     fx = 0, fy = 0, torque = 0;
+        const auto add_own = [&](const std::uint32_t begin,
+                                 const std::uint32_t end) {
+          for (std::uint32_t p = begin; p < end; ++p)
+            {
+              fx -= pair_fx[p];
+              fy -= pair_fy[p];
+              torque += pair_torque_i[p];
+            }
+        };
+        add_own(pair_start[k], pair_start[k + 1]);
+        add_own(shape_pair_start[k], shape_pair_start[k + 1]);
         for (std::uint32_t e = j_pair_start[k]; e < j_pair_start[k + 1]; ++e)
           {
             const std::uint32_t p = j_pairs[e];
@@ -1571,39 +1603,75 @@ namespace dem
   void
   System::build_pair_index()
   {
-    // The pairs are ordered by their first member: pair_start[i] is where
-    // particle i's pairs begin. j_pairs lists, per particle, the pairs in
-    // which it is the second member, in pair order.
-    const std::size_t n = store.size();
-    pair_start.assign(n + 1, 0);
-    j_pair_start.assign(n + 1, 0);
-    for (std::size_t p = 0; p < pair_i.size(); ++p)
+    // The disk pairs first, then the pairs with an ellipse, each block in
+    // the order of the pairs' first members, so each kernel runs over a
+    // contiguous range: [0, n_disk_pairs) and [n_disk_pairs, n_pairs).
+    // Particle i's own pairs are
+    // [pair_start[i], pair_start[i+1]) in the first block and
+    // [shape_pair_start[i], shape_pair_start[i+1]) in the second. j_pairs
+    // lists, per particle, the pairs in which it is the second member.
+    const std::size_t n            = store.size();
+    const std::size_t n_pairs      = pair_i.size();
+    const auto        is_disk_pair = [&](const std::size_t p) {
+      return store.shape[pair_i[p]] == Shape::disk &&
+             store.shape[pair_j[p]] == Shape::disk;
+    };
+    // Sorted by (block, first member), stably; a rebuild's pairs are
+    // already in first-member order, a restored state's may be in any.
+    const auto key = [&](const std::size_t p) {
+      return std::make_pair(!is_disk_pair(p), pair_i[p]);
+    };
+    std::vector<std::uint32_t> order(n_pairs);
+    std::iota(order.begin(), order.end(), 0u);
+    bool sorted = true;
+    for (std::size_t p = 1; p < n_pairs && sorted; ++p)
+      sorted = !(key(p) < key(p - 1));
+    if (!sorted)
       {
-        ++pair_start[pair_i[p] + 1];
+        std::stable_sort(order.begin(),
+                         order.end(),
+                         [&](const std::uint32_t a, const std::uint32_t b) {
+                           return key(a) < key(b);
+                         });
+        const auto permuted = [&](auto &values) {
+          std::remove_reference_t<decltype(values)> result(values.size());
+          for (std::size_t k = 0; k < order.size(); ++k)
+            result[k] = values[order[k]];
+          values.swap(result);
+        };
+        permuted(pair_i);
+        permuted(pair_j);
+        permuted(pair_displacement);
+        permuted(pair_normal);
+        permuted(pair_touching);
+      }
+    n_disk_pairs = 0;
+    while (n_disk_pairs < n_pairs && is_disk_pair(n_disk_pairs))
+      ++n_disk_pairs;
+    all_disk_pairs = n_disk_pairs == n_pairs;
+
+    pair_start.assign(n + 1, 0);
+    shape_pair_start.assign(n + 1, 0);
+    j_pair_start.assign(n + 1, 0);
+    for (std::size_t p = 0; p < n_pairs; ++p)
+      {
+        ++(p < n_disk_pairs ? pair_start : shape_pair_start)[pair_i[p] + 1];
         ++j_pair_start[pair_j[p] + 1];
       }
     std::partial_sum(pair_start.begin(), pair_start.end(), pair_start.begin());
+    shape_pair_start[0] = n_disk_pairs;
+    std::partial_sum(shape_pair_start.begin(),
+                     shape_pair_start.end(),
+                     shape_pair_start.begin());
     std::partial_sum(j_pair_start.begin(),
                      j_pair_start.end(),
                      j_pair_start.begin());
-    j_pairs.resize(pair_i.size());
+    j_pairs.resize(n_pairs);
     std::vector<std::uint32_t> fill(j_pair_start.begin(),
                                     j_pair_start.end() - 1);
-    for (std::uint32_t p = 0; p < pair_i.size(); ++p)
+    for (std::uint32_t p = 0; p < n_pairs; ++p)
       j_pairs[fill[pair_j[p]]++] = p;
-
-    // Disk pairs for the vectorised kernel, pairs with an ellipse for the
-    // general one.
-    pair_torque_i.assign(pair_i.size(), 0.0);
-    disk_pair_list.clear();
-    shape_pair_list.clear();
-    for (std::uint32_t p = 0; p < pair_i.size(); ++p)
-      (store.shape[pair_i[p]] == Shape::disk &&
-           store.shape[pair_j[p]] == Shape::disk ?
-         disk_pair_list :
-         shape_pair_list)
-        .push_back(p);
-    all_disk_pairs = shape_pair_list.empty();
+    pair_torque_i.assign(n_pairs, 0.0);
   }
 
 

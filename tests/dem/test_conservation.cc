@@ -310,12 +310,13 @@ TEST(Determinism, ThreadCountDoesNotChangeWallContacts)
   EXPECT_EQ(one.floor_force.y, two.floor_force.y);
 }
 
-// The disk pair kernel has variants: all pairs or the disk pairs of a
-// specimen with ellipses, one material or a table lookup per pair. All do
-// the same arithmetic per pair: a compressed frictional packing of disks
-// (overlaps up to 0.07 radii) gets the same forces with one material, with
-// two identical materials (bitwise), and beside ellipse–disk pairs outside
-// the box (to round-off: they move the cells, so the order of the sums).
+// The pair kernels: disk pairs alone or beside pairs with an ellipse (two
+// blocks of pairs, each with its own loop), one material or a table lookup
+// per pair. All do the same arithmetic per pair: a compressed frictional
+// packing of disks (overlaps up to 0.07 radii) gets the same forces with one
+// material, with two identical materials (bitwise), and beside ellipse–disk
+// pairs outside the box (to round-off: they move the cells, so the order of the
+// sums).
 TEST(Determinism, DiskKernelVariantsAgree)
 {
   const int nx = 16, ny = 30;
@@ -329,8 +330,8 @@ TEST(Determinism, DiskKernelVariantsAgree)
     dem::ParticleStore       s;
     if (with_ellipse)
       {
-        // Five, each overlapping by 0.05 mm, below the floor, and first:
-        // the disk pairs are then an offset list.
+        // Five, each overlapping by 0.05 mm, below the floor and first in
+        // the store: their pairs are moved behind the disk pairs.
         for (int k = 0; k < 5; ++k)
           {
             s.add_ellipse({0.01 + 0.01 * k, -0.003}, 0.002, 0.001, 0, 2800, 0);

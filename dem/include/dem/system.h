@@ -334,10 +334,14 @@ namespace dem
     template <typename Normal,
               typename Damping,
               typename Tangential,
-              bool one_material,
-              bool indexed>
+              bool one_material>
     double
     disk_pair_loop(double dt_spring);
+
+    /// The laws of the pairs with an ellipse (their geometry solved).
+    template <typename Normal, typename Damping, typename Tangential>
+    double
+    shape_pair_loop(double dt_spring);
 
     template <typename Normal, typename Damping, typename Tangential>
     double
@@ -452,15 +456,18 @@ namespace dem
     std::vector<std::uint8_t>  pair_touching;
     std::vector<double>        pair_fx, pair_fy; // force on j
     std::vector<double>        pair_torque_j;    // torque on j
-    std::vector<double>        pair_torque_i;    // on i (disk kernel only)
-    // Pairs of two disks, and pairs with an ellipse (build_pair_index).
-    std::vector<std::uint32_t>   disk_pair_list, shape_pair_list;
-    std::vector<ContactGeometry> shape_geometry; // per shape_pair_list entry
-    bool                         all_disk_pairs = false; // shape list empty
-    std::vector<Vec2>            pair_point;             // contact point
-    // Pairs of particle i: [pair_start[i], pair_start[i+1]); pairs where a
-    // particle is the second member: j_pairs[j_pair_start[k] ...].
-    std::vector<std::uint32_t> pair_start, j_pair_start, j_pairs;
+    std::vector<double>        pair_torque_i;    // torque on i
+    std::vector<Vec2>          pair_point;       // contact point
+    // The disk pairs are [0, n_disk_pairs), the pairs with an ellipse the
+    // rest (build_pair_index); the latter's geometry per step.
+    std::size_t                  n_disk_pairs   = 0;
+    bool                         all_disk_pairs = false;
+    std::vector<ContactGeometry> shape_geometry;
+    // Own pairs of particle i: [pair_start[i], pair_start[i+1]) and
+    // [shape_pair_start[i], shape_pair_start[i+1]); pairs where a particle
+    // is the second member: j_pairs[j_pair_start[k] ...].
+    std::vector<std::uint32_t> pair_start, shape_pair_start, j_pair_start,
+      j_pairs;
 
     // Candidate particle–segment pairs.
     std::vector<std::uint32_t> wall_pair_particle, wall_pair_wall,
