@@ -325,8 +325,14 @@ namespace dem
     void
     compute_forces(double dt_spring);
 
-    /// The pair forces when every pair is two disks: one branch-free loop
-    /// over pairs that the compiler vectorises, then one gather per particle.
+    /// The arrays the pair loops read and write, as plain pointers.
+    struct PairArrays;
+    PairArrays
+    pair_arrays();
+
+    /// The forces of the disk pairs (the first block): one branch-free loop
+    /// over pairs that the compiler vectorises. Returns the largest overlap
+    /// over the smaller radius.
     template <typename Normal, typename Damping, typename Tangential>
     double
     disk_pair_forces(double dt_spring);
@@ -460,8 +466,7 @@ namespace dem
     std::vector<Vec2>          pair_point;       // contact point
     // The disk pairs are [0, n_disk_pairs), the pairs with an ellipse the
     // rest (build_pair_index); the latter's geometry per step.
-    std::size_t                  n_disk_pairs   = 0;
-    bool                         all_disk_pairs = false;
+    std::size_t                  n_disk_pairs = 0;
     std::vector<ContactGeometry> shape_geometry;
     // Own pairs of particle i: [pair_start[i], pair_start[i+1]) and
     // [shape_pair_start[i], shape_pair_start[i+1]); pairs where a particle
