@@ -352,9 +352,6 @@ namespace dem
     /// The stepper's mode: an angle error of 1e-10 rad changes the overlap by
     /// ~R·1e-20 (g is stationary) and the force direction by 1e-10.
     constexpr WarmMode stepper_mode{true, 1e-10};
-    /// Newton steps below this (rad) are taken to first order by the stepper
-    /// (the error, ~step², stays below 1e-12 rad).
-    constexpr double tracking_step = 1e-6;
 
     template <class ShapeB>
     GeometryStatus

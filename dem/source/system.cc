@@ -869,10 +869,12 @@ namespace dem
   {
     const std::uint32_t *pi, *pj;
     const double *x, *y, *vx, *vy, *omega, *radius, *semi_minor, *inv_mass;
+    const double *semi_major, *axis_x, *axis_y;
     const std::uint32_t  *material;
     const PairProperties *table;
     std::size_t           n_materials;
     double               *displacement;
+    Vec2                 *normal;
     std::uint8_t         *touching;
     double               *fx, *fy, *torque_i, *torque_j;
     Vec2                 *point;
@@ -883,16 +885,30 @@ namespace dem
   System::pair_arrays()
   {
     const ParticleStore &s = store;
-    return {pair_i.data(),        pair_j.data(),
-            s.x.data(),           s.y.data(),
-            s.vx.data(),          s.vy.data(),
-            s.omega.data(),       s.radius.data(),
-            s.semi_minor.data(),  s.inv_mass.data(),
-            s.material.data(),    pair_table.data(),
-            material_list.size(), pair_displacement.data(),
-            pair_touching.data(), pair_fx.data(),
-            pair_fy.data(),       pair_torque_i.data(),
-            pair_torque_j.data(), pair_point.data()};
+    return {pair_i.data(),
+            pair_j.data(),
+            s.x.data(),
+            s.y.data(),
+            s.vx.data(),
+            s.vy.data(),
+            s.omega.data(),
+            s.radius.data(),
+            s.semi_minor.data(),
+            s.inv_mass.data(),
+            s.semi_major.data(),
+            s.axis_x.data(),
+            s.axis_y.data(),
+            s.material.data(),
+            pair_table.data(),
+            material_list.size(),
+            pair_displacement.data(),
+            pair_normal.data(),
+            pair_touching.data(),
+            pair_fx.data(),
+            pair_fy.data(),
+            pair_torque_i.data(),
+            pair_torque_j.data(),
+            pair_point.data()};
   }
 
 
@@ -983,28 +999,167 @@ namespace dem
   }
 
 
+  template <typename Normal,
+            typename Damping,
+            typename Tangential,
+            bool one_material>
+  double
+  System::tracked_pair_loop(const double dt_spring)
+  {
+    // The pairs with an ellipse whose warm normal needs at most the tracking
+    // step (track_warm_normal, §2.2), or still separates them, or whose
+    // bounding circles are apart: most pairs of a specimen in every step.
+    // Like disk_pair_loop, every pair runs the same arithmetic and selects
+    // its result; a pair that needs the full solve is flagged in
+    // `shape_slow` and left to shape_pair_loop (its history and normal
+    // untouched here). A disk takes part as an ellipse with a = b = r.
+    const PairArrays  a            = pair_arrays();
+    const std::size_t first_shape  = n_disk_pairs;
+    const std::size_t n_shape      = pair_i.size() - first_shape;
+    std::uint8_t     *slow         = shape_slow.data();
+    double            max_fraction = 0;
+
+#pragma omp parallel for simd schedule(static)              \
+  firstprivate(a, slow) if (parallel                        \
+                            : n_shape > parallel_threshold) \
+    reduction(max                                           \
+              : max_fraction)
+    for (std::size_t q = 0; q < n_shape; ++q)
+      {
+        const std::size_t   p     = first_shape + q;
+        const std::uint32_t i     = a.pi[p];
+        const std::uint32_t j     = a.pj[p];
+        const double        dx    = a.x[j] - a.x[i];
+        const double        dy    = a.y[j] - a.y[i];
+        const double        reach = a.radius[i] + a.radius[j];
+        const bool          apart = dx * dx + dy * dy >= reach * reach;
+        // The warm normal: zero for a new contact, of length 2 a separating
+        // axis from a cold start (pair_geometry's conventions).
+        const double        warm_x    = a.normal[p].x;
+        const double        warm_y    = a.normal[p].y;
+        const double        length_sq = warm_x * warm_x + warm_y * warm_y;
+        const bool          has_warm  = length_sq > 0.0;
+        const bool          axis_only = length_sq > 2.0;
+        const double        scale     = axis_only ? 0.5 : 1.0;
+        const double        nx0       = has_warm ? scale * warm_x : 1.0;
+        const double        ny0       = has_warm ? scale * warm_y : 0.0;
+        const TrackedNormal tn        = track_warm_normal(
+          nx0,
+          ny0,
+          dx,
+          dy,
+          {a.semi_major[i], a.semi_minor[i], a.axis_x[i], a.axis_y[i]},
+          {a.semi_major[j], a.semi_minor[j], a.axis_x[j], a.axis_y[j]});
+        const double smaller_minor = std::min(a.semi_minor[i], a.semi_minor[j]);
+        const double smallest_axis =
+          std::min(smaller_minor, std::min(a.semi_major[i], a.semi_major[j]));
+        // Two circles take disk_disk_contact in the full solve, exactly.
+        // (`&` and `|`: the comparisons all run, as in track_warm_normal.)
+        const bool round = (a.semi_major[i] == a.semi_minor[i]) &
+                           (a.semi_major[j] == a.semi_minor[j]);
+        const bool solvable  = !apart & !round & has_warm;
+        const bool separated = solvable & tn.separated;
+        const bool shallow = tn.overlap <= max_relative_overlap * smallest_axis;
+        const bool tracked = solvable & !axis_only & tn.tracked & shallow;
+        const bool fast    = apart | separated | tracked;
+        const bool on      = tracked & (tn.overlap > 0.0);
+        // A pair not in contact evaluates the laws at harmless values.
+        const double          overlap = on ? tn.overlap : 0.5 * smaller_minor;
+        const double          nx      = on ? tn.normal_x : 1.0;
+        const double          ny      = on ? tn.normal_y : 0.0;
+        const double          rix     = on ? tn.offset_x : 0.0;
+        const double          riy     = on ? tn.offset_y : 0.0;
+        const PairProperties &pp =
+          one_material ? a.table[0] :
+                         a.table[a.material[i] * a.n_materials + a.material[j]];
+        double             displacement = a.displacement[p];
+        const PairResponse r =
+          pair_response<Normal, Damping, Tangential>(on,
+                                                     overlap,
+                                                     tn.radius_a,
+                                                     tn.radius_b,
+                                                     nx,
+                                                     ny,
+                                                     rix,
+                                                     riy,
+                                                     rix - dx,
+                                                     riy - dy,
+                                                     a.vx[j] - a.vx[i],
+                                                     a.vy[j] - a.vy[i],
+                                                     a.omega[i],
+                                                     a.omega[j],
+                                                     1.0 / (a.inv_mass[i] +
+                                                            a.inv_mass[j]),
+                                                     pp,
+                                                     dt_spring,
+                                                     displacement);
+        a.fx[p]           = r.fx;
+        a.fy[p]           = r.fy;
+        a.torque_i[p]     = r.torque_i;
+        a.torque_j[p]     = r.torque_j;
+        a.point[p].x      = a.x[i] + rix;
+        a.point[p].y      = a.y[i] + riy;
+        a.touching[p]     = on ? 1 : 0;
+        a.displacement[p] = fast ? displacement : a.displacement[p];
+        // Kept: apart (the warm normal stays); separated (the unit normal);
+        // tracked (the turned normal); slow (untouched here).
+        a.normal[p].x = tracked ? tn.normal_x : separated ? nx0 : warm_x;
+        a.normal[p].y = tracked ? tn.normal_y : separated ? ny0 : warm_y;
+        slow[q]       = fast ? 0 : 1;
+        const double fraction = on ? tn.overlap / smaller_minor : 0.0;
+        max_fraction          = std::max(max_fraction, fraction);
+      }
+    return max_fraction;
+  }
+
+
   template <typename Normal, typename Damping, typename Tangential>
   double
   System::shape_pair_loop(const double dt_spring)
   {
-    // The laws of the pairs with an ellipse, from the geometry that
-    // compute_forces has just solved (GCC 12 leaves this loop scalar).
-    const PairArrays  a            = pair_arrays();
-    const std::size_t first_shape  = n_disk_pairs;
-    const std::size_t n_shape      = pair_i.size() - first_shape;
-    double            max_fraction = 0;
-
-#pragma omp parallel for schedule(static)                         \
-  firstprivate(a) if (n_shape > parallel_threshold) reduction(max \
-                                                              : max_fraction)
+    // The pairs with an ellipse that tracked_pair_loop left: new contacts,
+    // fast turns, cold starts. The full common-normal solve (§2.2), then the
+    // laws; few pairs per step.
+    const PairArrays  a           = pair_arrays();
+    const std::size_t first_shape = n_disk_pairs;
+    const std::size_t n_shape     = pair_i.size() - first_shape;
+    slow_pairs.clear();
     for (std::size_t q = 0; q < n_shape; ++q)
+      if (shape_slow[q])
+        slow_pairs.push_back(static_cast<std::uint32_t>(first_shape + q));
+
+    const ParticleStore &s      = store;
+    const std::size_t    n_slow = slow_pairs.size();
+    if (n_slow == 0)
+      return 0.0;
+    std::size_t too_deep_pair = pair_i.size();
+    double      max_fraction  = 0;
+#pragma omp parallel for schedule(static)                        \
+  firstprivate(a) if (n_slow > parallel_threshold) reduction(max \
+                                                             : max_fraction)
+    for (std::size_t k = 0; k < n_slow; ++k)
       {
-        const std::size_t      p  = first_shape + q;
-        const std::uint32_t    i  = a.pi[p];
-        const std::uint32_t    j  = a.pj[p];
-        const ContactGeometry &g  = shape_geometry[q];
-        const bool             on = a.touching[p] != 0;
-        const PairResponse     r  = pair_response<Normal, Damping, Tangential>(
+        const std::size_t   p = slow_pairs[k];
+        const std::uint32_t i = a.pi[p];
+        const std::uint32_t j = a.pj[p];
+        ContactGeometry     g;
+        bool                deep = false;
+        const bool          on   = pair_geometry(p, g, pair_normal[p], deep);
+        if (deep)
+          {
+#pragma omp critical(dem_too_deep)
+            too_deep_pair = std::min<std::size_t>(too_deep_pair, p);
+          }
+        if (!on)
+          {
+            // Finite values for the laws, whose result is discarded.
+            g.normal   = {1.0, 0.0};
+            g.overlap  = 0.5 * s.semi_minor[i];
+            g.point    = s.position(i);
+            g.radius_a = s.radius[i];
+            g.radius_b = s.radius[j];
+          }
+        const PairResponse r = pair_response<Normal, Damping, Tangential>(
           on,
           g.overlap,
           g.radius_a,
@@ -1028,11 +1183,31 @@ namespace dem
         a.torque_i[p] = r.torque_i;
         a.torque_j[p] = r.torque_j;
         a.point[p]    = g.point;
+        a.touching[p] = on ? 1 : 0;
         const double fraction =
           on ? g.overlap / std::min(a.semi_minor[i], a.semi_minor[j]) : 0.0;
         max_fraction = std::max(max_fraction, fraction);
       }
+    if (too_deep_pair < pair_i.size())
+      fail_too_deep(too_deep_pair, false);
     return max_fraction;
+  }
+
+
+  template <typename Normal, typename Damping, typename Tangential>
+  double
+  System::shape_pair_forces(const double dt_spring)
+  {
+    shape_slow.resize(pair_i.size() - n_disk_pairs);
+    slow_pairs.clear();
+    if (shape_slow.empty())
+      return 0.0; // no pair with an ellipse: no OpenMP region either
+    const double tracked =
+      material_list.size() == 1 ?
+        tracked_pair_loop<Normal, Damping, Tangential, true>(dt_spring) :
+        tracked_pair_loop<Normal, Damping, Tangential, false>(dt_spring);
+    return std::max(tracked,
+                    shape_pair_loop<Normal, Damping, Tangential>(dt_spring));
   }
 
 
@@ -1040,54 +1215,16 @@ namespace dem
   void
   System::compute_forces(const double dt_spring)
   {
-    ParticleStore    &s             = store;
-    const std::size_t n_pairs       = pair_i.size();
-    std::size_t       too_deep_pair = n_pairs;
+    ParticleStore &s = store;
 
     // Particle pairs (§2.3–2.4): every pair writes the force on j and both
     // torques into its own slots; the sums per particle follow in pair
     // order, so the result does not depend on the thread count. Disk pairs
-    // take the vectorised kernel, pairs with an ellipse the general one.
+    // take the vectorised kernel; pairs with an ellipse the vectorised
+    // tracking step, or else the full common-normal solve.
     double max_fraction =
-      disk_pair_forces<Normal, Damping, Tangential>(dt_spring);
-    // Pairs with an ellipse: the geometry first (the common-normal solve,
-    // §2.2), then the laws in a loop of their own (faster than one loop for
-    // both: 8.1·10⁶ against 7.0·10⁶ particle-steps/s on the 50 % ellipse
-    // lattice).
-    const std::size_t first_shape   = n_disk_pairs;
-    const std::size_t n_shape_pairs = n_pairs - first_shape;
-    shape_geometry.resize(n_shape_pairs);
-#pragma omp parallel for schedule(static) if (n_shape_pairs > \
-                                              parallel_threshold)
-    for (std::size_t q = 0; q < n_shape_pairs; ++q)
-      {
-        const std::size_t p        = first_shape + q;
-        ContactGeometry  &g        = shape_geometry[q];
-        bool              deep     = false;
-        const bool        touching = pair_geometry(p, g, pair_normal[p], deep);
-        if (deep)
-          {
-#pragma omp critical(dem_too_deep)
-            too_deep_pair = std::min<std::size_t>(too_deep_pair, p);
-          }
-        pair_touching[p] = touching ? 1 : 0;
-        if (!touching)
-          {
-            // Finite values for the laws, whose result is discarded.
-            const std::uint32_t i = pair_i[p];
-            g.normal              = {1.0, 0.0};
-            g.overlap             = 0.5 * s.semi_minor[i];
-            g.point               = s.position(i);
-            g.radius_a            = s.radius[i];
-            g.radius_b            = s.radius[pair_j[p]];
-          }
-      }
-    if (too_deep_pair < n_pairs)
-      fail_too_deep(too_deep_pair, false);
-
-    max_fraction =
-      std::max(max_fraction,
-               shape_pair_loop<Normal, Damping, Tangential>(dt_spring));
+      std::max(disk_pair_forces<Normal, Damping, Tangential>(dt_spring),
+               shape_pair_forces<Normal, Damping, Tangential>(dt_spring));
 
     // Both shares per particle: its own pairs, then those where it is the
     // second member, each in pair order.

@@ -226,13 +226,17 @@ main(int argc, char **argv)
       random.ellipse_fraction = 0.3;
       random.aspect_ratio     = 1.5;
       random.n_particles      = o.n;
-      random.height           = 50 * 2.2 * radius;
-      random.width            = double(o.n) / 50 * 2.2 * radius * 1.25;
-      random.disk_density     = 2500;
-      random.ellipse_density  = 2500;
-      particles               = dem::make_random_packing(random);
-      width                   = random.width;
-      height                  = random.height;
+      // 50 rows of the generator's cells ((1 + gap) times the largest
+      // bounding diameter, 2 √k r), with a quarter of the cells left empty.
+      const double cell =
+        (1 + random.gap) * 2 * radius * std::sqrt(random.aspect_ratio);
+      random.height          = 50 * cell;
+      random.width           = std::ceil(double(o.n) / 50 * 1.25) * cell;
+      random.disk_density    = 2500;
+      random.ellipse_density = 2500;
+      particles              = dem::make_random_packing(random);
+      width                  = random.width;
+      height                 = random.height;
     }
   else
     {

@@ -748,3 +748,97 @@ TEST(OffCentreTorque, TwoEllipses)
   EXPECT_GE(checked, 10);
   EXPECT_GT(smallest_lever, 0.1);
 }
+
+// ---------------------------------------------------------------------------
+// The stepper's tracking step agrees with the full common-normal solve.
+// ---------------------------------------------------------------------------
+
+// Most pairs with an ellipse take the vectorised tracking step of the
+// stepper (track_warm_normal: two Newton steps from the last normal, the
+// second to first order, DESIGN.md §2.2); a System built from the same
+// state starts with no normals, so its first force evaluation solves every
+// pair in full. The paper's lattice with half the site pairs ellipses,
+// settled under gravity for 4000 steps, then run for 500 more with e = 1
+// and μ = 0 (the forces then depend on the positions and orientations
+// only), once with one material and once with two identical ones (the
+// per-pair table lookup). Every pair must have been tracked (fewer than
+// 10 % solved in full; observed none). Forces must agree to 1e-10 of the
+// largest and torques to 1e-10 of the largest force times the radius
+// (observed 1.3e-11 and 5.6e-12): the tracked normal errs by ~s² ≤ 1e-12
+// rad, the full solve stops at Newton steps of 1e-10 rad, and the sums run
+// in another order. Dropping the R s t term of the tracked contact point
+// gives 5e-10 in the torques.
+TEST(EllipseTracking, AgreesWithTheFullSolve)
+{
+  for (const bool two_materials : {false, true})
+    {
+      dem::RegularArrangementParameters lattice;
+      lattice.radius                    = 0.001;
+      lattice.rows                      = 12;
+      lattice.columns                   = 16;
+      lattice.ellipse_fraction          = 0.5;
+      lattice.ellipses_in_boundary_rows = true;
+      lattice.origin       = {0, dem::paper_ellipse_minor_axis(0.001) - 0.001};
+      dem::ParticleStore s = dem::make_regular_arrangement(lattice);
+      if (two_materials)
+        for (std::size_t i = 0; i < s.size(); ++i)
+          s.material[i] = i % 2;
+      const double width  = 2 * lattice.radius * lattice.columns;
+      const double height = 2 * lattice.radius * lattice.rows;
+      // Settled with damping and friction first, then elastic and smooth.
+      std::vector<dem::Material> materials{dem_test::glass(0.5, 0.3)};
+      materials[0].young_modulus = 1e7;
+      if (two_materials)
+        materials.push_back(materials[0]);
+      dem::SystemParameters p = dem_test::parameters("paper");
+      p.gravity               = {0, -9.81};
+      const std::vector<dem::Wall> walls =
+        dem_test::box(0, 0, width, 2 * height, false);
+      dem::System settling(s, materials, walls, p);
+      settling.advance(4000);
+      for (dem::Material &m : materials)
+        {
+          m.restitution = 1.0;
+          m.friction    = 0.0;
+        }
+      dem::System tracked(settling.particles(), materials, walls, p);
+      tracked.advance(500);
+      const dem::System full(tracked.particles(), materials, walls, p);
+
+      // Most pairs were tracked, and the full solve saw every pair.
+      EXPECT_GT(tracked.n_ellipse_pairs(), 150u);
+      EXPECT_LT(tracked.n_full_geometry_solves(),
+                tracked.n_ellipse_pairs() / 10);
+      EXPECT_GT(full.n_full_geometry_solves(), full.n_ellipse_pairs() / 2);
+      EXPECT_EQ(full.n_contacts(), tracked.n_contacts());
+      EXPECT_GT(tracked.n_contacts(), 150u);
+
+      const dem::ParticleStore &a       = tracked.particles();
+      const dem::ParticleStore &b       = full.particles();
+      const auto                ib      = b.index_by_id();
+      double                    largest = 0;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        largest = std::max({largest, std::abs(a.fx[i]), std::abs(a.fy[i])});
+      EXPECT_GT(largest, 0.0);
+      double worst_force = 0, worst_torque = 0;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        {
+          const std::size_t j = ib[a.id[i]];
+          worst_force         = std::max({worst_force,
+                                          std::abs(a.fx[i] - b.fx[j]),
+                                          std::abs(a.fy[i] - b.fy[j])});
+          worst_torque =
+            std::max(worst_torque, std::abs(a.torque[i] - b.torque[j]));
+        }
+      std::printf("%s: %zu of %zu pairs with an ellipse solved in full; "
+                  "largest difference %.2e of the force, %.2e of force × r "
+                  "in the torque\n",
+                  two_materials ? "two materials" : "one material",
+                  tracked.n_full_geometry_solves(),
+                  tracked.n_ellipse_pairs(),
+                  worst_force / largest,
+                  worst_torque / (largest * lattice.radius));
+      EXPECT_LT(worst_force, 1e-10 * largest);
+      EXPECT_LT(worst_torque, 1e-10 * largest * lattice.radius);
+    }
+}

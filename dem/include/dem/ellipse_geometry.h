@@ -4,6 +4,8 @@
 #include <dem/contact_geometry.h>
 #include <dem/vec2.h>
 
+#include <cmath>
+
 namespace dem
 {
   /**
@@ -201,6 +203,144 @@ namespace dem
                           const Vec2      &p1,
                           ContactGeometry &out,
                           double          &line_parameter);
+
+  /**
+   * Newton steps of the common-normal method below this (rad) are taken to
+   * first order by the stepper (the error, ~step², stays below 1e-12 rad).
+   */
+  constexpr double tracking_step = 1e-6;
+
+  /// A body of the stepper's tracking step: semi-axes and unit major axis
+  /// (a disk: a = b = r, any axis).
+  struct TrackedBody
+  {
+    double a, b, axis_x, axis_y;
+  };
+
+  /**
+   * g, g', g'' of the common-normal method (DESIGN.md §2.2) at the unit
+   * normal n for the bodies A and B, d = c_B − c_A, with each body's terms:
+   * ψ the angle of n in its frame, w = sqrt(a² cos²ψ + b² sin²ψ),
+   * w' = −(a² − b²) cos ψ sin ψ / w, R = a²b²/w³ (reference §2).
+   */
+  struct CommonNormalTerms
+  {
+    CommonNormalTerms(const double       nx,
+                      const double       ny,
+                      const double       dx,
+                      const double       dy,
+                      const TrackedBody &A,
+                      const TrackedBody &B)
+      : nx(nx)
+      , ny(ny)
+      , cos_a(nx * A.axis_x + ny * A.axis_y)
+      , sin_a(A.axis_x * ny - A.axis_y * nx)
+      , cos_b(nx * B.axis_x + ny * B.axis_y)
+      , sin_b(B.axis_x * ny - B.axis_y * nx)
+      , a2_a(A.a * A.a)
+      , b2_a(A.b * A.b)
+      , a2_b(B.a * B.a)
+      , b2_b(B.b * B.b)
+    {
+      const double w_a = std::sqrt(a2_a * cos_a * cos_a + b2_a * sin_a * sin_a);
+      const double w_b = std::sqrt(a2_b * cos_b * cos_b + b2_b * sin_b * sin_b);
+      inv_a            = 1.0 / w_a;
+      inv_b            = 1.0 / w_b;
+      radius_a         = a2_a * b2_a * inv_a * inv_a * inv_a;
+      radius_b         = a2_b * b2_b * inv_b * inv_b * inv_b;
+      // g = w_A + w_B − d·n, g' = w_A' + w_B' − d·t, g'' = R_A + R_B − g,
+      // t = (−n_y, n_x).
+      g  = w_a + w_b - (dx * nx + dy * ny);
+      dg = -(a2_a - b2_a) * cos_a * sin_a * inv_a -
+           (a2_b - b2_b) * cos_b * sin_b * inv_b - (nx * dy - ny * dx);
+      d2g = radius_a + radius_b - g;
+    }
+
+    double nx, ny;
+    double cos_a, sin_a, cos_b, sin_b;
+    double a2_a, b2_a, a2_b, b2_b;
+    double inv_a, inv_b, radius_a, radius_b;
+    double g, dg, d2g;
+  };
+
+  /// The outcome of track_warm_normal(); the contact is relative to c_A.
+  struct TrackedNormal
+  {
+    /// g(n) < 0: the warm normal still separates the bodies.
+    bool separated;
+    /// Two Newton steps reach the minimum: the geometry below is the
+    /// stepper's result.
+    bool tracked;
+    /// The unit normal, from A to B.
+    double normal_x, normal_y;
+    double overlap;
+    /// The contact point minus c_A.
+    double offset_x, offset_y;
+    double radius_a, radius_b;
+  };
+
+  /**
+   * The stepper's tracking of the common-normal minimum (DESIGN.md §2.2)
+   * for the bodies A and B (as in CommonNormalTerms) from the warm unit
+   * normal n of the last step: a Newton step on g' from n, of at most 1e-3
+   * rad (the normal turned by the Taylor series of cos and sin), then the
+   * terms at the new normal give a second step s, which must be at most
+   * tracking_step and is taken to first order: the overlap is g + g's/2,
+   * the support points move by R t s (ds/dφ = R t for a support function),
+   * and the normal turns by s. Newton converges quadratically, so this
+   * covers normals that turn by up to ~1e-4 rad a step. Branch-free, inline
+   * and on scalars, so that the stepper's pair loop vectorises over pairs; a
+   * pair with neither flag set takes the full solve
+   * (ellipse_ellipse_contact(), ellipse_disk_contact()). Always inlined:
+   * a call would keep the loop scalar.
+   */
+  [[gnu::always_inline]] inline TrackedNormal
+  track_warm_normal(const double       nx,
+                    const double       ny,
+                    const double       dx,
+                    const double       dy,
+                    const TrackedBody &A,
+                    const TrackedBody &B)
+  {
+    const CommonNormalTerms start(nx, ny, dx, dy, A, B);
+    const double            first = -start.dg / start.d2g;
+    const double            f2    = first * first;
+    // cos and sin of the first step (|step| ≤ 1e-3: truncation below 1e-21).
+    const double c1 = 1.0 - f2 * (0.5 - f2 * (1.0 / 24.0));
+    const double s1 = first * (1.0 - f2 * (1.0 / 6.0 - f2 * (1.0 / 120.0)));
+    const CommonNormalTerms x(
+      c1 * nx - s1 * ny, s1 * nx + c1 * ny, dx, dy, A, B);
+    const double step = -x.dg / x.d2g;
+
+    TrackedNormal out;
+    out.separated = start.g < 0.0;
+    // `&`, not `&&`: every comparison runs, so the loop has no branch (a
+    // comparison that may run or not keeps GCC from vectorising).
+    out.tracked = !out.separated & (start.d2g > 0.0) &
+                  (std::abs(first) <= 1e-3) & (x.d2g > 0.0) &
+                  (std::abs(step) <= tracking_step);
+    const double c = 1.0 - 0.5 * step * step;
+    out.normal_x   = c * x.nx - step * x.ny;
+    out.normal_y   = step * x.nx + c * x.ny;
+    out.overlap    = x.g + 0.5 * x.dg * step;
+    // The support points s − c = R_θ (a² cos ψ, b² sin ψ) / w, then moved
+    // along t by R s.
+    const double pa_x      = x.a2_a * x.cos_a * x.inv_a;
+    const double pa_y      = x.b2_a * x.sin_a * x.inv_a;
+    const double pb_x      = x.a2_b * x.cos_b * x.inv_b;
+    const double pb_y      = x.b2_b * x.sin_b * x.inv_b;
+    const double ta        = x.radius_a * step;
+    const double tb        = x.radius_b * step;
+    const double offset_ax = A.axis_x * pa_x - A.axis_y * pa_y - ta * x.ny;
+    const double offset_ay = A.axis_y * pa_x + A.axis_x * pa_y + ta * x.nx;
+    const double offset_bx = B.axis_x * pb_x - B.axis_y * pb_y - tb * x.ny;
+    const double offset_by = B.axis_y * pb_x + B.axis_x * pb_y + tb * x.nx;
+    out.offset_x           = 0.5 * (offset_ax + dx - offset_bx);
+    out.offset_y           = 0.5 * (offset_ay + dy - offset_by);
+    out.radius_a           = x.radius_a;
+    out.radius_b           = x.radius_b;
+    return out;
+  }
 } // namespace dem
 
 #endif

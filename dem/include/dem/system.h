@@ -278,6 +278,22 @@ namespace dem
       return n_rebuilds_;
     }
 
+    /// Candidate pairs with an ellipse (the rest are disk pairs).
+    std::size_t
+    n_ellipse_pairs() const
+    {
+      return pair_i.size() - n_disk_pairs;
+    }
+
+    /// Of those, the pairs that took the full common-normal solve in the
+    /// last force evaluation (DESIGN.md §2.2): new contacts and cold starts;
+    /// the others were apart or tracked from their last normal.
+    std::size_t
+    n_full_geometry_solves() const
+    {
+      return slow_pairs.size();
+    }
+
     /// Sum of |normal contact force| on every particle (for pictures).
     std::vector<double>
     contact_force_magnitudes() const;
@@ -344,7 +360,21 @@ namespace dem
     double
     disk_pair_loop(double dt_spring);
 
-    /// The laws of the pairs with an ellipse (their geometry solved).
+    /// The forces of the pairs with an ellipse (the second block): the
+    /// vectorised tracking step where it holds, else the full solve.
+    template <typename Normal, typename Damping, typename Tangential>
+    double
+    shape_pair_forces(double dt_spring);
+
+    template <typename Normal,
+              typename Damping,
+              typename Tangential,
+              bool one_material>
+    double
+    tracked_pair_loop(double dt_spring);
+
+    /// The pairs with an ellipse that tracked_pair_loop flagged: the full
+    /// geometry solve, then the laws.
     template <typename Normal, typename Damping, typename Tangential>
     double
     shape_pair_loop(double dt_spring);
@@ -465,9 +495,11 @@ namespace dem
     std::vector<double>        pair_torque_i;    // torque on i
     std::vector<Vec2>          pair_point;       // contact point
     // The disk pairs are [0, n_disk_pairs), the pairs with an ellipse the
-    // rest (build_pair_index); the latter's geometry per step.
-    std::size_t                  n_disk_pairs = 0;
-    std::vector<ContactGeometry> shape_geometry;
+    // rest (build_pair_index); per step, those of the latter that need the
+    // full geometry solve (a flag per pair of the block, and their indices).
+    std::size_t                n_disk_pairs = 0;
+    std::vector<std::uint8_t>  shape_slow;
+    std::vector<std::uint32_t> slow_pairs;
     // Own pairs of particle i: [pair_start[i], pair_start[i+1]) and
     // [shape_pair_start[i], shape_pair_start[i+1]); pairs where a particle
     // is the second member: j_pairs[j_pair_start[k] ...].
