@@ -15,6 +15,82 @@ namespace dem
 {
   namespace
   {
+    // Entering an OpenMP region costs about a microsecond even on one
+    // thread (libgomp sets up a team for it): a step of 75 particles ran
+    // 30 % faster without any. So the loops of a step enter a region only
+    // above parallel_threshold, through these helpers.
+
+    // Each thread takes its own copy of the body, and the serial branch
+    // one of its own: loads through a shared closure keep a loop scalar.
+
+    /// body(k) for k in [0, n), in an OpenMP loop when `parallel`.
+    template <typename Body>
+    inline void
+    for_each_index(const std::size_t n, const bool parallel, Body body)
+    {
+      if (parallel)
+        {
+#pragma omp parallel for schedule(static) firstprivate(body)
+          for (std::size_t k = 0; k < n; ++k)
+            body(k);
+        }
+      else
+        {
+          const Body own = body;
+          for (std::size_t k = 0; k < n; ++k)
+            own(k);
+        }
+    }
+
+    /// The largest of 0 and body(k) over k in [0, n), in an OpenMP loop
+    /// when `parallel`.
+    template <typename Body>
+    inline double
+    max_over(const std::size_t n, const bool parallel, Body body)
+    {
+      double largest = 0;
+      if (parallel)
+        {
+#pragma omp parallel for schedule(static) firstprivate(body) \
+  reduction(max                                              \
+            : largest)
+          for (std::size_t k = 0; k < n; ++k)
+            largest = std::max(largest, body(k));
+        }
+      else
+        {
+          const Body own = body;
+          for (std::size_t k = 0; k < n; ++k)
+            largest = std::max(largest, own(k));
+        }
+      return largest;
+    }
+
+    /// max_over, vectorised.
+    template <typename Body>
+    [[gnu::always_inline]] inline double
+    simd_max_over(const std::size_t n, const bool parallel, Body body)
+    {
+      double largest = 0;
+      if (parallel)
+        {
+#pragma omp parallel for simd schedule(static) firstprivate(body) \
+  reduction(max                                                   \
+            : largest)
+          for (std::size_t k = 0; k < n; ++k)
+            largest = std::max(largest, body(k));
+        }
+      else
+        {
+          const Body own = body;
+#pragma omp simd reduction(max : largest)
+          for (std::size_t k = 0; k < n; ++k)
+            largest = std::max(largest, own(k));
+        }
+      return largest;
+    }
+
+
     constexpr double infinity = std::numeric_limits<double>::infinity();
     /// Coordinates and sizes beyond this (m) are input errors: the cell grid
     /// and the arithmetic of contacts need a sane range.
@@ -367,6 +443,8 @@ namespace dem
     const double damping_factor    = std::exp(-0.5 * velocity_damping * h);
     double       max_step_ratio_sq = 0;
     double       max_disp_sq       = 0;
+    // (One OpenMP region per step, with two maxima, left as it is: as a
+    // lambda this loop ran slower.)
 #pragma omp parallel for schedule(static) if (n > parallel_threshold) \
   reduction(max                                                       \
             : max_step_ratio_sq, max_disp_sq)
@@ -429,9 +507,8 @@ namespace dem
     (this->*force_function)(h);
     check_overlaps();
 
-#pragma omp parallel for schedule(static) if (n > parallel_threshold)
-    for (std::size_t i = 0; i < n; ++i)
-      {
+    const auto kick =
+      [&s, h, gx, gy, damped, damping_factor](const std::size_t i) {
         s.vx[i] += 0.5 * h * (s.fx[i] * s.inv_mass[i] + gx);
         s.vy[i] += 0.5 * h * (s.fy[i] * s.inv_mass[i] + gy);
         s.omega[i] += 0.5 * h * s.torque[i] * s.inv_inertia[i];
@@ -441,7 +518,8 @@ namespace dem
             s.vy[i] *= damping_factor;
             s.omega[i] *= damping_factor;
           }
-      }
+      };
+    for_each_index(n, n > parallel_threshold, kick);
   }
 
 
@@ -925,67 +1003,60 @@ namespace dem
     // arithmetic, touching or not, and selects the result (pair_response):
     // no branch, so the loop vectorises. With one material the properties are
     // the same for every pair and need no per-pair gather from the table.
-    const PairArrays  a            = pair_arrays();
-    const std::size_t n_pairs      = n_disk_pairs; // the first block
-    double            max_fraction = 0;
-
-    // (`if (parallel: …)`: a bare `if` would turn the simd off too.)
-#pragma omp parallel for simd schedule(static)        \
-  firstprivate(a) if (parallel                        \
-                      : n_pairs > parallel_threshold) \
-    reduction(max                                     \
-              : max_fraction)
-    for (std::size_t p = 0; p < n_pairs; ++p)
-      {
-        const std::uint32_t i   = a.pi[p];
-        const std::uint32_t j   = a.pj[p];
-        const double        dx  = a.x[j] - a.x[i];
-        const double        dy  = a.y[j] - a.y[i];
-        const double        sum = a.radius[i] + a.radius[j];
-        const double        d   = std::sqrt(dx * dx + dy * dy);
-        const bool          on  = d < sum;
-        // A pair apart evaluates the law at a harmless overlap.
-        const double          overlap = on ? sum - d : 0.5 * sum;
-        const double          inv_d   = 1.0 / d;
-        const double          nx      = dx * inv_d;
-        const double          ny      = dy * inv_d;
-        const double          arm_i   = a.radius[i] - 0.5 * overlap;
-        const double          arm_j   = a.radius[j] - 0.5 * overlap;
-        const PairProperties &pp =
-          one_material ? a.table[0] :
-                         a.table[a.material[i] * a.n_materials + a.material[j]];
-        const PairResponse r =
-          pair_response<Normal, Damping, Tangential>(on,
-                                                     overlap,
-                                                     a.radius[i],
-                                                     a.radius[j],
-                                                     nx,
-                                                     ny,
-                                                     arm_i * nx,
-                                                     arm_i * ny,
-                                                     -arm_j * nx,
-                                                     -arm_j * ny,
-                                                     a.vx[j] - a.vx[i],
-                                                     a.vy[j] - a.vy[i],
-                                                     a.omega[i],
-                                                     a.omega[j],
-                                                     1.0 / (a.inv_mass[i] +
-                                                            a.inv_mass[j]),
-                                                     pp,
-                                                     dt_spring,
-                                                     a.displacement[p]);
-        a.fx[p]       = r.fx;
-        a.fy[p]       = r.fy;
-        a.torque_i[p] = r.torque_i;
-        a.torque_j[p] = r.torque_j;
-        a.point[p].x  = a.x[i] + arm_i * nx;
-        a.point[p].y  = a.y[i] + arm_i * ny;
-        a.touching[p] = on ? 1 : 0;
-        const double fraction =
-          on ? overlap / std::min(a.radius[i], a.radius[j]) : 0.0;
-        max_fraction = std::max(max_fraction, fraction);
-      }
-    return max_fraction;
+    const PairArrays  a       = pair_arrays();
+    const std::size_t n_pairs = n_disk_pairs; // the first block
+    const auto        pair =
+      [a, dt_spring](const std::size_t p) __attribute__((always_inline))
+    {
+      const std::uint32_t i   = a.pi[p];
+      const std::uint32_t j   = a.pj[p];
+      const double        dx  = a.x[j] - a.x[i];
+      const double        dy  = a.y[j] - a.y[i];
+      const double        sum = a.radius[i] + a.radius[j];
+      const double        d   = std::sqrt(dx * dx + dy * dy);
+      const bool          on  = d < sum;
+      // A pair apart evaluates the law at a harmless overlap.
+      const double          overlap = on ? sum - d : 0.5 * sum;
+      const double          inv_d   = 1.0 / d;
+      const double          nx      = dx * inv_d;
+      const double          ny      = dy * inv_d;
+      const double          arm_i   = a.radius[i] - 0.5 * overlap;
+      const double          arm_j   = a.radius[j] - 0.5 * overlap;
+      const PairProperties &pp =
+        one_material ? a.table[0] :
+                       a.table[a.material[i] * a.n_materials + a.material[j]];
+      const PairResponse r =
+        pair_response<Normal, Damping, Tangential>(on,
+                                                   overlap,
+                                                   a.radius[i],
+                                                   a.radius[j],
+                                                   nx,
+                                                   ny,
+                                                   arm_i * nx,
+                                                   arm_i * ny,
+                                                   -arm_j * nx,
+                                                   -arm_j * ny,
+                                                   a.vx[j] - a.vx[i],
+                                                   a.vy[j] - a.vy[i],
+                                                   a.omega[i],
+                                                   a.omega[j],
+                                                   1.0 / (a.inv_mass[i] +
+                                                          a.inv_mass[j]),
+                                                   pp,
+                                                   dt_spring,
+                                                   a.displacement[p]);
+      a.fx[p]       = r.fx;
+      a.fy[p]       = r.fy;
+      a.torque_i[p] = r.torque_i;
+      a.torque_j[p] = r.torque_j;
+      a.point[p].x  = a.x[i] + arm_i * nx;
+      a.point[p].y  = a.y[i] + arm_i * ny;
+      a.touching[p] = on ? 1 : 0;
+      const double fraction =
+        on ? overlap / std::min(a.radius[i], a.radius[j]) : 0.0;
+      return fraction;
+    };
+    return simd_max_over(n_pairs, n_pairs > parallel_threshold, pair);
   }
 
 
@@ -1013,103 +1084,96 @@ namespace dem
     // its result; a pair that needs the full solve is flagged in
     // `shape_slow` and left to shape_pair_loop (its history and normal
     // untouched here). A disk takes part as an ellipse with a = b = r.
-    const PairArrays  a            = pair_arrays();
-    const std::size_t first_shape  = n_disk_pairs;
-    const std::size_t n_shape      = pair_i.size() - first_shape;
-    std::uint8_t     *slow         = shape_slow.data();
-    double            max_fraction = 0;
-
-#pragma omp parallel for simd schedule(static)              \
-  firstprivate(a, slow) if (parallel                        \
-                            : n_shape > parallel_threshold) \
-    reduction(max                                           \
-              : max_fraction)
-    for (std::size_t q = 0; q < n_shape; ++q)
-      {
-        const std::size_t   p     = first_shape + q;
-        const std::uint32_t i     = a.pi[p];
-        const std::uint32_t j     = a.pj[p];
-        const double        dx    = a.x[j] - a.x[i];
-        const double        dy    = a.y[j] - a.y[i];
-        const double        reach = a.radius[i] + a.radius[j];
-        const bool          apart = dx * dx + dy * dy >= reach * reach;
-        // The warm normal: zero for a new contact, of length 2 a separating
-        // axis from a cold start (pair_geometry's conventions).
-        const double        warm_x    = a.normal[p].x;
-        const double        warm_y    = a.normal[p].y;
-        const double        length_sq = warm_x * warm_x + warm_y * warm_y;
-        const bool          has_warm  = length_sq > 0.0;
-        const bool          axis_only = length_sq > 2.0;
-        const double        scale     = axis_only ? 0.5 : 1.0;
-        const double        nx0       = has_warm ? scale * warm_x : 1.0;
-        const double        ny0       = has_warm ? scale * warm_y : 0.0;
-        const TrackedNormal tn        = track_warm_normal(
-          nx0,
-          ny0,
-          dx,
-          dy,
-          {a.semi_major[i], a.semi_minor[i], a.axis_x[i], a.axis_y[i]},
-          {a.semi_major[j], a.semi_minor[j], a.axis_x[j], a.axis_y[j]});
-        const double smaller_minor = std::min(a.semi_minor[i], a.semi_minor[j]);
-        const double smallest_axis =
-          std::min(smaller_minor, std::min(a.semi_major[i], a.semi_major[j]));
-        // Two circles take disk_disk_contact in the full solve, exactly.
-        // (`&` and `|`: the comparisons all run, as in track_warm_normal.)
-        const bool round = (a.semi_major[i] == a.semi_minor[i]) &
-                           (a.semi_major[j] == a.semi_minor[j]);
-        const bool solvable  = !apart & !round & has_warm;
-        const bool separated = solvable & tn.separated;
-        const bool shallow = tn.overlap <= max_relative_overlap * smallest_axis;
-        const bool tracked = solvable & !axis_only & tn.tracked & shallow;
-        const bool fast    = apart | separated | tracked;
-        const bool on      = tracked & (tn.overlap > 0.0);
-        // A pair not in contact evaluates the laws at harmless values.
-        const double          overlap = on ? tn.overlap : 0.5 * smaller_minor;
-        const double          nx      = on ? tn.normal_x : 1.0;
-        const double          ny      = on ? tn.normal_y : 0.0;
-        const double          rix     = on ? tn.offset_x : 0.0;
-        const double          riy     = on ? tn.offset_y : 0.0;
-        const PairProperties &pp =
-          one_material ? a.table[0] :
-                         a.table[a.material[i] * a.n_materials + a.material[j]];
-        double             displacement = a.displacement[p];
-        const PairResponse r =
-          pair_response<Normal, Damping, Tangential>(on,
-                                                     overlap,
-                                                     tn.radius_a,
-                                                     tn.radius_b,
-                                                     nx,
-                                                     ny,
-                                                     rix,
-                                                     riy,
-                                                     rix - dx,
-                                                     riy - dy,
-                                                     a.vx[j] - a.vx[i],
-                                                     a.vy[j] - a.vy[i],
-                                                     a.omega[i],
-                                                     a.omega[j],
-                                                     1.0 / (a.inv_mass[i] +
-                                                            a.inv_mass[j]),
-                                                     pp,
-                                                     dt_spring,
-                                                     displacement);
-        a.fx[p]           = r.fx;
-        a.fy[p]           = r.fy;
-        a.torque_i[p]     = r.torque_i;
-        a.torque_j[p]     = r.torque_j;
-        a.point[p].x      = a.x[i] + rix;
-        a.point[p].y      = a.y[i] + riy;
-        a.touching[p]     = on ? 1 : 0;
-        a.displacement[p] = fast ? displacement : a.displacement[p];
-        // Kept: apart (the warm normal stays); separated (the unit normal);
-        // tracked (the turned normal); slow (untouched here).
-        a.normal[p].x = tracked ? tn.normal_x : separated ? nx0 : warm_x;
-        a.normal[p].y = tracked ? tn.normal_y : separated ? ny0 : warm_y;
-        slow[q]       = fast ? 0 : 1;
-        const double fraction = on ? tn.overlap / smaller_minor : 0.0;
-        max_fraction          = std::max(max_fraction, fraction);
-      }
-    return max_fraction;
+    const PairArrays  a           = pair_arrays();
+    const std::size_t first_shape = n_disk_pairs;
+    const std::size_t n_shape     = pair_i.size() - first_shape;
+    std::uint8_t     *slow        = shape_slow.data();
+    const auto pair = [a, slow, first_shape, dt_spring](const std::size_t q)
+      __attribute__((always_inline))
+    {
+      const std::size_t   p     = first_shape + q;
+      const std::uint32_t i     = a.pi[p];
+      const std::uint32_t j     = a.pj[p];
+      const double        dx    = a.x[j] - a.x[i];
+      const double        dy    = a.y[j] - a.y[i];
+      const double        reach = a.radius[i] + a.radius[j];
+      const bool          apart = dx * dx + dy * dy >= reach * reach;
+      // The warm normal: zero for a new contact, of length 2 a separating
+      // axis from a cold start (pair_geometry's conventions).
+      const double        warm_x    = a.normal[p].x;
+      const double        warm_y    = a.normal[p].y;
+      const double        length_sq = warm_x * warm_x + warm_y * warm_y;
+      const bool          has_warm  = length_sq > 0.0;
+      const bool          axis_only = length_sq > 2.0;
+      const double        scale     = axis_only ? 0.5 : 1.0;
+      const double        nx0       = has_warm ? scale * warm_x : 1.0;
+      const double        ny0       = has_warm ? scale * warm_y : 0.0;
+      const TrackedNormal tn        = track_warm_normal(
+        nx0,
+        ny0,
+        dx,
+        dy,
+        {a.semi_major[i], a.semi_minor[i], a.axis_x[i], a.axis_y[i]},
+        {a.semi_major[j], a.semi_minor[j], a.axis_x[j], a.axis_y[j]});
+      const double smaller_minor = std::min(a.semi_minor[i], a.semi_minor[j]);
+      const double smallest_axis =
+        std::min(smaller_minor, std::min(a.semi_major[i], a.semi_major[j]));
+      // Two circles take disk_disk_contact in the full solve, exactly.
+      // (`&` and `|`: the comparisons all run, as in track_warm_normal.)
+      const bool round = (a.semi_major[i] == a.semi_minor[i]) &
+                         (a.semi_major[j] == a.semi_minor[j]);
+      const bool solvable  = !apart & !round & has_warm;
+      const bool separated = solvable & tn.separated;
+      const bool shallow   = tn.overlap <= max_relative_overlap * smallest_axis;
+      const bool tracked   = solvable & !axis_only & tn.tracked & shallow;
+      const bool fast      = apart | separated | tracked;
+      const bool on        = tracked & (tn.overlap > 0.0);
+      // A pair not in contact evaluates the laws at harmless values.
+      const double          overlap = on ? tn.overlap : 0.5 * smaller_minor;
+      const double          nx      = on ? tn.normal_x : 1.0;
+      const double          ny      = on ? tn.normal_y : 0.0;
+      const double          rix     = on ? tn.offset_x : 0.0;
+      const double          riy     = on ? tn.offset_y : 0.0;
+      const PairProperties &pp =
+        one_material ? a.table[0] :
+                       a.table[a.material[i] * a.n_materials + a.material[j]];
+      double             displacement = a.displacement[p];
+      const PairResponse r =
+        pair_response<Normal, Damping, Tangential>(on,
+                                                   overlap,
+                                                   tn.radius_a,
+                                                   tn.radius_b,
+                                                   nx,
+                                                   ny,
+                                                   rix,
+                                                   riy,
+                                                   rix - dx,
+                                                   riy - dy,
+                                                   a.vx[j] - a.vx[i],
+                                                   a.vy[j] - a.vy[i],
+                                                   a.omega[i],
+                                                   a.omega[j],
+                                                   1.0 / (a.inv_mass[i] +
+                                                          a.inv_mass[j]),
+                                                   pp,
+                                                   dt_spring,
+                                                   displacement);
+      a.fx[p]           = r.fx;
+      a.fy[p]           = r.fy;
+      a.torque_i[p]     = r.torque_i;
+      a.torque_j[p]     = r.torque_j;
+      a.point[p].x      = a.x[i] + rix;
+      a.point[p].y      = a.y[i] + riy;
+      a.touching[p]     = on ? 1 : 0;
+      a.displacement[p] = fast ? displacement : a.displacement[p];
+      // Kept: apart (the warm normal stays); separated (the unit normal);
+      // tracked (the turned normal); slow (untouched here).
+      a.normal[p].x = tracked ? tn.normal_x : separated ? nx0 : warm_x;
+      a.normal[p].y = tracked ? tn.normal_y : separated ? ny0 : warm_y;
+      slow[q]       = fast ? 0 : 1;
+      return on ? tn.overlap / smaller_minor : 0.0;
+    };
+    return simd_max_over(n_shape, n_shape > parallel_threshold, pair);
   }
 
 
@@ -1133,61 +1197,56 @@ namespace dem
     if (n_slow == 0)
       return 0.0;
     std::size_t too_deep_pair = pair_i.size();
-    double      max_fraction  = 0;
-#pragma omp parallel for schedule(static)                        \
-  firstprivate(a) if (n_slow > parallel_threshold) reduction(max \
-                                                             : max_fraction)
-    for (std::size_t k = 0; k < n_slow; ++k)
-      {
-        const std::size_t   p = slow_pairs[k];
-        const std::uint32_t i = a.pi[p];
-        const std::uint32_t j = a.pj[p];
-        ContactGeometry     g;
-        bool                deep = false;
-        const bool          on   = pair_geometry(p, g, pair_normal[p], deep);
-        if (deep)
-          {
+    const auto  solve         = [&](const std::size_t k) {
+      const std::size_t   p = slow_pairs[k];
+      const std::uint32_t i = a.pi[p];
+      const std::uint32_t j = a.pj[p];
+      ContactGeometry     g;
+      bool                deep = false;
+      const bool          on   = pair_geometry(p, g, pair_normal[p], deep);
+      if (deep)
+        {
 #pragma omp critical(dem_too_deep)
-            too_deep_pair = std::min<std::size_t>(too_deep_pair, p);
-          }
-        if (!on)
-          {
-            // Finite values for the laws, whose result is discarded.
-            g.normal   = {1.0, 0.0};
-            g.overlap  = 0.5 * s.semi_minor[i];
-            g.point    = s.position(i);
-            g.radius_a = s.radius[i];
-            g.radius_b = s.radius[j];
-          }
-        const PairResponse r = pair_response<Normal, Damping, Tangential>(
-          on,
-          g.overlap,
-          g.radius_a,
-          g.radius_b,
-          g.normal.x,
-          g.normal.y,
-          g.point.x - a.x[i],
-          g.point.y - a.y[i],
-          g.point.x - a.x[j],
-          g.point.y - a.y[j],
-          a.vx[j] - a.vx[i],
-          a.vy[j] - a.vy[i],
-          a.omega[i],
-          a.omega[j],
-          1.0 / (a.inv_mass[i] + a.inv_mass[j]),
-          a.table[a.material[i] * a.n_materials + a.material[j]],
-          dt_spring,
-          a.displacement[p]);
-        a.fx[p]       = r.fx;
-        a.fy[p]       = r.fy;
-        a.torque_i[p] = r.torque_i;
-        a.torque_j[p] = r.torque_j;
-        a.point[p]    = g.point;
-        a.touching[p] = on ? 1 : 0;
-        const double fraction =
-          on ? g.overlap / std::min(a.semi_minor[i], a.semi_minor[j]) : 0.0;
-        max_fraction = std::max(max_fraction, fraction);
-      }
+          too_deep_pair = std::min<std::size_t>(too_deep_pair, p);
+        }
+      if (!on)
+        {
+          // Finite values for the laws, whose result is discarded.
+          g.normal   = {1.0, 0.0};
+          g.overlap  = 0.5 * s.semi_minor[i];
+          g.point    = s.position(i);
+          g.radius_a = s.radius[i];
+          g.radius_b = s.radius[j];
+        }
+      const PairResponse r = pair_response<Normal, Damping, Tangential>(
+        on,
+        g.overlap,
+        g.radius_a,
+        g.radius_b,
+        g.normal.x,
+        g.normal.y,
+        g.point.x - a.x[i],
+        g.point.y - a.y[i],
+        g.point.x - a.x[j],
+        g.point.y - a.y[j],
+        a.vx[j] - a.vx[i],
+        a.vy[j] - a.vy[i],
+        a.omega[i],
+        a.omega[j],
+        1.0 / (a.inv_mass[i] + a.inv_mass[j]),
+        a.table[a.material[i] * a.n_materials + a.material[j]],
+        dt_spring,
+        a.displacement[p]);
+      a.fx[p]       = r.fx;
+      a.fy[p]       = r.fy;
+      a.torque_i[p] = r.torque_i;
+      a.torque_j[p] = r.torque_j;
+      a.point[p]    = g.point;
+      a.touching[p] = on ? 1 : 0;
+      return on ? g.overlap / std::min(a.semi_minor[i], a.semi_minor[j]) : 0.0;
+    };
+    const double max_fraction =
+      max_over(n_slow, n_slow > parallel_threshold, solve);
     if (too_deep_pair < pair_i.size())
       fail_too_deep(too_deep_pair, false);
     return max_fraction;
@@ -1228,33 +1287,32 @@ namespace dem
 
     // Both shares per particle: its own pairs, then those where it is the
     // second member, each in pair order.
-    const std::size_t n = s.size();
-#pragma omp parallel for schedule(static) if (n > parallel_threshold)
-    for (std::size_t k = 0; k < n; ++k)
-      {
-        double     fx = 0, fy = 0, torque = 0;
-        const auto add_own = [&](const std::uint32_t begin,
-                                 const std::uint32_t end) {
-          for (std::uint32_t p = begin; p < end; ++p)
-            {
-              fx -= pair_fx[p];
-              fy -= pair_fy[p];
-              torque += pair_torque_i[p];
-            }
-        };
-        add_own(pair_start[k], pair_start[k + 1]);
-        add_own(shape_pair_start[k], shape_pair_start[k + 1]);
-        for (std::uint32_t e = j_pair_start[k]; e < j_pair_start[k + 1]; ++e)
+    const std::size_t n      = s.size();
+    const auto        gather = [&](const std::size_t k) {
+      double     fx = 0, fy = 0, torque = 0;
+      const auto add_own = [&](const std::uint32_t begin,
+                               const std::uint32_t end) {
+        for (std::uint32_t p = begin; p < end; ++p)
           {
-            const std::uint32_t p = j_pairs[e];
-            fx += pair_fx[p];
-            fy += pair_fy[p];
-            torque += pair_torque_j[p];
+            fx -= pair_fx[p];
+            fy -= pair_fy[p];
+            torque += pair_torque_i[p];
           }
-        s.fx[k]     = fx;
-        s.fy[k]     = fy;
-        s.torque[k] = torque;
-      }
+      };
+      add_own(pair_start[k], pair_start[k + 1]);
+      add_own(shape_pair_start[k], shape_pair_start[k + 1]);
+      for (std::uint32_t e = j_pair_start[k]; e < j_pair_start[k + 1]; ++e)
+        {
+          const std::uint32_t p = j_pairs[e];
+          fx += pair_fx[p];
+          fy += pair_fy[p];
+          torque += pair_torque_j[p];
+        }
+      s.fx[k]     = fx;
+      s.fy[k]     = fy;
+      s.torque[k] = torque;
+    };
+    for_each_index(n, n > parallel_threshold, gather);
 
     // Particle–wall contacts, in candidate order (few, serial).
     for (Wall &wall : wall_list)
@@ -1272,74 +1330,73 @@ namespace dem
     // so the result does not depend on the thread count.
     const std::size_t n_wall_pairs  = wall_pair_particle.size();
     std::size_t       too_deep_wall = n_wall_pairs;
-#pragma omp parallel for schedule(static) if (n_wall_pairs >           \
-                                              wall_parallel_threshold) \
-  reduction(max                                                        \
-            : max_fraction)
-    for (std::size_t c = 0; c < n_wall_pairs; ++c)
-      {
-        const std::uint32_t i    = wall_pair_particle[c];
-        const std::uint32_t w    = wall_pair_wall[c];
-        const std::uint32_t k    = wall_pair_segment[c];
-        const Wall         &wall = wall_list[w];
-        ContactGeometry     g;
-        double              t;
-        bool                deep = false;
-        double              share;
-        const bool          touching =
-          wall_geometry(i, wall, k, g, t, wall_pair_normal[c], deep, share);
-        if (deep)
-          {
+    const auto        wall_contact  = [&](const std::size_t c) {
+      const std::uint32_t i    = wall_pair_particle[c];
+      const std::uint32_t w    = wall_pair_wall[c];
+      const std::uint32_t k    = wall_pair_segment[c];
+      const Wall         &wall = wall_list[w];
+      ContactGeometry     g;
+      double              t;
+      bool                deep = false;
+      double              share;
+      const bool          touching =
+        wall_geometry(i, wall, k, g, t, wall_pair_normal[c], deep, share);
+      if (deep)
+        {
 #pragma omp critical(dem_too_deep_wall)
-            too_deep_wall = std::min(too_deep_wall, c);
-          }
-        if (!touching)
-          {
-            wall_pair_touching[c]     = 0;
-            wall_pair_displacement[c] = 0;
-            wall_pair_fx[c]           = 0;
-            wall_pair_fy[c]           = 0;
-            continue;
-          }
-        wall_pair_touching[c] = 1;
-        max_fraction = std::max(max_fraction, g.overlap / s.semi_minor[i]);
-        const PairProperties &pp = wall_properties(i, w);
-        const NormalResponse  nr =
-          Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp);
-        const double m   = s.mass[i];
-        const Vec2   r_i = g.point - s.position(i);
-        const Vec2   v_p = {s.vx[i] - s.omega[i] * r_i.y,
-                            s.vy[i] + s.omega[i] * r_i.x};
-        const Vec2   v_w = (1.0 - t) * wall.velocities[k] +
-                         t * wall.velocities[(k + 1) % wall.points.size()];
-        const Vec2   v_rel = v_w - v_p;
-        const Vec2   tt    = perp(g.normal);
-        const double v_n   = dot(v_rel, g.normal);
-        const double v_t   = dot(v_rel, tt);
-        const double c_n   = Damping::coefficient(nr.stiffness, m, pp);
-        double       f_n   = nr.force - c_n * v_n;
-        f_n                = f_n > 0 ? f_n : 0.0;
-        double f_t         = 0;
-        if (wall.tangential && pp.friction > 0)
-          f_t = Tangential::force(wall_pair_displacement[c],
-                                  v_t,
-                                  dt_spring,
-                                  f_n,
-                                  nr.stiffness,
-                                  c_n,
-                                  pp);
-        else
+          too_deep_wall = std::min(too_deep_wall, c);
+        }
+      if (!touching)
+        {
+          wall_pair_touching[c]     = 0;
           wall_pair_displacement[c] = 0;
-        // On the wall; a contact shared by two segments at a vertex
-        // (wall_geometry) counts with its share on each.
-        const Vec2 f           = share * (f_n * g.normal + f_t * tt);
-        wall_pair_fx[c]        = -f.x;
-        wall_pair_fy[c]        = -f.y;
-        wall_pair_px[c]        = g.point.x;
-        wall_pair_py[c]        = g.point.y;
-        wall_pair_t[c]         = t;
-        wall_pair_stiffness[c] = share * nr.stiffness;
-      }
+          wall_pair_fx[c]           = 0;
+          wall_pair_fy[c]           = 0;
+          return 0.0;
+        }
+      wall_pair_touching[c]    = 1;
+      const PairProperties &pp = wall_properties(i, w);
+      const NormalResponse  nr =
+        Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp);
+      const double m   = s.mass[i];
+      const Vec2   r_i = g.point - s.position(i);
+      const Vec2   v_p = {s.vx[i] - s.omega[i] * r_i.y,
+                          s.vy[i] + s.omega[i] * r_i.x};
+      const Vec2   v_w = (1.0 - t) * wall.velocities[k] +
+                       t * wall.velocities[(k + 1) % wall.points.size()];
+      const Vec2   v_rel = v_w - v_p;
+      const Vec2   tt    = perp(g.normal);
+      const double v_n   = dot(v_rel, g.normal);
+      const double v_t   = dot(v_rel, tt);
+      const double c_n   = Damping::coefficient(nr.stiffness, m, pp);
+      double       f_n   = nr.force - c_n * v_n;
+      f_n                = f_n > 0 ? f_n : 0.0;
+      double f_t         = 0;
+      if (wall.tangential && pp.friction > 0)
+        f_t = Tangential::force(wall_pair_displacement[c],
+                                v_t,
+                                dt_spring,
+                                f_n,
+                                nr.stiffness,
+                                c_n,
+                                pp);
+      else
+        wall_pair_displacement[c] = 0;
+      // On the wall; a contact shared by two segments at a vertex
+      // (wall_geometry) counts with its share on each.
+      const Vec2 f           = share * (f_n * g.normal + f_t * tt);
+      wall_pair_fx[c]        = -f.x;
+      wall_pair_fy[c]        = -f.y;
+      wall_pair_px[c]        = g.point.x;
+      wall_pair_py[c]        = g.point.y;
+      wall_pair_t[c]         = t;
+      wall_pair_stiffness[c] = share * nr.stiffness;
+      return g.overlap / s.semi_minor[i];
+    };
+    max_fraction = std::max(max_fraction,
+                            max_over(n_wall_pairs,
+                                     n_wall_pairs > wall_parallel_threshold,
+                                     wall_contact));
     if (too_deep_wall < n_wall_pairs)
       fail_too_deep(too_deep_wall, true);
 
