@@ -17,11 +17,11 @@ namespace dem
   {
     // Entering an OpenMP region costs about a microsecond even on one
     // thread (libgomp sets up a team for it): a step of 75 particles ran
-    // 30 % faster without any. So the loops of a step enter a region only
-    // above parallel_threshold, through these helpers.
-
-    // Each thread takes its own copy of the body, and the serial branch
-    // one of its own: loads through a shared closure keep a loop scalar.
+    // about 45 % faster without them (tests/bench/README.md). So the loops
+    // of a step enter a region only above parallel_threshold, through these
+    // helpers. Each thread takes its own copy of the body, and the serial
+    // branch one of its own: loads through a shared closure keep a loop
+    // scalar.
 
     /// body(k) for k in [0, n), in an OpenMP loop when `parallel`.
     template <typename Body>
@@ -1005,7 +1005,8 @@ namespace dem
     // the same for every pair and need no per-pair gather from the table.
     const PairArrays  a       = pair_arrays();
     const std::size_t n_pairs = n_disk_pairs; // the first block
-    const auto        pair =
+    // One pair; always inlined, or the loop stays scalar.
+    const auto pair =
       [a, dt_spring](const std::size_t p) __attribute__((always_inline))
     {
       const std::uint32_t i   = a.pi[p];
@@ -1088,6 +1089,7 @@ namespace dem
     const std::size_t first_shape = n_disk_pairs;
     const std::size_t n_shape     = pair_i.size() - first_shape;
     std::uint8_t     *slow        = shape_slow.data();
+    // One pair; always inlined, or the loop stays scalar.
     const auto pair = [a, slow, first_shape, dt_spring](const std::size_t q)
       __attribute__((always_inline))
     {
