@@ -956,6 +956,24 @@ namespace dem
     std::uint8_t         *touching;
     double               *fx, *fy, *torque_i, *torque_j;
     Vec2                 *point;
+
+    /// Pair p's results into its own slots (always inlined, as the loops'
+    /// bodies).
+    [[gnu::always_inline]] void
+    store(const std::size_t   p,
+          const PairResponse &r,
+          const double        point_x,
+          const double        point_y,
+          const bool          on) const
+    {
+      fx[p]       = r.fx;
+      fy[p]       = r.fy;
+      torque_i[p] = r.torque_i;
+      torque_j[p] = r.torque_j;
+      point[p].x  = point_x;
+      point[p].y  = point_y;
+      touching[p] = on ? 1 : 0;
+    }
   };
 
 
@@ -1046,13 +1064,7 @@ namespace dem
                                                    pp,
                                                    dt_spring,
                                                    a.displacement[p]);
-      a.fx[p]       = r.fx;
-      a.fy[p]       = r.fy;
-      a.torque_i[p] = r.torque_i;
-      a.torque_j[p] = r.torque_j;
-      a.point[p].x  = a.x[i] + arm_i * nx;
-      a.point[p].y  = a.y[i] + arm_i * ny;
-      a.touching[p] = on ? 1 : 0;
+      a.store(p, r, a.x[i] + arm_i * nx, a.y[i] + arm_i * ny, on);
       const double fraction =
         on ? overlap / std::min(a.radius[i], a.radius[j]) : 0.0;
       return fraction;
@@ -1160,13 +1172,7 @@ namespace dem
                                                    pp,
                                                    dt_spring,
                                                    displacement);
-      a.fx[p]           = r.fx;
-      a.fy[p]           = r.fy;
-      a.torque_i[p]     = r.torque_i;
-      a.torque_j[p]     = r.torque_j;
-      a.point[p].x      = a.x[i] + rix;
-      a.point[p].y      = a.y[i] + riy;
-      a.touching[p]     = on ? 1 : 0;
+      a.store(p, r, a.x[i] + rix, a.y[i] + riy, on);
       a.displacement[p] = fast ? displacement : a.displacement[p];
       // Kept: apart (the warm normal stays); separated (the unit normal);
       // tracked (the turned normal); slow (untouched here).
@@ -1239,12 +1245,7 @@ namespace dem
         a.table[a.material[i] * a.n_materials + a.material[j]],
         dt_spring,
         a.displacement[p]);
-      a.fx[p]       = r.fx;
-      a.fy[p]       = r.fy;
-      a.torque_i[p] = r.torque_i;
-      a.torque_j[p] = r.torque_j;
-      a.point[p]    = g.point;
-      a.touching[p] = on ? 1 : 0;
+      a.store(p, r, g.point.x, g.point.y, on);
       return on ? g.overlap / std::min(a.semi_minor[i], a.semi_minor[j]) : 0.0;
     };
     const double max_fraction =
@@ -1260,9 +1261,11 @@ namespace dem
   System::shape_pair_forces(const double dt_spring)
   {
     shape_slow.resize(pair_i.size() - n_disk_pairs);
-    slow_pairs.clear();
     if (shape_slow.empty())
-      return 0.0; // no pair with an ellipse: no OpenMP region either
+      {
+        slow_pairs.clear();
+        return 0.0; // no pair with an ellipse: no OpenMP region either
+      }
     const double tracked =
       material_list.size() == 1 ?
         tracked_pair_loop<Normal, Damping, Tangential, true>(dt_spring) :
@@ -1814,13 +1817,13 @@ namespace dem
     const auto key = [&](const std::size_t p) {
       return std::make_pair(!is_disk_pair(p), pair_i[p]);
     };
-    std::vector<std::uint32_t> order(n_pairs);
-    std::iota(order.begin(), order.end(), 0u);
     bool sorted = true;
     for (std::size_t p = 1; p < n_pairs && sorted; ++p)
       sorted = !(key(p) < key(p - 1));
     if (!sorted)
       {
+        std::vector<std::uint32_t> order(n_pairs);
+        std::iota(order.begin(), order.end(), 0u);
         std::stable_sort(order.begin(),
                          order.end(),
                          [&](const std::uint32_t a, const std::uint32_t b) {
