@@ -23,6 +23,9 @@
 
 #include <fem/elastic_body.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -62,45 +65,6 @@ namespace fem
       return material.lame_lambda() * trace(eps) *
                unit_symmetric_tensor<dim>() +
              2. * material.shear_modulus() * eps;
-    }
-
-    /// Solves G y = b in place (b → y) for a symmetric positive definite
-    /// n × n matrix G (row-major; overwritten by its Cholesky factor).
-    void
-    cholesky_solve(std::vector<double> &G,
-                   const unsigned int   n,
-                   std::vector<double> &b)
-    {
-      for (unsigned int j = 0; j < n; ++j)
-        {
-          double *gj = &G[j * n];
-          for (unsigned int k = 0; k < j; ++k)
-            gj[j] -= gj[k] * gj[k];
-          AssertThrow(gj[j] > 0.,
-                      ExcMessage("the Woodbury matrix of the point springs "
-                                 "is not positive definite"));
-          gj[j] = std::sqrt(gj[j]);
-          for (unsigned int i = j + 1; i < n; ++i)
-            {
-              double *gi  = &G[i * n];
-              double  sum = gi[j];
-              for (unsigned int k = 0; k < j; ++k)
-                sum -= gi[k] * gj[k];
-              gi[j] = sum / gj[j];
-            }
-        }
-      for (unsigned int i = 0; i < n; ++i)
-        {
-          for (unsigned int k = 0; k < i; ++k)
-            b[i] -= G[i * n + k] * b[k];
-          b[i] /= G[i * n + i];
-        }
-      for (unsigned int i = n; i-- > 0;)
-        {
-          for (unsigned int k = i + 1; k < n; ++k)
-            b[i] -= G[k * n + i] * b[k];
-          b[i] /= G[i * n + i];
-        }
     }
 
     void
@@ -372,7 +336,11 @@ namespace fem
     std::vector<PointSpring>                        springs;
     /// Work vectors of the Woodbury update.
     std::vector<double> spring_beta, spring_y, woodbury;
-    LA::MPI::Vector     correction;
+    /// The interface DOFs the springs touch (ascending), the position of
+    /// each among them, the compliance S between them and S W.
+    std::vector<unsigned int> touched_dofs, touched_position;
+    Eigen::MatrixXd           touched_compliance, spring_compliance;
+    LA::MPI::Vector           correction;
 
     std::vector<DirichletGroup> dirichlet_groups;
     /// Locally owned constrained DOFs and the group that prescribes each.
@@ -1115,32 +1083,61 @@ namespace fem
       }
     sum_in_place(spring_y, mpi_communicator);
 
-    // G = K⁻¹ + Wᵀ S W (the same on every rank: S is replicated).
-    woodbury.assign(static_cast<std::size_t>(r) * r, 0.);
-    for (unsigned int i = 0; i < r; ++i)
+    // G = K⁻¹ + Wᵀ S W (the same on every rank: S is replicated), its lower
+    // triangle, through the d interface DOFs the springs touch: H = S there
+    // (d × d, gathered once), E = H W (d × r), G = Wᵀ E. Then G y = Wᵀ x₀ by
+    // Cholesky (Eigen's blocked LLᵀ: G is dense, r × r).
+    touched_dofs.clear();
+    for (const PointSpring &s : springs)
+      for (const unsigned int k : s.interface)
+        touched_dofs.push_back(k);
+    std::sort(touched_dofs.begin(), touched_dofs.end());
+    touched_dofs.erase(std::unique(touched_dofs.begin(), touched_dofs.end()),
+                       touched_dofs.end());
+    const unsigned int d = touched_dofs.size();
+    touched_position.resize(n);
+    for (unsigned int a = 0; a < d; ++a)
+      touched_position[touched_dofs[a]] = a;
+    touched_compliance.resize(d, d);
+    for (unsigned int b = 0; b < d; ++b)
       {
-        const PointSpring &si = springs[i];
-        for (unsigned int j = 0; j <= i; ++j)
+        const double *row =
+          &interface_compliance[static_cast<std::size_t>(touched_dofs[b]) * n];
+        for (unsigned int a = 0; a < d; ++a)
+          touched_compliance(a, b) = row[touched_dofs[a]];
+      }
+    spring_compliance.setZero(d, r);
+    for (unsigned int c = 0; c < r; ++c)
+      {
+        const PointSpring &sc = springs[c];
+        for (unsigned int e = 0; e < sc.weight.size(); ++e)
+          spring_compliance.col(c) +=
+            sc.weight[e] *
+            touched_compliance.col(touched_position[sc.interface[e]]);
+      }
+    woodbury.resize(static_cast<std::size_t>(r) * r);
+    for (unsigned int j = 0; j < r; ++j)
+      {
+        const double *column = spring_compliance.col(j).data();
+        for (unsigned int i = j; i < r; ++i)
           {
-            const PointSpring &sj  = springs[j];
+            const PointSpring &si  = springs[i];
             double             sum = 0.;
-            for (unsigned int ei = 0; ei < si.weight.size(); ++ei)
-              {
-                const double *row =
-                  &interface_compliance[static_cast<std::size_t>(
-                                          si.interface[ei]) *
-                                        n];
-                double inner = 0.;
-                for (unsigned int ej = 0; ej < sj.weight.size(); ++ej)
-                  inner += row[sj.interface[ej]] * sj.weight[ej];
-                sum += si.weight[ei] * inner;
-              }
-            woodbury[static_cast<std::size_t>(i) * r + j] = sum;
+            for (unsigned int e = 0; e < si.weight.size(); ++e)
+              sum += si.weight[e] * column[touched_position[si.interface[e]]];
             woodbury[static_cast<std::size_t>(j) * r + i] = sum;
           }
-        woodbury[static_cast<std::size_t>(i) * r + i] += 1. / kappa[i];
+        woodbury[static_cast<std::size_t>(j) * r + j] += 1. / kappa[j];
       }
-    cholesky_solve(woodbury, r, spring_y);
+    {
+      Eigen::Map<Eigen::MatrixXd>             g(woodbury.data(), r, r);
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> cholesky(g);
+      AssertThrow(cholesky.info() == Eigen::Success,
+                  ExcMessage("the Woodbury matrix of the point springs "
+                             "is not positive definite"));
+      Eigen::Map<Eigen::VectorXd> y(spring_y.data(), r);
+      cholesky.solveInPlace(y);
+    }
 
     correction = 0.;
     double *w  = correction.begin();

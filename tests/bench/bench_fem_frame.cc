@@ -1,14 +1,17 @@
 // Benchmark of the elastic frame (DESIGN.md §2.7): the one-off cost of
 // building it (mesh, DOFs, mass and stiffness matrices, boundary loads),
 // the first step (effective matrix and its factorisation), a Newmark step
-// in displacement control, the assembly of ~200 point loads and the
-// polylines the DEM reads every step. Prints medians of repetitions.
+// in displacement control, the assembly of ~200 point loads (and, with
+// springs > 0, that many implicit contact springs: the Woodbury update of
+// the step) and the polylines the DEM reads every step. Prints medians of
+// repetitions.
 //
 //   bench_fem_frame [key=value ...]
 //   keys: d (disk diameter, 2e-3), r (inner element length, 1e-3),
 //         L (20 d), h (40 d), t_p (1e-2), t_m (1e-3), degree (2),
 //         E_p (200e9), nu_p (0.3), rho_p (7850), E_m (1.4e6), nu_m (0.49),
-//         rho_m (930), dt (1e-6), loads (200), steps (200), repetitions (5)
+//         rho_m (930), dt (1e-6), loads (200), springs (0), steps (200),
+//         repetitions (5)
 //   mpirun -np 2 bench_fem_frame runs the frame on two ranks.
 
 #include <deal.II/base/mpi.h>
@@ -60,6 +63,7 @@ namespace
                                              {"rho_m", 930},
                                              {"dt", 1e-6},
                                              {"loads", 200},
+                                             {"springs", 0},
                                              {"steps", 200},
                                              {"repetitions", 5}};
     for (int i = 1; i < argc; ++i)
@@ -78,24 +82,45 @@ namespace
   }
 
   // ~n forces spread over the four faces at fixed pseudo-random places, as
-  // the DEM would add them after a sub-step window.
+  // the DEM would add them after a sub-step window, and the first
+  // @p n_springs of them also as implicit contact springs along the face
+  // normal (the coupling's default, DESIGN.md §2.8).
   void
   add_grain_loads(fem::ElasticFrame                     &frame,
                   const std::vector<fem::FramePolyline> &polylines,
                   const unsigned int                     n,
+                  const unsigned int                     n_springs,
                   const unsigned int                     step)
   {
     frame.clear_point_loads();
-    for (unsigned int i = 0; i < n; ++i)
+    frame.clear_point_springs();
+    for (unsigned int i = 0; i < std::max(n, n_springs); ++i)
       {
         const unsigned int face       = i % 4;
         const unsigned int n_segments = polylines[face].n_segments();
         const unsigned int segment    = (7919u * i + 13u * step) % n_segments;
         const double       t          = std::fmod(0.618034 * (i + 1), 1.);
-        frame.add_point_load(static_cast<fem::FrameFace>(face),
-                             segment,
-                             t,
-                             {{0.1 * std::sin(i), -1. - 0.1 * std::cos(i)}});
+        if (i < n)
+          frame.add_point_load(static_cast<fem::FrameFace>(face),
+                               segment,
+                               t,
+                               {{0.1 * std::sin(i), -1. - 0.1 * std::cos(i)}});
+        if (i < n_springs)
+          {
+            const auto  &a = polylines[face].reference_positions[segment];
+            const auto  &b = polylines[face].reference_positions[segment + 1];
+            const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+            frame.add_point_spring(static_cast<fem::FrameFace>(face),
+                                   segment,
+                                   t,
+                                   {{-(b[1] - a[1]) / length,
+                                     (b[0] - a[0]) / length}},
+                                   1e6,
+                                   1.,
+                                   0.,
+                                   0.,
+                                   fem::PointInterpolation::segment);
+          }
       }
   }
 } // namespace
@@ -121,9 +146,10 @@ main(int argc, char **argv)
       prm.membrane                 = {o["E_m"], o["nu_m"], o["rho_m"]};
       const unsigned int repetitions =
         static_cast<unsigned int>(o["repetitions"]);
-      const unsigned int n_steps = static_cast<unsigned int>(o["steps"]);
-      const unsigned int n_loads = static_cast<unsigned int>(o["loads"]);
-      const double       dt      = o["dt"];
+      const unsigned int n_steps   = static_cast<unsigned int>(o["steps"]);
+      const unsigned int n_loads   = static_cast<unsigned int>(o["loads"]);
+      const unsigned int n_springs = static_cast<unsigned int>(o["springs"]);
+      const double       dt        = o["dt"];
 
       std::vector<double> t_setup, t_first, t_step, t_loads, t_polylines;
       unsigned long       n_dofs  = 0;
@@ -144,7 +170,9 @@ main(int argc, char **argv)
             polylines.push_back(
               frame.inner_face_polyline(static_cast<fem::FrameFace>(face)));
 
-          // The first step assembles A = K + 4M/Δt² and factorises it.
+          // The first step assembles A = K + 4M/Δt² and factorises it (with
+          // springs: and the compliance on the polyline DOFs).
+          add_grain_loads(frame, polylines, n_loads, n_springs, 0);
           MPI_Barrier(MPI_COMM_WORLD);
           start = Clock::now();
           frame.advance(dt);
@@ -154,7 +182,7 @@ main(int argc, char **argv)
           for (unsigned int n = 0; n < n_steps; ++n)
             {
               start = Clock::now();
-              add_grain_loads(frame, polylines, n_loads, n);
+              add_grain_loads(frame, polylines, n_loads, n_springs, n);
               loads.push_back(seconds_since(start));
 
               start = Clock::now();
@@ -187,8 +215,8 @@ main(int argc, char **argv)
                     << dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
                     << " rank(s)\n"
                     << "medians of " << repetitions << " repetitions ("
-                    << n_steps << " steps each, " << n_loads
-                    << " point loads):\n";
+                    << n_steps << " steps each, " << n_loads << " point loads, "
+                    << n_springs << " springs):\n";
           const auto row = [](const std::string &what,
                               const double       value,
                               const std::string &unit) {
@@ -202,7 +230,8 @@ main(int argc, char **argv)
               1e3 * median(t_first),
               "ms");
           row("Newmark step", 1e3 * median(t_step), "ms");
-          row(std::to_string(n_loads) + " point loads (clear + add)",
+          row(std::to_string(n_loads) + " point loads, " +
+                std::to_string(n_springs) + " springs (clear + add)",
               1e6 * median(t_loads),
               "us");
           row("four inner-face polylines", 1e6 * median(t_polylines), "us");

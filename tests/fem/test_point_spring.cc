@@ -1,0 +1,202 @@
+// The implicit point springs of the FE step (ElasticBody::add_point_spring,
+// DESIGN.md §2.8), solved by the Woodbury formula with a dense r × r
+// Cholesky factorisation. After the step, every spring's force must follow
+// its law from the state the step produced,
+//   f = −n [k (n·u − u_ref) + c (n·v − v_ref)],
+// with u and v read back from the polylines, and the springs must be in
+// equilibrium with the supports. Many springs on all four faces make the
+// Woodbury matrix large and full (the couplings between springs through
+// the body are what the Cholesky factorisation resolves).
+
+#include <deal.II/base/mpi.h>
+
+#include <fem/elastic_frame.h>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <iostream>
+#include <random>
+
+namespace
+{
+  constexpr std::array<fem::FrameFace, 4> faces = {{fem::FrameFace::bottom,
+                                                    fem::FrameFace::top,
+                                                    fem::FrameFace::left,
+                                                    fem::FrameFace::right}};
+
+  struct Spring
+  {
+    fem::FrameFace        face;
+    unsigned int          segment;
+    double                t;
+    std::array<double, 2> n;
+    double stiffness, damping, reference_displacement, reference_velocity;
+  };
+
+  struct Check
+  {
+    // |F_reported − F_law| / |F_law| and the same for the moment.
+    double force_error = 0, moment_error = 0;
+    // |R + ΣF| / |ΣF|, R the supports' reaction.
+    double balance_error = 0;
+    double force_scale   = 0;
+  };
+
+  /**
+   * A steel frame (platens and membranes: the top platen is then well
+   * supported, so the static balance holds to ~1e-10; see
+   * test_point_load.cc) with @p n_springs springs at random points of the
+   * four inner faces, random directions, stiffnesses within a decade of
+   * @p stiffness_scale (steel, a 4 mm element: E h ~ 1e9 N/m per m of
+   * depth, so 1e8–1e9 change the solution by O(1)), reference
+   * displacements of ~1 µm. One step; then the law of every spring from the new
+   * state.
+   */
+  Check
+  check_springs(const fem::TimeIntegration integration,
+                const unsigned int         n_springs,
+                const double               stiffness_scale)
+  {
+    fem::FrameParameters prm;
+    prm.max_inner_element_length = 0.004;
+    prm.membrane                 = {2e11, 0.3, 7850.};
+    prm.integration              = integration;
+    prm.initial_top_control      = fem::TopControl::displacement;
+    fem::ElasticFrame frame(prm, MPI_COMM_SELF);
+    const bool        dynamic = integration == fem::TimeIntegration::newmark;
+    const double      dt      = dynamic ? 1e-5 : 1.;
+
+    std::mt19937                           rng(7);
+    std::uniform_real_distribution<double> unit(0., 1.);
+    std::vector<Spring>                    springs;
+    for (unsigned int c = 0; c < n_springs; ++c)
+      {
+        Spring             s;
+        const unsigned int n_segments =
+          frame.inner_face_polyline(faces[c % 4]).n_segments();
+        s.face = faces[c % 4];
+        s.segment =
+          std::min<unsigned int>(unit(rng) * n_segments, n_segments - 1);
+        s.t                = unit(rng);
+        const double angle = 2. * M_PI * unit(rng);
+        s.n                = {{std::cos(angle), std::sin(angle)}};
+        s.stiffness = stiffness_scale * std::pow(10., 2. * unit(rng) - 1.);
+        s.damping   = dynamic ? 1e-5 * s.stiffness * unit(rng) : 0.;
+        s.reference_displacement = 1e-6 * (2. * unit(rng) - 1.);
+        s.reference_velocity     = dynamic ? 1e-2 * (2. * unit(rng) - 1.) : 0.;
+        frame.add_point_spring(s.face,
+                               s.segment,
+                               s.t,
+                               s.n,
+                               s.stiffness,
+                               s.damping,
+                               s.reference_displacement,
+                               s.reference_velocity,
+                               fem::PointInterpolation::segment);
+        springs.push_back(s);
+      }
+    frame.advance(dt);
+
+    // The law from the new state (segment interpolation: 1 − t and t on
+    // the segment's end points), and its resultant about the origin with
+    // the reference points, as the frame reports it.
+    std::array<double, 2> force{{0., 0.}};
+    double                moment = 0.;
+    for (const Spring &s : springs)
+      {
+        const fem::FramePolyline &p  = frame.inner_face_polyline(s.face);
+        double                    nu = 0., nv = 0.;
+        std::array<double, 2>     x{{0., 0.}};
+        for (unsigned int b = 0; b < 2; ++b)
+          {
+            const unsigned int a = s.segment + b;
+            const double       N = b == 0 ? 1. - s.t : s.t;
+            for (unsigned int d = 0; d < 2; ++d)
+              {
+                nu += N * s.n[d] *
+                      (p.positions[a][d] - p.reference_positions[a][d]);
+                nv += N * s.n[d] * p.velocities[a][d];
+                x[d] += N * p.reference_positions[a][d];
+              }
+          }
+        // Quasi-statics: the velocity of the step is Δu/Δt (u_0 = 0).
+        if (!dynamic)
+          nv = nu / dt;
+        const double magnitude =
+          -(s.stiffness * (nu - s.reference_displacement) +
+            s.damping * (nv - s.reference_velocity));
+        const std::array<double, 2> f{{magnitude * s.n[0], magnitude * s.n[1]}};
+        force[0] += f[0];
+        force[1] += f[1];
+        moment += x[0] * f[1] - x[1] * f[0];
+      }
+
+    const fem::FrameLoadResultant reported = frame.point_spring_resultant();
+    Check                         check;
+    check.force_scale = std::hypot(force[0], force[1]);
+    check.force_error =
+      std::hypot(reported.force[0] - force[0], reported.force[1] - force[1]) /
+      check.force_scale;
+    check.moment_error = std::abs(reported.moment - moment) / std::abs(moment);
+
+    // Statics only: the bottom and top supports carry the springs' sum.
+    if (!dynamic)
+      {
+        const auto bottom   = frame.reaction_force(fem::FrameFace::bottom);
+        const auto top      = frame.reaction_force(fem::FrameFace::top);
+        check.balance_error = std::hypot(bottom[0] + top[0] + force[0],
+                                         bottom[1] + top[1] + force[1]) /
+                              check.force_scale;
+      }
+    std::cout << (dynamic ? "Newmark" : "quasi-static") << ", " << n_springs
+              << " springs: |ΣF| = " << check.force_scale
+              << " N/m, force error " << check.force_error << ", moment error "
+              << check.moment_error << ", balance error " << check.balance_error
+              << std::endl;
+    return check;
+  }
+} // namespace
+
+// Newmark (the coupled model's integration), with dashpots: the law holds
+// to round-off. The mass term keeps the step's matrix well conditioned;
+// measured 4e-13 (1 spring) to 7e-11 (8): tolerance 1e-9. Dropping the
+// couplings between springs from G gives errors of O(1) (the stiffnesses
+// are the body's own), as does a wrong sign of a reference.
+TEST(PointSpring, NewmarkStateFollowsEverySpringLaw)
+{
+  for (const unsigned int n : {1u, 8u, 120u})
+    {
+      const Check c = check_springs(fem::TimeIntegration::newmark, n, 1e9);
+      EXPECT_LT(c.force_error, 1e-9);
+      EXPECT_LT(c.moment_error, 1e-9);
+    }
+}
+
+// Quasi-statics: K alone, in which the top platen is a near-mechanism
+// sideways (test_point_load.cc), so the displacements are accurate only to
+// ~1e-10 relative, and a stiff spring's law subtracts two nearly equal
+// numbers (n·u ≈ u_ref), which amplifies that by its stiffness over the
+// body's: the errors grow in proportion to the springs' stiffness (1e9
+// springs gave ten times the errors of these 1e8 ones). Measured 1.2e-12
+// (1 spring), 4e-10 (8), 3e-8 (120): tolerance 1e-6. The supports'
+// reaction balances the springs to the same accuracy.
+TEST(PointSpring, QuasiStaticStateFollowsEverySpringLaw)
+{
+  for (const unsigned int n : {1u, 8u, 120u})
+    {
+      const Check c = check_springs(fem::TimeIntegration::quasi_static, n, 1e8);
+      EXPECT_LT(c.force_error, 1e-6);
+      EXPECT_LT(c.moment_error, 1e-6);
+      EXPECT_LT(c.balance_error, 1e-6);
+    }
+}
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
