@@ -8,7 +8,8 @@
 //
 //   bench_fem_frame [key=value ...]
 //   keys: d (disk diameter, 2e-3), r (inner element length, 1e-3),
-//         L (20 d), h (40 d), t_p (1e-2), t_m (1e-3), degree (2),
+//         L (20 d), h (40 d), t_p (1e-2), t_m (1e-3), grading (platen
+//         row ratio, 1), degree (2),
 //         E_p (200e9), nu_p (0.3), rho_p (7850), E_m (1.4e6), nu_m (0.49),
 //         rho_m (930), dt (1e-6), loads (200), springs (0), steps (200),
 //         repetitions (5)
@@ -54,6 +55,7 @@ namespace
                                              {"r", 1e-3},
                                              {"t_p", 1e-2},
                                              {"t_m", 1e-3},
+                                             {"grading", 1},
                                              {"degree", 2},
                                              {"E_p", 200e9},
                                              {"nu_p", 0.3},
@@ -72,7 +74,10 @@ namespace
         const auto        eq  = arg.find('=');
         if (eq == std::string::npos)
           throw std::invalid_argument("expected key=value, got '" + arg + "'");
-        options[arg.substr(0, eq)] = std::stod(arg.substr(eq + 1));
+        const std::string key = arg.substr(0, eq);
+        if (!options.count(key) && key != "L" && key != "h")
+          throw std::invalid_argument("unknown key '" + key + "'");
+        options[key] = std::stod(arg.substr(eq + 1));
       }
     if (!options.count("L"))
       options["L"] = 20. * options["d"];
@@ -140,6 +145,7 @@ main(int argc, char **argv)
       prm.height                   = o["h"];
       prm.platen_thickness         = o["t_p"];
       prm.membrane_thickness       = o["t_m"];
+      prm.platen_grading           = o["grading"];
       prm.max_inner_element_length = o["r"];
       prm.degree                   = static_cast<unsigned int>(o["degree"]);
       prm.platen                   = {o["E_p"], o["nu_p"], o["rho_p"]};
