@@ -26,6 +26,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include <boost/container/small_vector.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -66,6 +68,11 @@ namespace fem
                unit_symmetric_tensor<dim>() +
              2. * material.shear_modulus() * eps;
     }
+
+    /// The few entries of a point's weights, held inline up to Q3 (no
+    /// allocation per point load or spring).
+    template <typename T>
+    using PointVector = boost::container::small_vector<T, 8>;
 
     void
     sum_in_place(std::vector<double> &values, const MPI_Comm comm)
@@ -180,9 +187,9 @@ namespace fem
     /// N_a(ξ) n_c on the interface DOFs, w·u being n·u at the point.
     struct PointSpring
     {
-      std::vector<unsigned int> interface;
-      std::vector<int>          local;
-      std::vector<double>       weight;
+      PointVector<unsigned int> interface;
+      PointVector<int>          local;
+      PointVector<double>       weight;
       double                    stiffness              = 0.;
       double                    damping                = 0.;
       double                    reference_displacement = 0.;
@@ -241,7 +248,7 @@ namespace fem
     update_ghosts() const;
     void
     update_polylines();
-    std::vector<std::pair<unsigned int, double>>
+    PointVector<std::pair<unsigned int, double>>
     point_weights(const unsigned int       polyline,
                   const unsigned int       segment,
                   const double             t,
@@ -1554,7 +1561,7 @@ namespace fem
   // The nodes a point is tied to, with their weights: N_a(ξ) of the face
   // element, or 1 − t and t on the segment's end points.
   template <int dim>
-  std::vector<std::pair<unsigned int, double>>
+  PointVector<std::pair<unsigned int, double>>
   ElasticBody<dim>::Impl::point_weights(
     const unsigned int       polyline,
     const unsigned int       segment,
@@ -1574,7 +1581,7 @@ namespace fem
     const unsigned int         j  = segment % p;
     const std::vector<double> &xi = pl.data.element_coordinates;
     const double               x  = xi[j] + tc * (xi[j + 1] - xi[j]);
-    std::vector<std::pair<unsigned int, double>> weights;
+    PointVector<std::pair<unsigned int, double>> weights;
     for (unsigned int a = 0; a <= p; ++a)
       weights.emplace_back(e * p + a, lagrange(xi, a, x));
     return weights;
