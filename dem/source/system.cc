@@ -974,6 +974,59 @@ namespace dem
       point[p].y  = point_y;
       touching[p] = on ? 1 : 0;
     }
+
+    /// The properties of the pair of i and j (the one entry with one
+    /// material).
+    template <bool one_material>
+    [[gnu::always_inline]] const PairProperties &
+    properties(const std::uint32_t i, const std::uint32_t j) const
+    {
+      return one_material ? table[0] :
+                            table[material[i] * n_materials + material[j]];
+    }
+
+    /// pair_response for particles i and j, with their velocities, masses
+    /// and properties (always inlined, as the loops' bodies).
+    template <typename Normal,
+              typename Damping,
+              typename Tangential,
+              bool one_material>
+    [[gnu::always_inline]] PairResponse
+    respond(const std::uint32_t i,
+            const std::uint32_t j,
+            const bool          on,
+            const double        overlap,
+            const double        radius_a,
+            const double        radius_b,
+            const double        nx,
+            const double        ny,
+            const double        rix,
+            const double        riy,
+            const double        rjx,
+            const double        rjy,
+            const double        dt_spring,
+            double             &pair_displacement) const
+    {
+      return pair_response<Normal, Damping, Tangential>(
+        on,
+        overlap,
+        radius_a,
+        radius_b,
+        nx,
+        ny,
+        rix,
+        riy,
+        rjx,
+        rjy,
+        vx[j] - vx[i],
+        vy[j] - vy[i],
+        omega[i],
+        omega[j],
+        1.0 / (inv_mass[i] + inv_mass[j]),
+        properties<one_material>(i, j),
+        dt_spring,
+        pair_displacement);
+    }
   };
 
 
@@ -1035,35 +1088,28 @@ namespace dem
       const double        d   = std::sqrt(dx * dx + dy * dy);
       const bool          on  = d < sum;
       // A pair apart evaluates the law at a harmless overlap.
-      const double          overlap = on ? sum - d : 0.5 * sum;
-      const double          inv_d   = 1.0 / d;
-      const double          nx      = dx * inv_d;
-      const double          ny      = dy * inv_d;
-      const double          arm_i   = a.radius[i] - 0.5 * overlap;
-      const double          arm_j   = a.radius[j] - 0.5 * overlap;
-      const PairProperties &pp =
-        one_material ? a.table[0] :
-                       a.table[a.material[i] * a.n_materials + a.material[j]];
+      const double       overlap = on ? sum - d : 0.5 * sum;
+      const double       inv_d   = 1.0 / d;
+      const double       nx      = dx * inv_d;
+      const double       ny      = dy * inv_d;
+      const double       arm_i   = a.radius[i] - 0.5 * overlap;
+      const double       arm_j   = a.radius[j] - 0.5 * overlap;
       const PairResponse r =
-        pair_response<Normal, Damping, Tangential>(on,
-                                                   overlap,
-                                                   a.radius[i],
-                                                   a.radius[j],
-                                                   nx,
-                                                   ny,
-                                                   arm_i * nx,
-                                                   arm_i * ny,
-                                                   -arm_j * nx,
-                                                   -arm_j * ny,
-                                                   a.vx[j] - a.vx[i],
-                                                   a.vy[j] - a.vy[i],
-                                                   a.omega[i],
-                                                   a.omega[j],
-                                                   1.0 / (a.inv_mass[i] +
-                                                          a.inv_mass[j]),
-                                                   pp,
-                                                   dt_spring,
-                                                   a.displacement[p]);
+        a.template respond<Normal, Damping, Tangential, one_material>(
+          i,
+          j,
+          on,
+          overlap,
+          a.radius[i],
+          a.radius[j],
+          nx,
+          ny,
+          arm_i * nx,
+          arm_i * ny,
+          -arm_j * nx,
+          -arm_j * ny,
+          dt_spring,
+          a.displacement[p]);
       a.store(p, r, a.x[i] + arm_i * nx, a.y[i] + arm_i * ny, on);
       const double fraction =
         on ? overlap / std::min(a.radius[i], a.radius[j]) : 0.0;
@@ -1143,35 +1189,28 @@ namespace dem
       const bool fast      = apart | separated | tracked;
       const bool on        = tracked & (tn.overlap > 0.0);
       // A pair not in contact evaluates the laws at harmless values.
-      const double          overlap = on ? tn.overlap : 0.5 * smaller_minor;
-      const double          nx      = on ? tn.normal_x : 1.0;
-      const double          ny      = on ? tn.normal_y : 0.0;
-      const double          rix     = on ? tn.offset_x : 0.0;
-      const double          riy     = on ? tn.offset_y : 0.0;
-      const PairProperties &pp =
-        one_material ? a.table[0] :
-                       a.table[a.material[i] * a.n_materials + a.material[j]];
+      const double       overlap      = on ? tn.overlap : 0.5 * smaller_minor;
+      const double       nx           = on ? tn.normal_x : 1.0;
+      const double       ny           = on ? tn.normal_y : 0.0;
+      const double       rix          = on ? tn.offset_x : 0.0;
+      const double       riy          = on ? tn.offset_y : 0.0;
       double             displacement = a.displacement[p];
       const PairResponse r =
-        pair_response<Normal, Damping, Tangential>(on,
-                                                   overlap,
-                                                   tn.radius_a,
-                                                   tn.radius_b,
-                                                   nx,
-                                                   ny,
-                                                   rix,
-                                                   riy,
-                                                   rix - dx,
-                                                   riy - dy,
-                                                   a.vx[j] - a.vx[i],
-                                                   a.vy[j] - a.vy[i],
-                                                   a.omega[i],
-                                                   a.omega[j],
-                                                   1.0 / (a.inv_mass[i] +
-                                                          a.inv_mass[j]),
-                                                   pp,
-                                                   dt_spring,
-                                                   displacement);
+        a.template respond<Normal, Damping, Tangential, one_material>(
+          i,
+          j,
+          on,
+          overlap,
+          tn.radius_a,
+          tn.radius_b,
+          nx,
+          ny,
+          rix,
+          riy,
+          rix - dx,
+          riy - dy,
+          dt_spring,
+          displacement);
       a.store(p, r, a.x[i] + rix, a.y[i] + riy, on);
       a.displacement[p] = fast ? displacement : a.displacement[p];
       // Kept: apart (the warm normal stays); separated (the unit normal);
@@ -1226,25 +1265,22 @@ namespace dem
           g.radius_a = s.radius[i];
           g.radius_b = s.radius[j];
         }
-      const PairResponse r = pair_response<Normal, Damping, Tangential>(
-        on,
-        g.overlap,
-        g.radius_a,
-        g.radius_b,
-        g.normal.x,
-        g.normal.y,
-        g.point.x - a.x[i],
-        g.point.y - a.y[i],
-        g.point.x - a.x[j],
-        g.point.y - a.y[j],
-        a.vx[j] - a.vx[i],
-        a.vy[j] - a.vy[i],
-        a.omega[i],
-        a.omega[j],
-        1.0 / (a.inv_mass[i] + a.inv_mass[j]),
-        a.table[a.material[i] * a.n_materials + a.material[j]],
-        dt_spring,
-        a.displacement[p]);
+      const PairResponse r =
+        a.template respond<Normal, Damping, Tangential, false>(
+          i,
+          j,
+          on,
+          g.overlap,
+          g.radius_a,
+          g.radius_b,
+          g.normal.x,
+          g.normal.y,
+          g.point.x - a.x[i],
+          g.point.y - a.y[i],
+          g.point.x - a.x[j],
+          g.point.y - a.y[j],
+          dt_spring,
+          a.displacement[p]);
       a.store(p, r, g.point.x, g.point.y, on);
       return on ? g.overlap / std::min(a.semi_minor[i], a.semi_minor[j]) : 0.0;
     };
