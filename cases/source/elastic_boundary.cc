@@ -52,6 +52,8 @@ namespace cases
     c.membrane_material = f.membrane_material;
     c.platen_friction   = p.boundary.platen_friction;
     c.membrane_friction = p.boundary.side_friction;
+    c.grain_motion = f.ballistic_grains ? coupling::GrainMotion::ballistic :
+                                          coupling::GrainMotion::stationary;
     coupler = std::make_unique<coupling::FrameCoupler>(frame, c, MPI_COMM_SELF);
   }
 

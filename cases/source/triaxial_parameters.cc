@@ -175,6 +175,15 @@ namespace cases
                         "auto",
                         Patterns::Anything(),
                         "DEM steps per FE step m (>= 1), or auto.");
+      prm.declare_entry("grain motion",
+                        "ballistic",
+                        Patterns::Selection("ballistic|stationary"),
+                        "What the implicit contact springs of the FE step "
+                        "assume a grain touching a face does over the FE "
+                        "step: ballistic (its velocity and acceleration; "
+                        "the frame feels its approach without a lag) or "
+                        "stationary (the earlier scheme, which loses more "
+                        "energy with sub-steps).");
       prm.leave_subsection();
 
       prm.enter_subsection("consolidation");
@@ -447,7 +456,8 @@ namespace cases
                                                   100000);
     if (sub_steps != std::floor(sub_steps))
       invalid("elastic frame/sub steps", sub_steps, "a whole number >= 1");
-    f.sub_steps = static_cast<unsigned>(sub_steps);
+    f.sub_steps        = static_cast<unsigned>(sub_steps);
+    f.ballistic_grains = prm.get("grain motion") == "ballistic";
     prm.leave_subsection();
 
     for (const auto &[entry, index] :

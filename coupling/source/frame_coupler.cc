@@ -256,17 +256,19 @@ namespace coupling
 
 
   // The contacts of the last sub-step, each as a spring k and dashpot
-  // c = 2ζ sqrt(k m) along its normal n (into the grain), about the face's
-  // motion extrapolated from the previous window (its mean displacement
-  // there advanced by one window at its mean velocity v̄): the frame then
-  // feels F̄ − n [k (n·u − ū) + c (n·v − v̄)] at the window's end (DESIGN.md
-  // §2.8), so the springs resist only the change of the face's motion. k is
-  // the wall's summed contact stiffness shared equally. (About the previous
-  // window's mean displacement itself, ū lags by a window, and k (n·u − ū)
-  // ≈ k T n·v acts as a dashpot kT: the bouncing-gas test lost 6.1 % of its
-  // energy with it, 2.3 % with the extrapolation. Extrapolating with the
-  // grain's velocity instead, the window mean of the last window, made it
-  // gain 4.2 %.)
+  // c = 2ζ sqrt(k m) along its normal n (into the grain), about a reference
+  // motion: the face's mean displacement in the previous window advanced by
+  // one window at its mean velocity v̄, and along n by the grain's predicted
+  // approach instead (GrainMotion::ballistic). The frame then feels
+  // F̄ − n [k (n·u − ū) + c (n·v − v̄)] at the window's end (DESIGN.md §2.8):
+  // the previous window's mean force plus its linear change with the gap
+  // between face and grain. k is the wall's summed contact stiffness shared
+  // equally. (About the previous window's mean displacement itself, ū lags
+  // by a window, and k (n·u − ū) ≈ k T n·v acts as a dashpot kT: the
+  // bouncing-gas test lost 6.1 % of its energy with it, 2.3 % with the
+  // face's extrapolation alone (GrainMotion::stationary), 0.28 % with the
+  // ballistic grain. The grain's window-mean velocity of the last window
+  // made it gain 4.2 %, and without the cap on the unloading, 2.4 %.)
   void
   FrameCoupler::Impl::add_contact_springs(const dem::System &system)
   {
@@ -296,9 +298,10 @@ namespace coupling
     // T_{n−1} + k Δt_DEM, k = 1 … m: the face was then on average at the
     // fraction (m+1)/(2m) of its way through the window.
     const double lag = 0.5 * (parameters.sub_steps + 1.) / parameters.sub_steps;
-    const auto   mean_velocity = [&](const std::size_t i) {
-      return tau > 0 ? filtered_velocity[s.id[i]] : dem::Vec2{};
-    };
+    const bool   ballistic =
+      tau <= 0 && parameters.grain_motion == GrainMotion::ballistic;
+    const double    dem_step = system.time_step();
+    const dem::Vec2 gravity  = system.parameters().gravity;
     for (unsigned int f = 0; f < 4; ++f)
       {
         const dem::Wall &w = wall(system, f);
@@ -336,10 +339,29 @@ namespace coupling
                           to_vec(pl.reference_positions[node]));
                 v += N * window_velocity[f][node];
               }
-            // The face moves on by a window at its mean velocity (with the
-            // velocity prediction: the grain at its filtered velocity).
-            const dem::Vec2 reference_motion =
-              window * (tau > 0 ? mean_velocity(i) : v);
+            // The reference moves on by a window: at the face's mean
+            // velocity (GrainMotion::stationary), at the grain's filtered
+            // velocity, or along n as the grain does ballistically.
+            dem::Vec2 reference_motion =
+              window * (tau > 0 ? filtered_velocity[s.id[i]] : v);
+            if (ballistic)
+              {
+                // From the mean position over the last window's sub-step
+                // ends to that over this window's, at constant acceleration
+                // a: T (v + a Δt_DEM / 2) (exact for m = 1, velocity
+                // Verlet). The force may fall by at most f_n: with
+                // k (n·Δx) > f_n the grain leaves the face.
+                const dem::Vec2 acceleration =
+                  s.inv_mass[i] * dem::Vec2{s.fx[i], s.fy[i]} + gravity;
+                const double f_n = -dem::dot(n, c.force);
+                const double approach =
+                  std::min(window * dem::dot(n,
+                                             s.velocity(i) +
+                                               0.5 * dem_step * acceleration),
+                           f_n / k);
+                reference_motion +=
+                  (approach - dem::dot(n, reference_motion)) * n;
+              }
             frame.add_point_spring(frame_faces[f],
                                    c.segment,
                                    c.t,

@@ -210,7 +210,8 @@ namespace
 // (x = 10.3 mm: segment 10 at t = 0.3).
 TEST(CoupledDynamics, RestitutionOnStiffPlatenMatchesRigidWall)
 {
-  // The brief's 2 %; measured −0.15 % (the platen's remaining compliance).
+  // The brief's 2 %; measured −0.41 % (the platen's remaining compliance;
+  // −0.15 % with GrainMotion::stationary).
   EXPECT_NEAR(stiff_platen_restitution_ratio(0.0103), 1., 0.02);
 }
 
@@ -220,7 +221,8 @@ TEST(CoupledDynamics, RestitutionOnStiffPlatenMatchesRigidWall)
 // between segments 9 and 10): the platen sags by ~1e-10 m under the disk,
 // and the two segments at the vertex share the contact
 // (dem::System::wall_geometry) instead of pressing it twice (measured
-// ratio − 1 = −0.2 %; 23 % when the vertex counted the contact twice).
+// ratio − 1 = −0.54 %, −0.2 % with GrainMotion::stationary; 23 % when the
+// vertex counted the contact twice).
 TEST(CoupledDynamics, RestitutionOnStiffPlatenAtSupportPoint)
 {
   EXPECT_NEAR(stiff_platen_restitution_ratio(0.01), 1., 0.02);
@@ -376,7 +378,7 @@ TEST(CoupledDynamics, EnergyConservedByTheExplicitScheme)
 
 
 // The implicit contact springs (the default coupling, needed for the light
-// membrane) without sub-stepping: drift below 1 % (measured 0.63 %).
+// membrane) without sub-stepping: drift below 1 % (measured 0.70 %).
 TEST(CoupledDynamics, EnergyConservedByTheImplicitSchemeWithoutSubSteps)
 {
   coupling::CouplingParameters c = coupling_parameters();
@@ -387,16 +389,23 @@ TEST(CoupledDynamics, EnergyConservedByTheImplicitSchemeWithoutSubSteps)
 }
 
 
-// KNOWN FAILURE, disabled: the default coupling (m = 4, implicit contact
-// springs) loses 2.3 % of the energy over 1e5 steps of these impacts (m = 2:
-// 1.6 %; m = 4 without implicit springs: 2.4 %, so it is the sub-stepping;
-// 6.1 % while the springs held the face at its previous window's mean
-// position; with the grain-velocity prediction it gains 18 %). Run with
-// --gtest_also_run_disabled_tests.
-TEST(CoupledDynamics, DISABLED_EnergyConservedByTheDefaultScheme)
+// The default coupling: m = 4, implicit contact springs that predict the
+// grains' ballistic approach. Drift below 1 % (measured 0.28 %). With the
+// grains taken to stand still (GrainMotion::stationary) the same run loses
+// 2.3 %: the frame then feels each grain's approach and departure a window
+// late. The test asks the default to be at least three times better, so
+// that it fails if the prediction stops taking effect.
+TEST(CoupledDynamics, EnergyConservedByTheDefaultScheme)
 {
-  const EnergyDrift drift = energy_drift(coupling_parameters());
-  EXPECT_LT(drift.coupled, 1e-2);
+  coupling::CouplingParameters c = coupling_parameters();
+  ASSERT_EQ(c.sub_steps, 4u);
+  ASSERT_TRUE(c.grain_motion == coupling::GrainMotion::ballistic);
+  const EnergyDrift ballistic = energy_drift(c);
+  EXPECT_LT(ballistic.coupled, 1e-2);
+
+  c.grain_motion               = coupling::GrainMotion::stationary;
+  const EnergyDrift stationary = energy_drift(c);
+  EXPECT_GT(stationary.coupled, 3. * ballistic.coupled);
 }
 
 

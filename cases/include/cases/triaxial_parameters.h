@@ -113,6 +113,9 @@ namespace cases
     double platen_grading = 2;
     /// DEM steps per FE step m; 0 means the default of the coupler.
     unsigned sub_steps = 0;
+    /// The contact springs predict the grains' ballistic approach
+    /// (coupling::GrainMotion::ballistic); false: stationary.
+    bool ballistic_grains = true;
   };
 
   /// Everything `demfem run`, `sweep` and `compare` read.

@@ -24,6 +24,20 @@ namespace coupling
      fem::FrameFace::left,
      fem::FrameFace::right}};
 
+  /// What the implicit contact springs (CouplingParameters::
+  /// implicit_contacts) assume the grain in a face contact does over the
+  /// next window.
+  enum class GrainMotion
+  {
+    /// It keeps its distance to the face's extrapolated motion: only the
+    /// face's departure from that extrapolation changes the force.
+    stationary,
+    /// It moves ballistically, at its velocity and acceleration at the
+    /// window start, and the predicted change may at most unload the
+    /// contact (never pull the face).
+    ballistic
+  };
+
   /// How the elastic frame is coupled to the grains (DESIGN.md §2.8).
   struct CouplingParameters
   {
@@ -50,11 +64,19 @@ namespace coupling
      * window's mean contact force plus its linear change with the face's
      * departure from its motion extrapolated over the window. Without it
      * the scheme is the plain explicit staggering, which is unstable for
-     * the light membrane at m = 4. Energy of a bouncing gas over 1e5 steps
-     * (tests/coupling/test_coupled_dynamics.cc): 0.6 % with m = 1, 1.6 %
-     * with m = 2, 2.3 % with m = 4.
+     * the light membrane at m = 4. See grain_motion for the motion the
+     * springs predict.
      */
     bool implicit_contacts = true;
+    /**
+     * The grain motion the contact springs predict (unless
+     * grain_velocity_filter_time > 0). Largest energy drift of a bouncing
+     * gas over 1e5 steps (tests/coupling/test_coupled_dynamics.cc), for
+     * m = 1, 2, 4, 8: ballistic 0.70, 0.62, 0.28, 2.7 %; stationary 0.63,
+     * 1.6, 2.3, 5.4 % (a loss: the FE feels the grain's own approach and
+     * departure a window late).
+     */
+    GrainMotion grain_motion = GrainMotion::ballistic;
     /**
      * How a contact force is shared among the face nodes. `segment`
      * (default): 1 − t and t on the end points of the contact's segment,
@@ -68,12 +90,13 @@ namespace coupling
       fem::PointInterpolation::segment;
     /// Time constant (s) of the low-pass filter on the grains' velocity
     /// with which implicit_contacts predicts their motion over a window;
-    /// 0 (default): the grains are taken to stand still. The prediction
+    /// 0 (default): grain_motion decides. The prediction
     /// (e.g. 2e-4 s) replaces the face's own extrapolated motion as the
     /// springs' reference and makes the frame follow impacting grains as
     /// if they were infinitely heavy: the grains-plus-frame energy then
     /// grows by 18 % over 1e5 steps of a bouncing gas (1e-6 s: 13 %), against
-    /// a 2.3 % loss without it (tests/coupling/test_coupled_dynamics.cc).
+    /// a 2.3 % loss with GrainMotion::stationary and 0.28 % with
+    /// GrainMotion::ballistic (tests/coupling/test_coupled_dynamics.cc).
     double grain_velocity_filter_time = 0;
   };
 
