@@ -195,6 +195,7 @@ namespace fem
       double                    reference_displacement = 0.;
       double                    reference_velocity     = 0.;
       double                    position_weight        = 1.;
+      unsigned int              polyline               = 0;
     };
 
     struct Polyline
@@ -264,6 +265,13 @@ namespace fem
                        const double           c5,
                        const LA::MPI::Vector *shift        = nullptr,
                        const double           shift_factor = 0.);
+    /// Replace spring_y = Wᵀ x₀ by y = G⁻¹ Wᵀ x₀ (see solve_with_springs).
+    void
+    solve_woodbury_directly(const std::vector<double> &kappa);
+    void
+    solve_woodbury_iteratively(const std::vector<double> &kappa);
+    /// Up to this many springs the Woodbury matrix is factorised whole.
+    static constexpr unsigned int direct_woodbury_limit = 64;
     /// M with the rows of the prescribed DOFs replaced by I, factorised:
     /// solves M x = b with x = 0 there (b must vanish there).
     struct MassSolver
@@ -343,11 +351,23 @@ namespace fem
     std::vector<PointSpring>                        springs;
     /// Work vectors of the Woodbury update.
     std::vector<double> spring_beta, spring_y, woodbury;
-    /// The interface DOFs the springs touch (ascending), the position of
-    /// each among them, the compliance S between them and S W.
-    std::vector<unsigned int> touched_dofs, touched_position;
+    /// H = S on the interface DOFs the springs touch, kept from window to
+    /// window: slot_dofs[a] is the interface DOF of row and column a of
+    /// touched_compliance, slot_position[k] the slot of interface DOF k (or
+    /// −1), n_touched the number of DOFs the current springs touch;
+    /// spring_compliance is E = H W.
+    std::vector<unsigned int> slot_dofs;
+    std::vector<int>          slot_position;
+    unsigned int              n_touched = 0;
+    std::vector<unsigned int> touched_scratch;
     Eigen::MatrixXd           touched_compliance, spring_compliance;
-    LA::MPI::Vector           correction;
+    void
+    update_touched_compliance();
+    /// The springs of each polyline and their blocks of the Woodbury
+    /// matrix, factorised (the preconditioner of solve_woodbury_iteratively).
+    std::vector<std::vector<unsigned int>>   polyline_springs;
+    std::vector<Eigen::LLT<Eigen::MatrixXd>> polyline_woodbury;
+    LA::MPI::Vector                          correction;
 
     std::vector<DirichletGroup> dirichlet_groups;
     /// Locally owned constrained DOFs and the group that prescribes each.
@@ -1007,7 +1027,20 @@ namespace fem
         for (unsigned int i = 0; i < n; ++i)
           interface_compliance[static_cast<std::size_t>(i) * n + j] = column[i];
       }
+    // A is symmetric, its inverse's columns are so at round-off only: make
+    // S exactly symmetric, so that H does not depend on which of S(i, j)
+    // and S(j, i) is read (the slots' order differs after a restart).
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int j = 0; j < i; ++j)
+        {
+          double &upper =
+            interface_compliance[static_cast<std::size_t>(j) * n + i];
+          double &lower =
+            interface_compliance[static_cast<std::size_t>(i) * n + j];
+          upper = lower = 0.5 * (upper + lower);
+        }
     compliance_valid = true;
+    slot_position.clear(); // H is gathered anew from the new S
   }
 
 
@@ -1042,7 +1075,6 @@ namespace fem
       }
     if (!compliance_valid)
       compute_interface_compliance();
-    const unsigned int n = interface_dofs.size();
 
     // w·u, w·v, w·a now; prescribed DOFs take no part.
     std::vector<double> values(3 * r, 0.);
@@ -1090,29 +1122,13 @@ namespace fem
       }
     sum_in_place(spring_y, mpi_communicator);
 
-    // G = K⁻¹ + Wᵀ S W (the same on every rank: S is replicated), its lower
-    // triangle, through the d interface DOFs the springs touch: H = S there
-    // (d × d, gathered once), E = H W (d × r), G = Wᵀ E. Then G y = Wᵀ x₀ by
-    // Cholesky (Eigen's blocked LLᵀ: G is dense, r × r).
-    touched_dofs.clear();
-    for (const PointSpring &s : springs)
-      for (const unsigned int k : s.interface)
-        touched_dofs.push_back(k);
-    std::sort(touched_dofs.begin(), touched_dofs.end());
-    touched_dofs.erase(std::unique(touched_dofs.begin(), touched_dofs.end()),
-                       touched_dofs.end());
-    const unsigned int d = touched_dofs.size();
-    touched_position.resize(n);
-    for (unsigned int a = 0; a < d; ++a)
-      touched_position[touched_dofs[a]] = a;
-    touched_compliance.resize(d, d);
-    for (unsigned int b = 0; b < d; ++b)
-      {
-        const double *row =
-          &interface_compliance[static_cast<std::size_t>(touched_dofs[b]) * n];
-        for (unsigned int a = 0; a < d; ++a)
-          touched_compliance(a, b) = row[touched_dofs[a]];
-      }
+    // G = K⁻¹ + Wᵀ S W (the same on every rank: S is replicated), through
+    // the interface DOFs the springs touch: H = S there (d × d, d slots
+    // kept from the last window), E = H W (d × r), G = Wᵀ E. Then G y =
+    // Wᵀ x₀, directly for a few springs, by block-preconditioned CG for
+    // many.
+    update_touched_compliance();
+    const unsigned int d = slot_dofs.size();
     spring_compliance.setZero(d, r);
     for (unsigned int c = 0; c < r; ++c)
       {
@@ -1120,31 +1136,12 @@ namespace fem
         for (unsigned int e = 0; e < sc.weight.size(); ++e)
           spring_compliance.col(c) +=
             sc.weight[e] *
-            touched_compliance.col(touched_position[sc.interface[e]]);
+            touched_compliance.col(slot_position[sc.interface[e]]).head(d);
       }
-    woodbury.resize(static_cast<std::size_t>(r) * r);
-    for (unsigned int j = 0; j < r; ++j)
-      {
-        const double *column = spring_compliance.col(j).data();
-        for (unsigned int i = j; i < r; ++i)
-          {
-            const PointSpring &si  = springs[i];
-            double             sum = 0.;
-            for (unsigned int e = 0; e < si.weight.size(); ++e)
-              sum += si.weight[e] * column[touched_position[si.interface[e]]];
-            woodbury[static_cast<std::size_t>(j) * r + i] = sum;
-          }
-        woodbury[static_cast<std::size_t>(j) * r + j] += 1. / kappa[j];
-      }
-    {
-      Eigen::Map<Eigen::MatrixXd>             g(woodbury.data(), r, r);
-      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> cholesky(g);
-      AssertThrow(cholesky.info() == Eigen::Success,
-                  ExcMessage("the Woodbury matrix of the point springs "
-                             "is not positive definite"));
-      Eigen::Map<Eigen::VectorXd> y(spring_y.data(), r);
-      cholesky.solveInPlace(y);
-    }
+    if (r <= direct_woodbury_limit)
+      solve_woodbury_directly(kappa);
+    else
+      solve_woodbury_iteratively(kappa);
 
     correction = 0.;
     double *w  = correction.begin();
@@ -1161,6 +1158,205 @@ namespace fem
       }
     solver->solve(scratch, correction);
     increment.add(-1., scratch);
+  }
+
+
+
+  // A DOF the springs touch for the first time takes the next slot, its row
+  // and column gathered from S (one row of S). When the slots outnumber the
+  // touched DOFs twice (contacts have moved on), they are rebuilt: S is
+  // dense, n × n, and gathering all of H every window would read most of
+  // it (7 MB for 1700 grains).
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::update_touched_compliance()
+  {
+    const unsigned int n = interface_dofs.size();
+    if (slot_position.size() != n)
+      {
+        slot_position.assign(n, -1);
+        slot_dofs.clear();
+      }
+    std::vector<unsigned int> &touched = touched_scratch;
+    touched.clear();
+    for (const PointSpring &s : springs)
+      for (const unsigned int k : s.interface)
+        touched.push_back(k);
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    n_touched = touched.size();
+
+    unsigned int n_new = 0;
+    for (const unsigned int k : touched)
+      n_new += slot_position[k] < 0;
+    const unsigned int first_new =
+      slot_dofs.size() + n_new > 2 * n_touched + 16 ? 0 : slot_dofs.size();
+    if (first_new == 0)
+      {
+        for (const unsigned int k : slot_dofs)
+          slot_position[k] = -1;
+        slot_dofs.clear();
+      }
+    for (const unsigned int k : touched)
+      if (slot_position[k] < 0)
+        {
+          slot_position[k] = slot_dofs.size();
+          slot_dofs.push_back(k);
+        }
+    const unsigned int d = slot_dofs.size();
+    if (touched_compliance.rows() < d)
+      {
+        const Eigen::Index capacity =
+          std::min<Eigen::Index>(n, std::max<Eigen::Index>(2 * d, 64));
+        touched_compliance.conservativeResize(capacity, capacity);
+      }
+    for (unsigned int a = first_new; a < d; ++a)
+      {
+        const double *row =
+          &interface_compliance[static_cast<std::size_t>(slot_dofs[a]) * n];
+        for (unsigned int b = 0; b <= a; ++b)
+          touched_compliance(a, b) = touched_compliance(b, a) =
+            row[slot_dofs[b]];
+      }
+  }
+
+
+
+  // G y = Wᵀ x₀ with G = K⁻¹ + Wᵀ S W formed and factorised whole (Eigen's
+  // blocked LLᵀ: r³/3 operations).
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::solve_woodbury_directly(
+    const std::vector<double> &kappa)
+  {
+    const unsigned int r = springs.size();
+    woodbury.resize(static_cast<std::size_t>(r) * r);
+    for (unsigned int j = 0; j < r; ++j)
+      {
+        const double *column = spring_compliance.col(j).data();
+        for (unsigned int i = j; i < r; ++i)
+          {
+            const PointSpring &si  = springs[i];
+            double             sum = 0.;
+            for (unsigned int e = 0; e < si.weight.size(); ++e)
+              sum += si.weight[e] * column[slot_position[si.interface[e]]];
+            woodbury[static_cast<std::size_t>(j) * r + i] = sum;
+          }
+        woodbury[static_cast<std::size_t>(j) * r + j] += 1. / kappa[j];
+      }
+    {
+      Eigen::Map<Eigen::MatrixXd>             g(woodbury.data(), r, r);
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> cholesky(g);
+      AssertThrow(cholesky.info() == Eigen::Success,
+                  ExcMessage("the Woodbury matrix of the point springs "
+                             "is not positive definite"));
+      Eigen::Map<Eigen::VectorXd> y(spring_y.data(), r);
+      cholesky.solveInPlace(y);
+    }
+  }
+
+
+
+  // The same system by conjugate gradients, preconditioned by G's diagonal
+  // blocks of the springs on one polyline (factorised by LLᵀ): the faces
+  // are coupled only through the body, weakly next to the contact
+  // compliance. A product with G is one with E = S W (d × r). Converged
+  // to 10⁻¹³ of the right-hand side; G is SPD, so CG converges, and it
+  // falls back to the direct solve if it has not within 100 iterations.
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::solve_woodbury_iteratively(
+    const std::vector<double> &kappa)
+  {
+    const unsigned int r = springs.size();
+    polyline_springs.assign(polylines.size(), {});
+    for (unsigned int c = 0; c < r; ++c)
+      polyline_springs[springs[c].polyline].push_back(c);
+    polyline_woodbury.resize(polylines.size());
+    for (unsigned int p = 0; p < polylines.size(); ++p)
+      {
+        const std::vector<unsigned int> &group = polyline_springs[p];
+        const unsigned int               n     = group.size();
+        if (n == 0)
+          continue;
+        Eigen::MatrixXd block(n, n);
+        for (unsigned int j = 0; j < n; ++j)
+          {
+            const double *column = spring_compliance.col(group[j]).data();
+            for (unsigned int i = j; i < n; ++i)
+              {
+                const PointSpring &si  = springs[group[i]];
+                double             sum = 0.;
+                for (unsigned int e = 0; e < si.weight.size(); ++e)
+                  sum += si.weight[e] * column[slot_position[si.interface[e]]];
+                block(i, j) = sum;
+              }
+            block(j, j) += 1. / kappa[group[j]];
+          }
+        polyline_woodbury[p].compute(block);
+        AssertThrow(polyline_woodbury[p].info() == Eigen::Success,
+                    ExcMessage("a block of the Woodbury matrix of the point "
+                               "springs is not positive definite"));
+      }
+
+    const Eigen::Map<const Eigen::VectorXd> rhs(spring_y.data(), r);
+    Eigen::VectorXd                         y = Eigen::VectorXd::Zero(r);
+    Eigen::VectorXd residual = rhs, z(r), direction(r), g_direction(r);
+    Eigen::VectorXd compliance_product;
+    const auto apply_g = [&](const Eigen::VectorXd &v, Eigen::VectorXd &out) {
+      // Column by column, so that each entry is the same sum whatever the
+      // slots' order (checkpoints rebuild them in another).
+      compliance_product.setZero(spring_compliance.rows());
+      for (unsigned int c = 0; c < r; ++c)
+        compliance_product += v[c] * spring_compliance.col(c);
+      for (unsigned int c = 0; c < r; ++c)
+        {
+          const PointSpring &s   = springs[c];
+          double             sum = v[c] / kappa[c];
+          for (unsigned int e = 0; e < s.weight.size(); ++e)
+            sum +=
+              s.weight[e] * compliance_product[slot_position[s.interface[e]]];
+          out[c] = sum;
+        }
+    };
+    const auto precondition = [&](const Eigen::VectorXd &v,
+                                  Eigen::VectorXd       &out) {
+      for (unsigned int p = 0; p < polylines.size(); ++p)
+        {
+          const std::vector<unsigned int> &group = polyline_springs[p];
+          if (group.empty())
+            continue;
+          Eigen::VectorXd part(group.size());
+          for (unsigned int i = 0; i < group.size(); ++i)
+            part[i] = v[group[i]];
+          polyline_woodbury[p].solveInPlace(part);
+          for (unsigned int i = 0; i < group.size(); ++i)
+            out[group[i]] = part[i];
+        }
+    };
+    const double tolerance = 1e-13 * rhs.norm();
+    precondition(residual, z);
+    direction        = z;
+    double rho       = residual.dot(z);
+    bool   converged = residual.norm() <= tolerance;
+    for (unsigned int k = 0; k < 100 && !converged; ++k)
+      {
+        apply_g(direction, g_direction);
+        const double alpha = rho / direction.dot(g_direction);
+        y += alpha * direction;
+        residual -= alpha * g_direction;
+        converged = residual.norm() <= tolerance;
+        precondition(residual, z);
+        const double rho_next = residual.dot(z);
+        direction             = z + (rho_next / rho) * direction;
+        rho                   = rho_next;
+      }
+    if (!converged)
+      {
+        solve_woodbury_directly(kappa);
+        return;
+      }
+    std::copy(y.data(), y.data() + r, spring_y.begin());
   }
 
 
@@ -1682,6 +1878,7 @@ namespace fem
     spring.reference_displacement = reference_displacement;
     spring.reference_velocity     = reference_velocity;
     spring.position_weight        = position_weight;
+    spring.polyline               = polyline;
     impl->springs.push_back(std::move(spring));
   }
 

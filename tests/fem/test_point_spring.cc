@@ -44,61 +44,14 @@ namespace
     double force_scale   = 0;
   };
 
-  /**
-   * A steel frame (platens and membranes: the top platen is then well
-   * supported, so the static balance holds to ~1e-10; see
-   * test_point_load.cc) with @p n_springs springs at random points of the
-   * four inner faces, random directions, stiffnesses within a decade of
-   * @p stiffness_scale (steel, a 4 mm element: E h ~ 1e9 N/m per m of
-   * depth, so 1e8–1e9 change the solution by O(1)), reference
-   * displacements of ~1 µm. One step; then the law of every spring from the new
-   * state.
-   */
+  /// The law of every spring from the frame's state after a step, and the
+  /// resultant and (statics) the supports' balance.
   Check
-  check_springs(const fem::TimeIntegration integration,
-                const unsigned int         n_springs,
-                const double               stiffness_scale)
+  check_step(const fem::ElasticFrame   &frame,
+             const std::vector<Spring> &springs,
+             const bool                 dynamic,
+             const double               dt)
   {
-    fem::FrameParameters prm;
-    prm.max_inner_element_length = 0.004;
-    prm.membrane                 = {2e11, 0.3, 7850.};
-    prm.integration              = integration;
-    prm.initial_top_control      = fem::TopControl::displacement;
-    fem::ElasticFrame frame(prm, MPI_COMM_SELF);
-    const bool        dynamic = integration == fem::TimeIntegration::newmark;
-    const double      dt      = dynamic ? 1e-5 : 1.;
-
-    std::mt19937                           rng(7);
-    std::uniform_real_distribution<double> unit(0., 1.);
-    std::vector<Spring>                    springs;
-    for (unsigned int c = 0; c < n_springs; ++c)
-      {
-        Spring             s;
-        const unsigned int n_segments =
-          frame.inner_face_polyline(faces[c % 4]).n_segments();
-        s.face = faces[c % 4];
-        s.segment =
-          std::min<unsigned int>(unit(rng) * n_segments, n_segments - 1);
-        s.t                = unit(rng);
-        const double angle = 2. * M_PI * unit(rng);
-        s.n                = {{std::cos(angle), std::sin(angle)}};
-        s.stiffness = stiffness_scale * std::pow(10., 2. * unit(rng) - 1.);
-        s.damping   = dynamic ? 1e-5 * s.stiffness * unit(rng) : 0.;
-        s.reference_displacement = 1e-6 * (2. * unit(rng) - 1.);
-        s.reference_velocity     = dynamic ? 1e-2 * (2. * unit(rng) - 1.) : 0.;
-        frame.add_point_spring(s.face,
-                               s.segment,
-                               s.t,
-                               s.n,
-                               s.stiffness,
-                               s.damping,
-                               s.reference_displacement,
-                               s.reference_velocity,
-                               fem::PointInterpolation::segment);
-        springs.push_back(s);
-      }
-    frame.advance(dt);
-
     // The law from the new state (segment interpolation: 1 − t and t on
     // the segment's end points), and its resultant about the origin with
     // the reference points, as the frame reports it.
@@ -121,7 +74,8 @@ namespace
                 x[d] += N * p.reference_positions[a][d];
               }
           }
-        // Quasi-statics: the velocity of the step is Δu/Δt (u_0 = 0).
+        // Quasi-statics: the velocity of the step is Δu/Δt (u_0 = 0; the
+        // quasi-static springs have no dashpots after the first step).
         if (!dynamic)
           nv = nu / dt;
         const double magnitude =
@@ -150,6 +104,84 @@ namespace
                                          bottom[1] + top[1] + force[1]) /
                               check.force_scale;
       }
+    return check;
+  }
+
+
+  /**
+   * A steel frame (platens and membranes: the top platen is then well
+   * supported, so the static balance holds to ~1e-10; see
+   * test_point_load.cc) with @p n_springs springs at random points of the
+   * four inner faces, random directions, stiffnesses within a decade of
+   * @p stiffness_scale (steel, a 4 mm element: E h ~ 1e9 N/m per m of
+   * depth, so 1e8–1e9 change the solution by O(1)), reference
+   * displacements of ~1 µm. One step; then the law of every spring from the new
+   * state. With @p n_steps > 1 the steps repeat, each with the even springs
+   * of the last and new odd ones (as grain contacts come and go), and the
+   * errors are the largest over the steps.
+   */
+  Check
+  check_springs(const fem::TimeIntegration integration,
+                const unsigned int         n_springs,
+                const double               stiffness_scale,
+                const unsigned int         n_steps = 1)
+  {
+    fem::FrameParameters prm;
+    prm.max_inner_element_length = 0.004;
+    prm.membrane                 = {2e11, 0.3, 7850.};
+    prm.integration              = integration;
+    prm.initial_top_control      = fem::TopControl::displacement;
+    fem::ElasticFrame frame(prm, MPI_COMM_SELF);
+    const bool        dynamic = integration == fem::TimeIntegration::newmark;
+    const double      dt      = dynamic ? 1e-5 : 1.;
+
+    std::mt19937                           rng(7);
+    std::uniform_real_distribution<double> unit(0., 1.);
+    const auto                             draw = [&](const unsigned int c) {
+      Spring             s;
+      const unsigned int n_segments =
+        frame.inner_face_polyline(faces[c % 4]).n_segments();
+      s.face = faces[c % 4];
+      s.segment =
+        std::min<unsigned int>(unit(rng) * n_segments, n_segments - 1);
+      s.t                = unit(rng);
+      const double angle = 2. * M_PI * unit(rng);
+      s.n = {{std::cos(angle), std::sin(angle)}};
+      s.stiffness = stiffness_scale * std::pow(10., 2. * unit(rng) - 1.);
+      s.damping = dynamic ? 1e-5 * s.stiffness * unit(rng) : 0.;
+      s.reference_displacement = 1e-6 * (2. * unit(rng) - 1.);
+      s.reference_velocity = dynamic ? 1e-2 * (2. * unit(rng) - 1.) : 0.;
+      return s;
+    };
+    std::vector<Spring> springs(n_springs);
+    Check               check;
+    for (unsigned int step = 0; step < n_steps; ++step)
+      {
+        frame.clear_point_springs();
+        for (unsigned int c = 0; c < n_springs; ++c)
+          {
+            if (step == 0 || c % 2 == 1)
+              springs[c] = draw(c);
+            const Spring &s = springs[c];
+            frame.add_point_spring(s.face,
+                                   s.segment,
+                                   s.t,
+                                   s.n,
+                                   s.stiffness,
+                                   s.damping,
+                                   s.reference_displacement,
+                                   s.reference_velocity,
+                                   fem::PointInterpolation::segment);
+          }
+        frame.advance(dt);
+        const Check step_check = check_step(frame, springs, dynamic, dt);
+        check.force_scale      = step_check.force_scale;
+        check.force_error = std::max(check.force_error, step_check.force_error);
+        check.moment_error =
+          std::max(check.moment_error, step_check.moment_error);
+        check.balance_error =
+          std::max(check.balance_error, step_check.balance_error);
+      }
     std::cout << (dynamic ? "Newmark" : "quasi-static") << ", " << n_springs
               << " springs: |ΣF| = " << check.force_scale
               << " N/m, force error " << check.force_error << ", moment error "
@@ -169,6 +201,22 @@ TEST(PointSpring, NewmarkStateFollowsEverySpringLaw)
   for (const unsigned int n : {1u, 8u, 120u})
     {
       const Check c = check_springs(fem::TimeIntegration::newmark, n, 1e9);
+      EXPECT_LT(c.force_error, 1e-9);
+      EXPECT_LT(c.moment_error, 1e-9);
+    }
+}
+
+// Twenty Newmark steps in which half the springs stay and half move to
+// new random points every step, as grain contacts come and go: with 8
+// springs G is factorised whole; with 120 it is solved by CG, and the
+// interface DOFs the springs touch keep their rows of the compliance from
+// step to step, new ones added and all rebuilt when most are stale.
+// Measured: as one step (the same tolerance).
+TEST(PointSpring, NewmarkSpringsComingAndGoing)
+{
+  for (const unsigned int n : {8u, 120u})
+    {
+      const Check c = check_springs(fem::TimeIntegration::newmark, n, 1e9, 20);
       EXPECT_LT(c.force_error, 1e-9);
       EXPECT_LT(c.moment_error, 1e-9);
     }
