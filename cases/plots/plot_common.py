@@ -242,6 +242,18 @@ def shear_strain_range(gamma):
     return np.logspace(math.log10(low) - 1, math.log10(high) + 1, 200)
 
 
+def floor_at_zero(ax, x=True):
+    """Axes from 0 up to everything drawn on them so far. ax.set_ylim alone
+    would also freeze the top at the first data set's, and a second set
+    drawn on the same axes (a comparison) would be cut off."""
+    ax.autoscale(enable=True)
+    ax.relim()
+    ax.autoscale_view()
+    if x:
+        ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+
+
 def draw_backbone(ax, backbone, model, colour="C0", label=None):
     """Loop tips (ε_a, σ_a) and the fitted hyperbola, strain in %, stress in
     kPa."""
@@ -269,8 +281,7 @@ def draw_backbone(ax, backbone, model, colour="C0", label=None):
     )
     ax.set_xlabel("axial strain amplitude $\\varepsilon_a$ (%)")
     ax.set_ylabel("deviator stress amplitude $\\sigma_a$ (kPa)")
-    ax.set_xlim(left=0)
-    ax.set_ylim(bottom=0)
+    floor_at_zero(ax)
     ax.grid(True, alpha=0.3)
 
 
@@ -294,7 +305,9 @@ def draw_modulus_reduction(ax, backbone, model, colour="C0", label=None):
     )
     ax.set_xlabel("shear strain amplitude $\\gamma_a$ (%)")
     ax.set_ylabel("$G/G_{max}$")
-    ax.set_ylim(0, 1.05)
+    # Small-strain loops can lie above the fitted G_max: keep them in view.
+    floor_at_zero(ax, x=False)
+    ax.set_ylim(top=max(1.05, ax.get_ylim()[1]))
     ax.grid(True, which="both", alpha=0.3)
 
 
@@ -321,5 +334,5 @@ def draw_damping(ax, backbone, model, colour="C0", label=None):
     )
     ax.set_xlabel("shear strain amplitude $\\gamma_a$ (%)")
     ax.set_ylabel("damping ratio $D$ (%)")
-    ax.set_ylim(bottom=0)
+    floor_at_zero(ax, x=False)
     ax.grid(True, which="both", alpha=0.3)

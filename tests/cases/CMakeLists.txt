@@ -6,6 +6,11 @@ add_test(NAME ReadmeParameterReference
           --check ${PROJECT_BINARY_DIR})
 set_tests_properties(ReadmeParameterReference PROPERTIES LABELS case)
 
+# The backbone, G/G_max and D plots keep every point of two sweeps in view.
+add_test(NAME PlotLimitsKeepEveryPoint
+  COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_limits.py)
+set_tests_properties(PlotLimitsKeepEveryPoint PROPERTIES LABELS case)
+
 # A sweep on 2 MPI ranks gives the serial sweep's results bitwise.
 add_test(NAME MpiSweepMatchesSerial
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh $<TARGET_FILE:demfem>
