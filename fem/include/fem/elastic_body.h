@@ -218,7 +218,9 @@ namespace fem
      * They do not change the factorised matrix: advance() applies them by
      * the Woodbury formula with the dense compliance A⁻¹ restricted to the
      * polyline DOFs (computed once per factorisation, one solve per DOF)
-     * and a second solve per step. Every rank makes the same calls.
+     * and a second solve per step; the springs' r × r system is factorised
+     * up to 64 springs and solved by CG, preconditioned by its blocks of one
+     * polyline each, above. Every rank makes the same calls.
      * (DESIGN.md §2.8: the grain contacts' stiffness and damping in the FE
      * step of the coupling.)
      */
