@@ -346,21 +346,22 @@ namespace coupling
               window * (tau > 0 ? filtered_velocity[s.id[i]] : v);
             if (ballistic)
               {
-                // From the mean position over the last window's sub-step
-                // ends to that over this window's, at constant acceleration
-                // a: T (v + a Δt_DEM / 2) (exact for m = 1, velocity
-                // Verlet). The force may fall by at most f_n: with
-                // k (n·Δx) > f_n the grain leaves the face.
+                // The grain's motion along n (away from the face) from its
+                // mean position over the last window's sub-step ends to
+                // that over this window's, at constant acceleration a:
+                // T (v + a Δt_DEM / 2) (exact for m = 1, velocity Verlet).
+                // It counts up to f_n / k: the force may fall by at most
+                // f_n, beyond that the grain has left the face.
                 const dem::Vec2 acceleration =
                   s.inv_mass[i] * dem::Vec2{s.fx[i], s.fy[i]} + gravity;
                 const double f_n = -dem::dot(n, c.force);
-                const double approach =
+                const double departure =
                   std::min(window * dem::dot(n,
                                              s.velocity(i) +
                                                0.5 * dem_step * acceleration),
                            f_n / k);
                 reference_motion +=
-                  (approach - dem::dot(n, reference_motion)) * n;
+                  (departure - dem::dot(n, reference_motion)) * n;
               }
             frame.add_point_spring(frame_faces[f],
                                    c.segment,

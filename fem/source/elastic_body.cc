@@ -354,11 +354,9 @@ namespace fem
     /// H = S on the interface DOFs the springs touch, kept from window to
     /// window: slot_dofs[a] is the interface DOF of row and column a of
     /// touched_compliance, slot_position[k] the slot of interface DOF k (or
-    /// −1), n_touched the number of DOFs the current springs touch;
-    /// spring_compliance is E = H W.
+    /// −1); spring_compliance is E = H W.
     std::vector<unsigned int> slot_dofs;
     std::vector<int>          slot_position;
-    unsigned int              n_touched = 0;
     std::vector<unsigned int> touched_scratch;
     Eigen::MatrixXd           touched_compliance, spring_compliance;
     void
@@ -1184,7 +1182,7 @@ namespace fem
         touched.push_back(k);
     std::sort(touched.begin(), touched.end());
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    n_touched = touched.size();
+    const unsigned int n_touched = touched.size();
 
     unsigned int n_new = 0;
     for (const unsigned int k : touched)
