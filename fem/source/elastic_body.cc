@@ -26,6 +26,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include <Amesos.h>
+#include <Amesos_BaseSolver.h>
+#include <Epetra_LinearProblem.h>
 #include <boost/container/small_vector.hpp>
 
 #include <algorithm>
@@ -150,6 +153,49 @@ namespace fem
 
     private:
       const ElasticBodyParameters &parameters;
+    };
+
+    /**
+     * A x = b by Amesos_Klu, given Aᵀ: Amesos factorises a row-major
+     * matrix as KLU's column-major one, that is its transpose, and would
+     * solve with KLU's transposed substitutions (a dot product per row,
+     * one dependent addition after another); solving with the transpose of
+     * Aᵀ runs the plain ones (38 against 46 µs a solve on the coupled
+     * case's frame, tests/bench/README.md).
+     */
+    class TransposedDirectSolver
+    {
+    public:
+      void
+      initialize(const LA::MPI::SparseMatrix &transposed)
+      {
+        // Amesos keeps the operator non-const; it only reads it.
+        problem.SetOperator(
+          const_cast<Epetra_CrsMatrix *>(&transposed.trilinos_matrix()));
+        Amesos factory;
+        solver.reset(factory.Create("Amesos_Klu", problem));
+        AssertThrow(solver != nullptr, ExcMessage("Amesos_Klu is missing"));
+        AssertThrow(solver->SetUseTranspose(true) == 0 &&
+                      solver->SymbolicFactorization() == 0 &&
+                      solver->NumericFactorization() == 0,
+                    ExcMessage("the factorisation of the effective matrix "
+                               "failed (is it singular?)"));
+      }
+
+      void
+      solve(LA::MPI::Vector &x, const LA::MPI::Vector &b)
+      {
+        problem.SetLHS(&x.trilinos_vector());
+        problem.SetRHS(const_cast<Epetra_MultiVector *>(
+          static_cast<const Epetra_MultiVector *>(&b.trilinos_vector())));
+        AssertThrow(solver->Solve() == 0,
+                    ExcMessage("the direct solve of the effective matrix "
+                               "failed"));
+      }
+
+    private:
+      Epetra_LinearProblem               problem;
+      std::unique_ptr<Amesos_BaseSolver> solver;
     };
   } // namespace
 
@@ -376,10 +422,9 @@ namespace fem
     double                    factorized_dt       = 0.;
     double                    diagonal_scale      = 1.;
     /// A = c_k K + c_m M before the prescribed rows are replaced.
-    double        effective_stiffness_factor = 1., effective_mass_factor = 0.;
-    unsigned int  n_factorizations = 0;
-    SolverControl solver_control;
-    std::unique_ptr<TrilinosWrappers::SolverDirect> solver;
+    double       effective_stiffness_factor = 1., effective_mass_factor = 0.;
+    unsigned int n_factorizations = 0;
+    std::unique_ptr<TransposedDirectSolver> solver;
 
     std::vector<Polyline>     polylines;
     std::vector<BoundaryMean> boundary_means;
@@ -804,7 +849,8 @@ namespace fem
   // @sect4{The effective matrix}
 
   // A = (1 + c1 α_K) K + (c0 + c1 α_M) M with the rows of the prescribed DOFs
-  // replaced by d·I (d = mean diagonal there), factorised with Amesos_Klu.
+  // replaced by d·I (d = mean diagonal there), factorised with Amesos_Klu
+  // (given as Aᵀ, see TransposedDirectSolver).
   template <int dim>
   void
   ElasticBody<dim>::Impl::factorize(const double dt)
@@ -836,9 +882,22 @@ namespace fem
       Utilities::MPI::sum(static_cast<double>(rows.size()), mpi_communicator);
     diagonal_sum   = Utilities::MPI::sum(diagonal_sum, mpi_communicator);
     diagonal_scale = n_rows > 0 ? diagonal_sum / n_rows : 1.;
-    effective_matrix.clear_rows(rows, diagonal_scale);
+    // The solver takes Aᵀ: A is symmetric but for its replaced rows, so Aᵀ
+    // is the matrix with the columns of the prescribed DOFs replaced.
+    std::vector<char> prescribed(dof_handler.n_dofs(), 0);
+    for (const std::vector<types::global_dof_index> &part :
+         Utilities::MPI::all_gather(mpi_communicator, rows))
+      for (const types::global_dof_index k : part)
+        prescribed[k] = 1;
+    for (const types::global_dof_index row : locally_owned_dofs)
+      for (auto entry = effective_matrix.begin(row);
+           entry != effective_matrix.end(row);
+           ++entry)
+        if (prescribed[entry->column()])
+          entry->value() = entry->column() == row ? diagonal_scale : 0.;
+    effective_matrix.compress(VectorOperation::insert);
 
-    solver = std::make_unique<TrilinosWrappers::SolverDirect>(solver_control);
+    solver = std::make_unique<TransposedDirectSolver>();
     solver->initialize(effective_matrix);
     factorized_dt       = dt;
     needs_factorization = false;
