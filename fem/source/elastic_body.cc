@@ -411,7 +411,25 @@ namespace fem
     /// matrix, factorised (the preconditioner of solve_woodbury_iteratively).
     std::vector<std::vector<unsigned int>>   polyline_springs;
     std::vector<Eigen::LLT<Eigen::MatrixXd>> polyline_woodbury;
-    LA::MPI::Vector                          correction;
+    /// Work space of solve_woodbury_iteratively (kept: no allocation per
+    /// window once the sizes have settled).
+    Eigen::MatrixXd woodbury_block;
+    Eigen::VectorXd cg_solution, cg_residual, cg_preconditioned, cg_direction,
+      cg_product, compliance_product, polyline_part;
+    /// start + wᵀ x of a spring, x given on the slots of the touched DOFs
+    /// (a column of E = H W, or H W v).
+    double
+    spring_dot(const PointSpring &spring,
+               const double      *slot_values,
+               const double       start = 0.) const
+    {
+      double sum = start;
+      for (unsigned int e = 0; e < spring.weight.size(); ++e)
+        sum +=
+          spring.weight[e] * slot_values[slot_position[spring.interface[e]]];
+      return sum;
+    }
+    LA::MPI::Vector correction;
 
     std::vector<DirichletGroup> dirichlet_groups;
     /// Locally owned constrained DOFs and the group that prescribes each.
@@ -1292,13 +1310,8 @@ namespace fem
       {
         const double *column = spring_compliance.col(j).data();
         for (unsigned int i = j; i < r; ++i)
-          {
-            const PointSpring &si  = springs[i];
-            double             sum = 0.;
-            for (unsigned int e = 0; e < si.weight.size(); ++e)
-              sum += si.weight[e] * column[slot_position[si.interface[e]]];
-            woodbury[static_cast<std::size_t>(j) * r + i] = sum;
-          }
+          woodbury[static_cast<std::size_t>(j) * r + i] =
+            spring_dot(springs[i], column);
         woodbury[static_cast<std::size_t>(j) * r + j] += 1. / kappa[j];
       }
     {
@@ -1326,7 +1339,9 @@ namespace fem
     const std::vector<double> &kappa)
   {
     const unsigned int r = springs.size();
-    polyline_springs.assign(polylines.size(), {});
+    polyline_springs.resize(polylines.size());
+    for (std::vector<unsigned int> &group : polyline_springs)
+      group.clear();
     for (unsigned int c = 0; c < r; ++c)
       polyline_springs[springs[c].polyline].push_back(c);
     polyline_woodbury.resize(polylines.size());
@@ -1336,45 +1351,30 @@ namespace fem
         const unsigned int               n     = group.size();
         if (n == 0)
           continue;
-        Eigen::MatrixXd block(n, n);
+        woodbury_block.resize(n, n);
         for (unsigned int j = 0; j < n; ++j)
           {
             const double *column = spring_compliance.col(group[j]).data();
             for (unsigned int i = j; i < n; ++i)
-              {
-                const PointSpring &si  = springs[group[i]];
-                double             sum = 0.;
-                for (unsigned int e = 0; e < si.weight.size(); ++e)
-                  sum += si.weight[e] * column[slot_position[si.interface[e]]];
-                block(i, j) = sum;
-              }
-            block(j, j) += 1. / kappa[group[j]];
+              woodbury_block(i, j) = spring_dot(springs[group[i]], column);
+            woodbury_block(j, j) += 1. / kappa[group[j]];
           }
-        polyline_woodbury[p].compute(block);
+        polyline_woodbury[p].compute(woodbury_block);
         AssertThrow(polyline_woodbury[p].info() == Eigen::Success,
                     ExcMessage("a block of the Woodbury matrix of the point "
                                "springs is not positive definite"));
       }
 
-    const Eigen::Map<const Eigen::VectorXd> rhs(spring_y.data(), r);
-    Eigen::VectorXd                         y = Eigen::VectorXd::Zero(r);
-    Eigen::VectorXd residual = rhs, z(r), direction(r), g_direction(r);
-    Eigen::VectorXd compliance_product;
+    // G v = v/κ + Wᵀ E v, E v column by column, so that each entry is the
+    // same sum whatever the slots' order (checkpoints rebuild them in
+    // another).
     const auto apply_g = [&](const Eigen::VectorXd &v, Eigen::VectorXd &out) {
-      // Column by column, so that each entry is the same sum whatever the
-      // slots' order (checkpoints rebuild them in another).
       compliance_product.setZero(spring_compliance.rows());
       for (unsigned int c = 0; c < r; ++c)
         compliance_product += v[c] * spring_compliance.col(c);
       for (unsigned int c = 0; c < r; ++c)
-        {
-          const PointSpring &s   = springs[c];
-          double             sum = v[c] / kappa[c];
-          for (unsigned int e = 0; e < s.weight.size(); ++e)
-            sum +=
-              s.weight[e] * compliance_product[slot_position[s.interface[e]]];
-          out[c] = sum;
-        }
+        out[c] =
+          spring_dot(springs[c], compliance_product.data(), v[c] / kappa[c]);
     };
     const auto precondition = [&](const Eigen::VectorXd &v,
                                   Eigen::VectorXd       &out) {
@@ -1383,14 +1383,22 @@ namespace fem
           const std::vector<unsigned int> &group = polyline_springs[p];
           if (group.empty())
             continue;
-          Eigen::VectorXd part(group.size());
+          polyline_part.resize(group.size());
           for (unsigned int i = 0; i < group.size(); ++i)
-            part[i] = v[group[i]];
-          polyline_woodbury[p].solveInPlace(part);
+            polyline_part[i] = v[group[i]];
+          polyline_woodbury[p].solveInPlace(polyline_part);
           for (unsigned int i = 0; i < group.size(); ++i)
-            out[group[i]] = part[i];
+            out[group[i]] = polyline_part[i];
         }
     };
+    const Eigen::Map<const Eigen::VectorXd> rhs(spring_y.data(), r);
+    Eigen::VectorXd &y = cg_solution, &residual = cg_residual,
+                    &z = cg_preconditioned, &direction = cg_direction,
+                    &g_direction = cg_product;
+    y.setZero(r);
+    residual = rhs;
+    z.resize(r);
+    g_direction.resize(r);
     const double tolerance = 1e-13 * rhs.norm();
     precondition(residual, z);
     direction        = z;
