@@ -43,6 +43,7 @@ namespace cases
     frame.rayleigh_stiffness  = f.rayleigh_stiffness;
     frame.integration         = fem::TimeIntegration::newmark;
     frame.initial_top_control = fem::TopControl::load;
+    frame.overlap_solves      = f.overlap_solves;
 
     coupling::CouplingParameters c;
     if (f.sub_steps > 0)

@@ -184,6 +184,17 @@ namespace cases
                         "the frame feels its approach without a lag) or "
                         "stationary (the earlier scheme, which loses more "
                         "energy with sub-steps).");
+      prm.declare_entry("overlap solves",
+                        "true",
+                        Patterns::Bool(),
+                        "The faces' positions after an FE step come from the "
+                        "interface compliance, and the solve that spreads "
+                        "the contact springs' correction through the rest "
+                        "of the frame runs on a second thread while the DEM "
+                        "sub-steps go on (one MPI rank, a core to spare, "
+                        "few enough contacts). false: each FE step is "
+                        "solved whole before the sub-steps (the results "
+                        "agree to round-off).");
       prm.leave_subsection();
 
       prm.enter_subsection("consolidation");
@@ -458,6 +469,7 @@ namespace cases
       invalid("elastic frame/sub steps", sub_steps, "a whole number >= 1");
     f.sub_steps        = static_cast<unsigned>(sub_steps);
     f.ballistic_grains = prm.get("grain motion") == "ballistic";
+    f.overlap_solves   = prm.get_bool("overlap solves");
     prm.leave_subsection();
 
     for (const auto &[entry, index] :

@@ -32,10 +32,17 @@
 #include <boost/container/small_vector.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <mutex>
+#include <thread>
 #include <utility>
 
 namespace fem
@@ -197,6 +204,113 @@ namespace fem
       Epetra_LinearProblem               problem;
       std::unique_ptr<Amesos_BaseSolver> solver;
     };
+
+    /**
+     * One job at a time on a thread of its own (ElasticBodyParameters::
+     * overlap_solves): run() hands a job over and returns, wait() returns
+     * once it is done and rethrows what it threw. Jobs come every window,
+     * a few hundred microseconds apart, so the thread polls for a while
+     * before it sleeps (waking a sleeping thread costs tens of
+     * microseconds).
+     */
+    class StepWorker
+    {
+    public:
+      StepWorker()
+        : thread([this]() { loop(); })
+      {}
+
+      ~StepWorker()
+      {
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          stopping = true;
+        }
+        wake.notify_one();
+        thread.join();
+      }
+
+      void
+      run(std::function<void()> new_job)
+      {
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          job = std::move(new_job);
+          pending.store(true, std::memory_order_release);
+        }
+        wake.notify_one();
+      }
+
+      void
+      wait()
+      {
+        if (!poll(
+              [this]() { return !pending.load(std::memory_order_acquire); }))
+          {
+            std::unique_lock<std::mutex> lock(mutex);
+            done.wait(lock, [this]() {
+              return !pending.load(std::memory_order_acquire);
+            });
+          }
+        if (error)
+          std::rethrow_exception(std::exchange(error, nullptr));
+      }
+
+    private:
+      /// True once @p ready holds, false after the polling time.
+      template <typename Predicate>
+      static bool
+      poll(const Predicate &ready)
+      {
+        const auto end =
+          std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+        for (unsigned int k = 1;; ++k)
+          if (ready())
+            return true;
+          else if (k % 64 == 0 && std::chrono::steady_clock::now() > end)
+            return false;
+      }
+
+      void
+      loop()
+      {
+        while (true)
+          {
+            poll([this]() { return pending.load(std::memory_order_acquire); });
+            std::function<void()> current;
+            {
+              std::unique_lock<std::mutex> lock(mutex);
+              wake.wait(lock, [this]() {
+                return stopping || pending.load(std::memory_order_acquire);
+              });
+              if (!pending.load(std::memory_order_acquire))
+                return;
+              current = std::move(job);
+            }
+            try
+              {
+                current();
+              }
+            catch (...)
+              {
+                error = std::current_exception();
+              }
+            {
+              std::lock_guard<std::mutex> lock(mutex);
+              pending.store(false, std::memory_order_release);
+            }
+            done.notify_all();
+          }
+      }
+
+      std::mutex              mutex;
+      std::condition_variable wake, done;
+      std::function<void()>   job;
+      std::atomic<bool>       pending{false};
+      bool                    stopping = false;
+      std::exception_ptr      error;
+      std::thread             thread;
+    };
   } // namespace
 
 
@@ -303,14 +417,43 @@ namespace fem
     void
     compute_interface_compliance();
     /// Solves for the increment; @p shift (or nullptr) times
-    /// @p shift_factor is subtracted from the solution of A x = rhs.
-    void
+    /// @p shift_factor is subtracted from the solution of A x = rhs. True
+    /// if the springs' correction A⁻¹ W y is left to
+    /// complete_deferred_step(): the increment is then final only on the
+    /// interface DOFs (interface_increment).
+    bool
     solve_with_springs(const double           load_factor,
                        const double           cv,
                        const double           c4,
                        const double           c5,
                        const LA::MPI::Vector *shift        = nullptr,
                        const double           shift_factor = 0.);
+    /// The Newmark constants of the step under way (advance()).
+    struct StepConstants
+    {
+      double dt = 0., c0 = 0., c1 = 0., c2 = 0., c3 = 0., c4 = 0., c5 = 0.;
+      bool   newmark = false, step_mean = false;
+    };
+    StepConstants step;
+    /// The end of advance() once the increment is known: the state update,
+    /// the loads and the work (all but the polylines).
+    void
+    complete_step();
+    /// The new displacement and velocity of the interface DOFs from
+    /// interface_increment, and the polylines from them.
+    void
+    update_interface_state();
+    /// The springs' correction of the increment, then complete_step(); the
+    /// interface DOFs keep the values update_interface_state() gave them.
+    void
+    complete_deferred_step();
+    /// Waits for a step left to the worker thread.
+    void
+    finish_step() const
+    {
+      if (worker)
+        worker->wait();
+    }
     /// Replace spring_y = Wᵀ x₀ by y = G⁻¹ Wᵀ x₀ (see solve_with_springs).
     void
     solve_woodbury_directly(const std::vector<double> &kappa);
@@ -392,9 +535,15 @@ namespace fem
     std::vector<int>                                interface_local;
     std::map<types::global_dof_index, unsigned int> interface_index;
     std::vector<char>                               interface_prescribed;
-    std::vector<double>                             interface_compliance;
-    bool                                            compliance_valid = false;
-    std::vector<PointSpring>                        springs;
+    /// The position in constrained_local of each interface DOF, or −1.
+    std::vector<int> interface_constraint;
+    /// The increment of the interface DOFs, their new displacement and
+    /// velocity, when the correction solve is deferred (solve_with_springs).
+    std::vector<double> interface_increment, interface_displacement,
+      interface_velocity;
+    std::vector<double>      interface_compliance;
+    bool                     compliance_valid = false;
+    std::vector<PointSpring> springs;
     /// Work vectors of the Woodbury update.
     std::vector<double> spring_beta, spring_y, woodbury;
     /// H = S on the interface DOFs the springs touch, kept from window to
@@ -442,6 +591,7 @@ namespace fem
     /// A = c_k K + c_m M before the prescribed rows are replaced.
     double       effective_stiffness_factor = 1., effective_mass_factor = 0.;
     unsigned int n_factorizations = 0;
+    unsigned int n_deferred_steps = 0;
     std::unique_ptr<TransposedDirectSolver> solver;
 
     std::vector<Polyline>     polylines;
@@ -456,6 +606,11 @@ namespace fem
     std::map<std::string, std::vector<std::pair<double, std::string>>>
                                                   pvd_records;
     std::map<std::string, std::vector<XDMFEntry>> xdmf_records;
+
+    /// Runs complete_deferred_step() beside the caller
+    /// (ElasticBodyParameters::overlap_solves), or nullptr. Last: it goes
+    /// first, before the data its job works on.
+    std::unique_ptr<StepWorker> worker;
   };
 
 
@@ -485,6 +640,13 @@ namespace fem
     AssertThrow(parameters.rayleigh_mass >= 0. &&
                   parameters.rayleigh_stiffness >= 0.,
                 ExcMessage("Rayleigh coefficients must be >= 0"));
+    // The worker thread only on a lone rank, and only with a core to spare
+    // for it on this machine (the sweep's ranks share the cores).
+    if (parameters.overlap_solves && parameters.solve_thread &&
+        Utilities::MPI::n_mpi_processes(mpi_communicator) == 1 &&
+        std::thread::hardware_concurrency() >=
+          2 * Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD))
+      worker = std::make_unique<StepWorker>();
     for (const auto &cell : triangulation.active_cell_iterators())
       {
         const auto it = parameters.materials.find(cell->material_id());
@@ -1082,6 +1244,13 @@ namespace fem
     interface_prescribed.assign(n, 0);
     for (unsigned int i = 0; i < n; ++i)
       interface_prescribed[i] = prescribed[i] > 0.;
+    std::vector<int> position(n_owned, -1);
+    for (unsigned int c = 0; c < constrained_local.size(); ++c)
+      position[constrained_local[c]] = c;
+    interface_constraint.assign(n, -1);
+    for (unsigned int i = 0; i < n; ++i)
+      if (interface_local[i] >= 0)
+        interface_constraint[i] = position[interface_local[i]];
 
     interface_compliance.assign(static_cast<std::size_t>(n) * n, 0.);
     std::vector<double> column(n);
@@ -1128,7 +1297,7 @@ namespace fem
   // φ W β), y = ((φK)⁻¹ + Wᵀ S W)⁻¹ Wᵀ x₀, Δu = x₀ − A⁻¹ W y; then
   // w·Δu = y/(φκ) and the force is −w (y/φ − β).
   template <int dim>
-  void
+  bool
   ElasticBody<dim>::Impl::solve_with_springs(const double           phi,
                                              const double           cv,
                                              const double           c4,
@@ -1146,7 +1315,7 @@ namespace fem
     if (r == 0)
       {
         solve_shifted();
-        return;
+        return false;
       }
     if (!compliance_valid)
       compute_interface_compliance();
@@ -1231,8 +1400,106 @@ namespace fem
                 s.weight[e] * (spring_y[c] / phi - spring_beta[c]);
             }
       }
+
+    // On one rank and while it is cheaper than a solve, the correction's
+    // values on the interface are −S W y (S = A⁻¹ there; one row of S per
+    // touched DOF): the polylines need no more, the solve for the rest of
+    // the body waits for complete_deferred_step(). The rows are read in
+    // order, vectorised, against the solve's scattered updates: up to
+    // twice A's entries (98 grains: 156 touched of 320 interface DOFs,
+    // 41 280 entries). The choice depends on the springs only, not on the
+    // slots' history, so that a restart takes the same path.
+    const unsigned int n = interface_dofs.size();
+    if (!parameters.overlap_solves ||
+        Utilities::MPI::n_mpi_processes(mpi_communicator) > 1 ||
+        static_cast<double>(touched_scratch.size()) * n >
+          2. * static_cast<double>(effective_matrix.n_nonzero_elements()))
+      {
+        solver->solve(scratch, correction);
+        increment.add(-1., scratch);
+        return false;
+      }
+    std::vector<double> &sw = interface_velocity; // S W y, for now
+    sw.assign(n, 0.);
+    for (const unsigned int j : touched_scratch)
+      {
+        const double c = w[interface_local[j]];
+        if (c == 0.)
+          continue;
+        const double *row =
+          &interface_compliance[static_cast<std::size_t>(j) * n];
+        for (unsigned int i = 0; i < n; ++i)
+          sw[i] += row[i] * c;
+      }
+    ++n_deferred_steps;
+    interface_increment.resize(n);
+    const double *x = increment.begin();
+    for (unsigned int i = 0; i < n; ++i)
+      interface_increment[i] = x[interface_local[i]] - sw[i];
+    return true;
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::update_interface_state()
+  {
+    const unsigned int n  = interface_dofs.size();
+    const double      *u  = displacement.begin();
+    const double      *v  = velocity.begin();
+    const double      *a  = acceleration.begin();
+    const double       dt = step.dt;
+    interface_displacement.resize(n);
+    interface_velocity.resize(n);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        const int k = interface_local[i];
+        if (interface_constraint[i] >= 0)
+          interface_increment[i] =
+            prescribed_increment[interface_constraint[i]];
+        const double du           = interface_increment[i];
+        interface_displacement[i] = u[k] + du;
+        // As in complete_step().
+        if (step.step_mean)
+          interface_velocity[i] = 2. / dt * du - v[k];
+        else if (step.newmark)
+          interface_velocity[i] =
+            step.c1 * du - step.c4 * v[k] - step.c5 * a[k];
+        else
+          interface_velocity[i] = du / dt;
+      }
+    for (Polyline &p : polylines)
+      for (unsigned int b = 0; b < p.nodes.size(); ++b)
+        for (unsigned int c = 0; c < dim; ++c)
+          {
+            const unsigned int i = p.nodes[b].interface[c];
+            p.data.points[b][c] =
+              p.data.reference_points[b][c] + interface_displacement[i];
+            p.data.velocities[b][c] = interface_velocity[i];
+          }
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::complete_deferred_step()
+  {
     solver->solve(scratch, correction);
     increment.add(-1., scratch);
+    const unsigned int n  = interface_dofs.size();
+    double            *du = increment.begin();
+    for (unsigned int i = 0; i < n; ++i)
+      du[interface_local[i]] = interface_increment[i];
+    complete_step();
+    double *u = displacement.begin();
+    double *v = velocity.begin();
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        u[interface_local[i]] = interface_displacement[i];
+        v[interface_local[i]] = interface_velocity[i];
+      }
   }
 
 
@@ -1521,6 +1788,7 @@ namespace fem
   double
   ElasticBody<dim>::time() const
   {
+    impl->finish_step();
     return impl->time;
   }
 
@@ -1530,7 +1798,17 @@ namespace fem
   unsigned int
   ElasticBody<dim>::n_factorizations() const
   {
+    impl->finish_step();
     return impl->n_factorizations;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ElasticBody<dim>::n_deferred_steps() const
+  {
+    return impl->n_deferred_steps;
   }
 
 
@@ -1542,6 +1820,7 @@ namespace fem
                                            const double             value,
                                            const bool keep_current_shape)
   {
+    impl->finish_step();
     AssertThrow(components.size() == dim,
                 ExcMessage("need a mask of dim entries"));
     typename Impl::DirichletGroup group;
@@ -1565,6 +1844,7 @@ namespace fem
                                          const ComponentMask &components,
                                          const double         value)
   {
+    impl->finish_step();
     AssertThrow(components.size() == dim,
                 ExcMessage("need a mask of dim entries"));
     const double tolerance = 1e-10 * GridTools::diameter(impl->triangulation);
@@ -1594,6 +1874,7 @@ namespace fem
   void
   ElasticBody<dim>::remove_dirichlet(const unsigned int group)
   {
+    impl->finish_step();
     AssertThrow(group < impl->dirichlet_groups.size() &&
                   impl->dirichlet_groups[group].active,
                 ExcMessage("no such Dirichlet group"));
@@ -1611,6 +1892,7 @@ namespace fem
   ElasticBody<dim>::set_dirichlet_value(const unsigned int group,
                                         const double       value)
   {
+    impl->finish_step();
     AssertThrow(group < impl->dirichlet_groups.size() &&
                   impl->dirichlet_groups[group].active,
                 ExcMessage("no such Dirichlet group"));
@@ -1623,6 +1905,7 @@ namespace fem
   double
   ElasticBody<dim>::get_dirichlet_value(const unsigned int group) const
   {
+    impl->finish_step();
     AssertThrow(group < impl->dirichlet_groups.size(),
                 ExcMessage("no such Dirichlet group"));
     return impl->dirichlet_groups[group].value;
@@ -1634,6 +1917,7 @@ namespace fem
   Tensor<1, dim>
   ElasticBody<dim>::reaction_force(const unsigned int group) const
   {
+    impl->finish_step();
     AssertThrow(group < impl->dirichlet_groups.size(),
                 ExcMessage("no such Dirichlet group"));
     impl->compute_residual();
@@ -1653,6 +1937,7 @@ namespace fem
   ElasticBody<dim>::set_pressure(const types::boundary_id boundary_id,
                                  const double             pressure)
   {
+    impl->finish_step();
     const auto it = impl->boundary_loads.find({boundary_id, dim});
     AssertThrow(it != impl->boundary_loads.end(),
                 ExcMessage("no boundary with id " +
@@ -1667,6 +1952,7 @@ namespace fem
   ElasticBody<dim>::set_traction(const types::boundary_id boundary_id,
                                  const Tensor<1, dim>    &traction)
   {
+    impl->finish_step();
     for (unsigned int c = 0; c < dim; ++c)
       {
         const auto it = impl->boundary_loads.find({boundary_id, c});
@@ -1686,6 +1972,7 @@ namespace fem
   ElasticBody<dim>::add_boundary_polyline(const types::boundary_id boundary_id,
                                           const unsigned int       axis)
   {
+    impl->finish_step();
     AssertThrow(axis < dim, ExcMessage("axis must be < dim"));
     const FiniteElement<dim>          &base = impl->fe.base_element(0);
     const unsigned int                 p    = impl->parameters.degree;
@@ -1814,6 +2101,7 @@ namespace fem
   void
   ElasticBody<dim>::clear_point_loads()
   {
+    impl->finish_step();
     std::fill(impl->point_load.begin(), impl->point_load.end(), 0.);
   }
 
@@ -1860,6 +2148,7 @@ namespace fem
                                    const Tensor<1, dim>    &force,
                                    const PointInterpolation interpolation)
   {
+    impl->finish_step();
     const auto &pl = impl->polylines.at(polyline);
     for (const auto &[a, N] :
          impl->point_weights(polyline, segment, t, interpolation))
@@ -1877,6 +2166,7 @@ namespace fem
   std::vector<Tensor<1, dim>>
   ElasticBody<dim>::polyline_nodal_loads(const unsigned int polyline) const
   {
+    impl->finish_step();
     AssertThrow(polyline < impl->polylines.size(),
                 ExcMessage("no such polyline"));
     const auto         &pl = impl->polylines[polyline];
@@ -1901,6 +2191,7 @@ namespace fem
                                          Tensor<1, dim>   &force,
                                          double           &moment) const
   {
+    impl->finish_step();
     impl->load_resultant(impl->point_load, center, force, moment);
   }
 
@@ -1919,6 +2210,7 @@ namespace fem
                                      const PointInterpolation interpolation,
                                      const double             position_weight)
   {
+    impl->finish_step();
     AssertThrow(position_weight > 0. && position_weight <= 1.,
                 ExcMessage("a point spring's position weight must lie in "
                            "(0, 1]"));
@@ -1953,6 +2245,7 @@ namespace fem
   void
   ElasticBody<dim>::clear_point_springs()
   {
+    impl->finish_step();
     impl->springs.clear();
   }
 
@@ -1962,6 +2255,7 @@ namespace fem
   unsigned int
   ElasticBody<dim>::n_point_springs() const
   {
+    impl->finish_step();
     return impl->springs.size();
   }
 
@@ -1973,6 +2267,7 @@ namespace fem
                                            Tensor<1, dim>   &force,
                                            double           &moment) const
   {
+    impl->finish_step();
     impl->load_resultant(impl->spring_load, center, force, moment);
   }
 
@@ -1986,6 +2281,7 @@ namespace fem
     const std::function<Tensor<1, dim>(const Point<dim> &)> &u0,
     const std::function<Tensor<1, dim>(const Point<dim> &)> &v0)
   {
+    impl->finish_step();
     Impl   &d = *impl;
     double *u = d.displacement.begin();
     double *v = d.velocity.begin();
@@ -2023,6 +2319,7 @@ namespace fem
   void
   ElasticBody<dim>::advance(const double dt)
   {
+    impl->finish_step();
     AssertThrow(dt > 0., ExcMessage("time step must be > 0"));
     Impl        &d       = *impl;
     const bool   newmark = d.parameters.integration == TimeIntegration::newmark;
@@ -2103,15 +2400,42 @@ namespace fem
         if (z != nullptr)
           r[k] += d.diagonal_scale * shift_factor * z[k];
       }
+    d.step = {dt, c0, c1, c2, c3, c4, c5, newmark, step_mean};
+    bool deferred;
     if (step_mean)
-      d.solve_with_springs(2., 1. / dt, 0., 0., shift, shift_factor);
+      deferred = d.solve_with_springs(2., 1. / dt, 0., 0., shift, shift_factor);
     else if (newmark)
-      d.solve_with_springs(1., c1, c4, c5, shift, shift_factor);
+      deferred = d.solve_with_springs(1., c1, c4, c5, shift, shift_factor);
     else
-      d.solve_with_springs(1., 1. / dt, 0., 0.);
-    double *du = d.increment.begin();
+      deferred = d.solve_with_springs(1., 1. / dt, 0., 0.);
+    if (!deferred)
+      {
+        d.complete_step();
+        d.update_polylines();
+      }
+    else
+      {
+        d.update_interface_state();
+        if (d.worker)
+          d.worker->run([&d]() { d.complete_deferred_step(); });
+        else
+          d.complete_deferred_step();
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::complete_step()
+  {
+    Impl        &d  = *this;
+    const double dt = step.dt, c0 = step.c0, c1 = step.c1, c2 = step.c2,
+                 c3 = step.c3, c4 = step.c4, c5 = step.c5;
+    const bool newmark = step.newmark, step_mean = step.step_mean;
+    double    *du = d.increment.begin();
     for (unsigned int i = 0; i < d.constrained_local.size(); ++i)
-      du[d.constrained_local[i]] = prescribed[i];
+      du[d.constrained_local[i]] = d.prescribed_increment[i];
 
     // The spring forces join the point loads of the new state.
     {
@@ -2140,9 +2464,11 @@ namespace fem
               (d.previous_point_load[k] + d.point_load[k] + d.spring_load[k]) *
               du[k];
           }
-      Utilities::MPI::sum(ArrayView<const double>(w, 2),
-                          d.mpi_communicator,
-                          ArrayView<double>(w, 2));
+      // (No MPI call on one rank: this may run on the worker thread.)
+      if (Utilities::MPI::n_mpi_processes(d.mpi_communicator) > 1)
+        Utilities::MPI::sum(ArrayView<const double>(w, 2),
+                            d.mpi_communicator,
+                            ArrayView<double>(w, 2));
       d.external_work += w[0];
       d.point_load_work += w[1];
     }
@@ -2178,7 +2504,6 @@ namespace fem
     d.last_time_step = dt;
     d.ghosts_valid   = false;
     d.residual_valid = false;
-    d.update_polylines();
   }
 
 
@@ -2189,6 +2514,7 @@ namespace fem
   double
   ElasticBody<dim>::kinetic_energy() const
   {
+    impl->finish_step();
     return 0.5 * impl->mass_matrix.matrix_norm_square(impl->velocity);
   }
 
@@ -2198,6 +2524,7 @@ namespace fem
   double
   ElasticBody<dim>::strain_energy() const
   {
+    impl->finish_step();
     return 0.5 * impl->stiffness_matrix.matrix_norm_square(impl->displacement);
   }
 
@@ -2207,6 +2534,7 @@ namespace fem
   double
   ElasticBody<dim>::external_work() const
   {
+    impl->finish_step();
     return impl->external_work;
   }
 
@@ -2216,6 +2544,7 @@ namespace fem
   double
   ElasticBody<dim>::point_load_work() const
   {
+    impl->finish_step();
     return impl->point_load_work;
   }
 
@@ -2226,6 +2555,7 @@ namespace fem
   ElasticBody<dim>::add_boundary_mean(const types::boundary_id boundary_id,
                                       const unsigned int       component)
   {
+    impl->finish_step();
     AssertThrow(component < dim, ExcMessage("component must be < dim"));
     const auto it = impl->boundary_loads.find({boundary_id, component});
     AssertThrow(it != impl->boundary_loads.end(),
@@ -2245,6 +2575,7 @@ namespace fem
   double
   ElasticBody<dim>::boundary_mean_displacement(const unsigned int mean) const
   {
+    impl->finish_step();
     const auto &m = impl->boundary_means.at(mean);
     return (impl->boundary_loads.at({m.boundary_id, m.component}).first *
             impl->displacement) /
@@ -2257,6 +2588,7 @@ namespace fem
   double
   ElasticBody<dim>::boundary_mean_velocity(const unsigned int mean) const
   {
+    impl->finish_step();
     const auto &m = impl->boundary_means.at(mean);
     return (impl->boundary_loads.at({m.boundary_id, m.component}).first *
             impl->velocity) /
@@ -2269,6 +2601,7 @@ namespace fem
   Tensor<1, dim>
   ElasticBody<dim>::displacement_at(const Point<dim> &point) const
   {
+    impl->finish_step();
     return impl->evaluate_at(
       point,
       [this](const FEValues<dim> &fe_values,
@@ -2288,6 +2621,7 @@ namespace fem
   SymmetricTensor<2, dim>
   ElasticBody<dim>::stress_at(const Point<dim> &point) const
   {
+    impl->finish_step();
     return impl->evaluate_at(
       point,
       [this](const FEValues<dim>                                  &fe_values,
@@ -2308,6 +2642,7 @@ namespace fem
   ElasticBody<dim>::estimate_critical_time_step(
     const unsigned int n_iterations) const
   {
+    impl->finish_step();
     Impl           &d = *impl;
     LA::MPI::Vector x(d.displacement), y(d.displacement);
     double         *xv = x.begin();
@@ -2346,6 +2681,7 @@ namespace fem
                                  const unsigned int step,
                                  const double       time)
   {
+    impl->finish_step();
     Impl &d = *impl;
     if (Utilities::MPI::this_mpi_process(d.mpi_communicator) == 0)
       std::filesystem::create_directories(directory);
@@ -2412,6 +2748,7 @@ namespace fem
   BodyState
   ElasticBody<dim>::get_state() const
   {
+    impl->finish_step();
     const Impl &d = *impl;
     BodyState   state;
     state.time = d.time;
@@ -2433,6 +2770,7 @@ namespace fem
   void
   ElasticBody<dim>::set_state(const BodyState &state)
   {
+    impl->finish_step();
     Impl &d = *impl;
     d.from_canonical(state.displacement, d.displacement);
     d.from_canonical(state.velocity, d.velocity);

@@ -176,6 +176,8 @@ namespace fem
     body_parameters.rayleigh_stiffness = prm.rayleigh_stiffness;
     body_parameters.integration        = prm.integration;
     body_parameters.load_timing        = prm.load_timing;
+    body_parameters.overlap_solves     = prm.overlap_solves;
+    body_parameters.solve_thread       = prm.solve_thread;
     body = std::make_unique<ElasticBody<2>>(triangulation,
                                             body_parameters,
                                             mpi_communicator);
@@ -441,6 +443,14 @@ namespace fem
   ElasticFrame::n_factorizations() const
   {
     return impl->body->n_factorizations();
+  }
+
+
+
+  unsigned int
+  ElasticFrame::n_deferred_steps() const
+  {
+    return impl->body->n_deferred_steps();
   }
 
 

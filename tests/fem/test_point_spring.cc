@@ -42,6 +42,16 @@ namespace
     // |R + ΣF| / |ΣF|, R the supports' reaction.
     double balance_error = 0;
     double force_scale   = 0;
+    // The polylines' displacements and velocities after every step, the
+    // body's displacement, velocity and acceleration at the end.
+    std::array<std::vector<double>, 5> trace;
+    unsigned int                       n_deferred_steps = 0;
+  };
+
+  /// ElasticBodyParameters::overlap_solves and solve_thread.
+  struct Overlap
+  {
+    bool deferred = true, thread = true;
   };
 
   /// The law of every spring from the frame's state after a step, and the
@@ -124,9 +134,12 @@ namespace
   check_springs(const fem::TimeIntegration integration,
                 const unsigned int         n_springs,
                 const double               stiffness_scale,
-                const unsigned int         n_steps = 1)
+                const unsigned int         n_steps = 1,
+                const Overlap              overlap = {})
   {
     fem::FrameParameters prm;
+    prm.overlap_solves           = overlap.deferred;
+    prm.solve_thread             = overlap.thread;
     prm.max_inner_element_length = 0.004;
     prm.membrane                 = {2e11, 0.3, 7850.};
     prm.integration              = integration;
@@ -181,7 +194,23 @@ namespace
           std::max(check.moment_error, step_check.moment_error);
         check.balance_error =
           std::max(check.balance_error, step_check.balance_error);
+        for (const fem::FrameFace face : faces)
+          {
+            const fem::FramePolyline &p = frame.inner_face_polyline(face);
+            for (unsigned int a = 0; a < p.positions.size(); ++a)
+              for (unsigned int d = 0; d < 2; ++d)
+                {
+                  check.trace[0].push_back(p.positions[a][d] -
+                                           p.reference_positions[a][d]);
+                  check.trace[1].push_back(p.velocities[a][d]);
+                }
+          }
       }
+    const fem::FrameState state = frame.get_state();
+    check.trace[2]              = state.body.displacement;
+    check.trace[3]              = state.body.velocity;
+    check.trace[4]              = state.body.acceleration;
+    check.n_deferred_steps      = frame.n_deferred_steps();
     std::cout << (dynamic ? "Newmark" : "quasi-static") << ", " << n_springs
               << " springs: |ΣF| = " << check.force_scale
               << " N/m, force error " << check.force_error << ", moment error "
@@ -219,6 +248,60 @@ TEST(PointSpring, NewmarkSpringsComingAndGoing)
       const Check c = check_springs(fem::TimeIntegration::newmark, n, 1e9, 20);
       EXPECT_LT(c.force_error, 1e-9);
       EXPECT_LT(c.moment_error, 1e-9);
+    }
+}
+
+// The springs' correction deferred (ElasticBodyParameters::overlap_solves):
+// the polylines' new positions from the interface compliance, the solve
+// for the rest of the body on the worker thread while the caller goes on.
+// The same twenty steps as above, deferred on the thread, deferred in
+// turn, and solved whole: the thread must change nothing, bit for bit,
+// and the deferred steps must agree
+// with the whole solve to round-off, positions and velocities of the
+// polylines after every step and the whole state at the end (measured
+// 2e-14 to 3.5e-13 of the largest entry of each; tolerance 1e-11; the
+// correction left out of the polylines gives O(1)). Every step
+// is deferred with 8 springs, none when the scheme is off, and the spring
+// laws hold as before.
+TEST(PointSpring, DeferredCorrectionAgreesWithTheWholeSolve)
+{
+  const auto run = [](const Overlap overlap) {
+    return check_springs(fem::TimeIntegration::newmark, 8, 1e9, 20, overlap);
+  };
+  const Check threaded = run({true, true});
+  const Check in_turn  = run({true, false});
+  const Check whole    = run({false, false});
+  EXPECT_EQ(threaded.n_deferred_steps, 20u);
+  EXPECT_EQ(in_turn.n_deferred_steps, 20u);
+  EXPECT_EQ(whole.n_deferred_steps, 0u);
+  EXPECT_LT(threaded.force_error, 1e-9);
+  EXPECT_LT(threaded.moment_error, 1e-9);
+  const char *names[5] = {"polyline displacement",
+                          "polyline velocity",
+                          "displacement",
+                          "velocity",
+                          "acceleration"};
+  for (unsigned int k = 0; k < 5; ++k)
+    {
+      const std::vector<double> &a = threaded.trace[k], &b = in_turn.trace[k],
+                                &c = whole.trace[k];
+      ASSERT_EQ(a.size(), c.size());
+      ASSERT_EQ(b.size(), c.size());
+      std::size_t n_different = 0;
+      double      scale = 0., difference = 0.;
+      for (std::size_t i = 0; i < c.size(); ++i)
+        {
+          n_different += a[i] != b[i];
+          scale      = std::max(scale, std::abs(c[i]));
+          difference = std::max(difference, std::abs(a[i] - c[i]));
+        }
+      std::cout << names[k] << ": deferred against whole " << difference / scale
+                << " of the largest entry " << scale
+                << "; thread against in turn: " << n_different
+                << " entries differ" << std::endl;
+      EXPECT_GT(scale, 0.);
+      EXPECT_EQ(n_different, 0u);
+      EXPECT_LT(difference, 1e-11 * scale);
     }
 }
 

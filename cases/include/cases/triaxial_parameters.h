@@ -116,6 +116,9 @@ namespace cases
     /// The contact springs predict the grains' ballistic approach
     /// (coupling::GrainMotion::ballistic); false: stationary.
     bool ballistic_grains = true;
+    /// The FE step's second solve overlaps the DEM sub-steps
+    /// (fem::ElasticBodyParameters::overlap_solves).
+    bool overlap_solves = true;
   };
 
   /// Everything `demfem run`, `sweep` and `compare` read.

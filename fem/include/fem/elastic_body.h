@@ -94,6 +94,11 @@ namespace fem
     unsigned int
     n_factorizations() const;
 
+    /// How many steps left their springs' correction solve to
+    /// complete later (ElasticBodyParameters::overlap_solves).
+    unsigned int
+    n_deferred_steps() const;
+
     /// @name Prescribed displacements
     /// @{
 

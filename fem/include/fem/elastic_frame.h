@@ -71,6 +71,9 @@ namespace fem
     TimeIntegration integration         = TimeIntegration::newmark;
     LoadTiming      load_timing         = LoadTiming::step_end;
     TopControl      initial_top_control = TopControl::load;
+    /// ElasticBodyParameters::overlap_solves and solve_thread.
+    bool overlap_solves = true;
+    bool solve_thread   = true;
     /// The top face cannot move sideways (u_x = 0 on it, in load and in
     /// displacement control): a top platen guided by the loading piston.
     /// false: the top platen may translate and tilt (held only by the
@@ -278,6 +281,9 @@ namespace fem
     /// How often the effective matrix has been factorised.
     unsigned int
     n_factorizations() const;
+    /// ElasticBody::n_deferred_steps().
+    unsigned int
+    n_deferred_steps() const;
 
     /// @}
     /// @name Measurements

@@ -107,6 +107,17 @@ namespace fem
     double          rayleigh_stiffness = 0.;
     TimeIntegration integration        = TimeIntegration::newmark;
     LoadTiming      load_timing        = LoadTiming::step_end;
+    /// With implicit point springs on one MPI rank, while it is cheap: the
+    /// new positions of the polylines come from the interface compliance,
+    /// and the solve that spreads the springs' correction through the rest
+    /// of the body is left to complete later, beside the caller (on a
+    /// second thread, see solve_thread). false: the correction is solved
+    /// for the whole body at once (the results agree to round-off).
+    bool overlap_solves = true;
+    /// The deferred solve runs on a worker thread when a core is free for
+    /// it; false: at once, before advance() returns (the same arithmetic,
+    /// the same results bit for bit).
+    bool solve_thread = true;
   };
 } // namespace fem
 
