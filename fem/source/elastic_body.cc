@@ -447,6 +447,13 @@ namespace fem
     /// interface DOFs keep the values update_interface_state() gave them.
     void
     complete_deferred_step();
+    /// z and M w of the Newmark right-hand side (see advance()) for the
+    /// current state, valid until the state or the factorisation changes.
+    void
+                    compute_mass_terms();
+    LA::MPI::Vector mass_terms;
+    bool            mass_terms_valid = false;
+    double          mass_terms_dt    = 0.;
     /// Waits for a step left to the worker thread.
     void
     finish_step() const
@@ -716,6 +723,7 @@ namespace fem
                                &increment,
                                &scratch,
                                &shifted_displacement,
+                               &mass_terms,
                                &dirichlet_offset,
                                &residual})
       v->reinit(locally_owned_dofs, mpi_communicator);
@@ -1082,6 +1090,7 @@ namespace fem
     factorized_dt       = dt;
     needs_factorization = false;
     compliance_valid    = false;
+    mass_terms_valid    = false;
     ++n_factorizations;
   }
 
@@ -1482,6 +1491,41 @@ namespace fem
 
 
 
+  // z and M w of advance() for the state and the step constants in `step`
+  // (Newmark).
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::compute_mass_terms()
+  {
+    const double alpha_m = parameters.rayleigh_mass;
+    const double alpha_k = parameters.rayleigh_stiffness;
+    const double c_m     = effective_mass_factor;
+    const double s = (step.step_mean ? 2. : 1.) / effective_stiffness_factor;
+    const StepConstants   &k     = step;
+    const LA::MPI::Vector *shift = &displacement;
+    if (k.step_mean)
+      scratch.equ(k.c2, velocity);
+    else
+      {
+        shifted_displacement = displacement;
+        if (alpha_k != 0.)
+          {
+            shifted_displacement.add(-alpha_k * k.c4, velocity);
+            if (k.c5 != 0.)
+              shifted_displacement.add(-alpha_k * k.c5, acceleration);
+          }
+        shift = &shifted_displacement;
+        scratch.equ(k.c2 + alpha_m * k.c4, velocity);
+        scratch.add(k.c3 + alpha_m * k.c5, acceleration);
+      }
+    scratch.add(s * c_m, *shift);
+    mass_matrix.vmult(mass_terms, scratch);
+    mass_terms_valid = true;
+    mass_terms_dt    = k.dt;
+  }
+
+
+
   template <int dim>
   void
   ElasticBody<dim>::Impl::complete_deferred_step()
@@ -1500,6 +1544,10 @@ namespace fem
         u[interface_local[i]] = interface_displacement[i];
         v[interface_local[i]] = interface_velocity[i];
       }
+    // The next step's M w, while the caller is busy (the same as advance()
+    // would form).
+    if (step.newmark)
+      compute_mass_terms();
   }
 
 
@@ -2308,8 +2356,9 @@ namespace fem
           r[k] = 0.;
         typename Impl::MassSolver(d).solve(d.acceleration, d.rhs);
       }
-    d.ghosts_valid   = false;
-    d.residual_valid = false;
+    d.mass_terms_valid = false;
+    d.ghosts_valid     = false;
+    d.residual_valid   = false;
     d.update_polylines();
   }
 
@@ -2321,10 +2370,8 @@ namespace fem
   {
     impl->finish_step();
     AssertThrow(dt > 0., ExcMessage("time step must be > 0"));
-    Impl        &d       = *impl;
-    const bool   newmark = d.parameters.integration == TimeIntegration::newmark;
-    const double alpha_m = d.parameters.rayleigh_mass;
-    const double alpha_k = d.parameters.rayleigh_stiffness;
+    Impl      &d       = *impl;
+    const bool newmark = d.parameters.integration == TimeIntegration::newmark;
     if (d.needs_factorization || (newmark && dt != d.factorized_dt))
       d.factorize(dt);
 
@@ -2348,32 +2395,17 @@ namespace fem
     // Step means: F = 2 f̄, s = 2/c_k, z = u_n, mass terms c2 v_n.
     // Otherwise: F = f, s = 1/c_k, z = u − α_K (c4 v + c5 a), mass terms
     // (c2 + α_M c4) v + (c3 + α_M c5) a.
+    d.step = {dt, c0, c1, c2, c3, c4, c5, newmark, step_mean};
     const LA::MPI::Vector *shift        = nullptr;
     double                 shift_factor = 0.;
     if (newmark)
       {
-        const double c_m = d.effective_mass_factor;
-        shift_factor     = (step_mean ? 2. : 1.) / d.effective_stiffness_factor;
-        if (step_mean)
-          {
-            shift = &d.displacement;
-            d.scratch.equ(c2, d.velocity);
-          }
-        else
-          {
-            d.shifted_displacement = d.displacement;
-            if (alpha_k != 0.)
-              {
-                d.shifted_displacement.add(-alpha_k * c4, d.velocity);
-                if (c5 != 0.)
-                  d.shifted_displacement.add(-alpha_k * c5, d.acceleration);
-              }
-            shift = &d.shifted_displacement;
-            d.scratch.equ(c2 + alpha_m * c4, d.velocity);
-            d.scratch.add(c3 + alpha_m * c5, d.acceleration);
-          }
-        d.scratch.add(shift_factor * c_m, *shift);
-        d.mass_matrix.vmult(d.rhs, d.scratch);
+        shift_factor = (step_mean ? 2. : 1.) / d.effective_stiffness_factor;
+        shift        = step_mean ? &d.displacement : &d.shifted_displacement;
+        // M w, unless the worker has formed it at the end of the last step.
+        if (!d.mass_terms_valid || d.mass_terms_dt != dt)
+          d.compute_mass_terms();
+        d.rhs = d.mass_terms;
         d.rhs.add(step_mean ? 2. : 1., d.next_load);
       }
     else
@@ -2400,7 +2432,7 @@ namespace fem
         if (z != nullptr)
           r[k] += d.diagonal_scale * shift_factor * z[k];
       }
-    d.step = {dt, c0, c1, c2, c3, c4, c5, newmark, step_mean};
+    d.mass_terms_valid = false;
     bool deferred;
     if (step_mean)
       deferred = d.solve_with_springs(2., 1. / dt, 0., 0., shift, shift_factor);
@@ -2779,12 +2811,13 @@ namespace fem
     d.from_canonical(state.point_load, d.previous_point_load);
     d.from_canonical(state.dirichlet_offset, d.dirichlet_offset);
     std::fill(d.spring_load.begin(), d.spring_load.end(), 0.);
-    d.time            = state.time;
-    d.last_time_step  = state.time_step;
-    d.external_work   = state.external_work;
-    d.point_load_work = state.point_load_work;
-    d.ghosts_valid    = false;
-    d.residual_valid  = false;
+    d.time             = state.time;
+    d.last_time_step   = state.time_step;
+    d.external_work    = state.external_work;
+    d.point_load_work  = state.point_load_work;
+    d.mass_terms_valid = false;
+    d.ghosts_valid     = false;
+    d.residual_valid   = false;
     d.update_polylines();
   }
 
