@@ -209,9 +209,9 @@ namespace fem
      * One job at a time on a thread of its own (ElasticBodyParameters::
      * overlap_solves): run() hands a job over and returns, wait() returns
      * once it is done and rethrows what it threw. Jobs come every window,
-     * a few hundred microseconds apart, so the thread polls for a while
-     * before it sleeps (waking a sleeping thread costs tens of
-     * microseconds).
+     * a few hundred microseconds apart, so the thread polls for 200 µs
+     * before it sleeps (a sleeping thread needs a system call and the
+     * scheduler to wake).
      */
     class StepWorker
     {
@@ -264,11 +264,15 @@ namespace fem
       {
         const auto end =
           std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+        // (Yielding, the poll gives way to any other thread that is ready
+        // to run on this core.)
         for (unsigned int k = 1;; ++k)
           if (ready())
             return true;
-          else if (k % 64 == 0 && std::chrono::steady_clock::now() > end)
+          else if (k % 16 == 0 && std::chrono::steady_clock::now() > end)
             return false;
+          else
+            std::this_thread::yield();
       }
 
       void
