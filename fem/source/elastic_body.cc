@@ -2370,6 +2370,15 @@ namespace fem
 
   template <int dim>
   void
+  ElasticBody<dim>::finish_step() const
+  {
+    impl->finish_step();
+  }
+
+
+
+  template <int dim>
+  void
   ElasticBody<dim>::advance(const double dt)
   {
     impl->finish_step();

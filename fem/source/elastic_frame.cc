@@ -431,6 +431,14 @@ namespace fem
 
 
 
+  void
+  ElasticFrame::finish_step() const
+  {
+    impl->body->finish_step();
+  }
+
+
+
   double
   ElasticFrame::time() const
   {

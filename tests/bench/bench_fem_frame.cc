@@ -12,7 +12,8 @@
 //         row ratio, 1), degree (2),
 //         E_p (200e9), nu_p (0.3), rho_p (7850), E_m (1.4e6), nu_m (0.49),
 //         rho_m (930), dt (1e-6), loads (200), springs (0), steps (200),
-//         repetitions (5)
+//         repetitions (5), overlap (1: ElasticBodyParameters::
+//         overlap_solves; 0 solves every step whole)
 //   mpirun -np 2 bench_fem_frame runs the frame on two ranks.
 
 #include <deal.II/base/mpi.h>
@@ -67,7 +68,8 @@ namespace
                                              {"loads", 200},
                                              {"springs", 0},
                                              {"steps", 200},
-                                             {"repetitions", 5}};
+                                             {"repetitions", 5},
+                                             {"overlap", 1}};
     for (int i = 1; i < argc; ++i)
       {
         const std::string arg = argv[i];
@@ -146,6 +148,7 @@ main(int argc, char **argv)
       prm.platen_thickness         = o["t_p"];
       prm.membrane_thickness       = o["t_m"];
       prm.platen_grading           = o["grading"];
+      prm.overlap_solves           = o["overlap"] != 0.;
       prm.max_inner_element_length = o["r"];
       prm.degree                   = static_cast<unsigned int>(o["degree"]);
       prm.platen                   = {o["E_p"], o["nu_p"], o["rho_p"]};
@@ -157,9 +160,10 @@ main(int argc, char **argv)
       const unsigned int n_springs = static_cast<unsigned int>(o["springs"]);
       const double       dt        = o["dt"];
 
-      std::vector<double> t_setup, t_first, t_step, t_loads, t_polylines;
-      unsigned long       n_dofs  = 0;
-      double              element = 0.;
+      std::vector<double> t_setup, t_first, t_step, t_return, t_loads,
+        t_polylines;
+      unsigned long n_dofs  = 0;
+      double        element = 0.;
       for (unsigned int rep = 0; rep < repetitions; ++rep)
         {
           MPI_Barrier(MPI_COMM_WORLD);
@@ -184,16 +188,20 @@ main(int argc, char **argv)
           frame.advance(dt);
           t_first.push_back(seconds_since(start));
 
-          std::vector<double> steps, loads, lines;
+          std::vector<double> steps, returns, loads, lines;
           for (unsigned int n = 0; n < n_steps; ++n)
             {
               start = Clock::now();
               add_grain_loads(frame, polylines, n_loads, n_springs, n);
               loads.push_back(seconds_since(start));
 
+              // The step whole: advance() may leave its second solve to
+              // the worker thread (ElasticBodyParameters::overlap_solves).
               start = Clock::now();
               frame.set_top_displacement(-1e-8 * n);
               frame.advance(dt);
+              returns.push_back(seconds_since(start));
+              frame.finish_step();
               steps.push_back(seconds_since(start));
 
               start = Clock::now();
@@ -205,6 +213,7 @@ main(int argc, char **argv)
           if (frame.n_factorizations() != 1)
             throw std::runtime_error("the frame refactorised during the steps");
           t_step.push_back(median(steps));
+          t_return.push_back(median(returns));
           t_loads.push_back(median(loads));
           t_polylines.push_back(median(lines));
         }
@@ -236,6 +245,7 @@ main(int argc, char **argv)
               1e3 * median(t_first),
               "ms");
           row("Newmark step", 1e3 * median(t_step), "ms");
+          row("  of it until advance() returns", 1e3 * median(t_return), "ms");
           row(std::to_string(n_loads) + " point loads, " +
                 std::to_string(n_springs) + " springs (clear + add)",
               1e6 * median(t_loads),

@@ -272,8 +272,16 @@ namespace fem
         &velocity);
 
     /// One Newmark step, or one static solve, of length @p dt. Collective.
+    /// The polylines are up to date when it returns; the rest of a deferred
+    /// step (ElasticBodyParameters::overlap_solves) may still be running on
+    /// the worker thread, and every other method waits for it.
     void
     advance(const double dt);
+
+    /// Waits until the last step is complete (the other methods do so
+    /// themselves; for timing).
+    void
+    finish_step() const;
 
     /// @}
     /// @name Results (collective)

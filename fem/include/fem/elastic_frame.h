@@ -271,9 +271,14 @@ namespace fem
     /// @name Time stepping
     /// @{
 
-    /// One Newmark step (or one static solve) with the current loads.
+    /// One Newmark step (or one static solve) with the current loads
+    /// (ElasticBody::advance()).
     void
     advance(const double dt);
+
+    /// ElasticBody::finish_step().
+    void
+    finish_step() const;
 
     double
     time() const;
