@@ -452,12 +452,16 @@ namespace fem
     void
     complete_deferred_step();
     /// z and M w of the Newmark right-hand side (see advance()) for the
-    /// current state, valid until the state or the factorisation changes.
+    /// current state and the constants in `step`, in mass_terms (and z in
+    /// shifted_displacement), valid until the state or the factorisation
+    /// changes.
     void
-                    compute_mass_terms();
+    compute_mass_terms();
+
     LA::MPI::Vector mass_terms;
     bool            mass_terms_valid = false;
     double          mass_terms_dt    = 0.;
+
     /// Waits for a step left to the worker thread.
     void
     finish_step() const
