@@ -552,10 +552,11 @@ namespace fem
     std::vector<char>                               interface_prescribed;
     /// The position in constrained_local of each interface DOF, or −1.
     std::vector<int> interface_constraint;
-    /// The increment of the interface DOFs, their new displacement and
-    /// velocity, when the correction solve is deferred (solve_with_springs).
-    std::vector<double> interface_increment, interface_displacement,
-      interface_velocity;
+    /// When the correction solve is deferred (solve_with_springs()): S W y,
+    /// the increment of the interface DOFs, their new displacement and
+    /// velocity.
+    std::vector<double> interface_correction, interface_increment,
+      interface_displacement, interface_velocity;
     std::vector<double>      interface_compliance;
     bool                     compliance_valid = false;
     std::vector<PointSpring> springs;
@@ -1436,7 +1437,7 @@ namespace fem
         increment.add(-1., scratch);
         return false;
       }
-    std::vector<double> &sw = interface_velocity; // S W y, for now
+    std::vector<double> &sw = interface_correction;
     sw.assign(n, 0.);
     for (const unsigned int j : touched_scratch)
       {
