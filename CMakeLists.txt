@@ -65,6 +65,10 @@ endif()
 function(demfem_use_deal_ii target)
   # deal.II's flags carry -g; it only slows the build of deal.II-heavy files.
   string(REPLACE " -g " " " DEAL_II_CXX_FLAGS " ${DEAL_II_CXX_FLAGS} ")
+  # Its -O2 (Debian's build flags) would override the -O3 above: at -O2
+  # GCC 12 vectorises only loops that need no run-time checks.
+  string(REPLACE " -O2 " " " DEAL_II_CXX_FLAGS "${DEAL_II_CXX_FLAGS}")
+  string(REPLACE "-O2 " "" DEAL_II_CXX_FLAGS_RELEASE "${DEAL_II_CXX_FLAGS_RELEASE} ")
   deal_ii_setup_target(${target})
 endfunction()
 

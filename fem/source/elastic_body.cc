@@ -1437,14 +1437,16 @@ namespace fem
         increment.add(-1., scratch);
         return false;
       }
-    std::vector<double> &sw = interface_correction;
-    sw.assign(n, 0.);
+    interface_correction.assign(n, 0.);
+    // Distinct arrays (restrict): the loop vectorises, the sums keep their
+    // order.
+    double *__restrict sw = interface_correction.data();
     for (const unsigned int j : touched_scratch)
       {
         const double c = w[interface_local[j]];
         if (c == 0.)
           continue;
-        const double *row =
+        const double *__restrict row =
           &interface_compliance[static_cast<std::size_t>(j) * n];
         for (unsigned int i = 0; i < n; ++i)
           sw[i] += row[i] * c;
