@@ -531,6 +531,9 @@ namespace cases
             if (elastic)
               {
                 take_over_consolidated_specimen(state, p);
+                // A new dem::System: its velocity damping as well (a
+                // restart in this stage sets it above).
+                system.set_velocity_damping(c.damping);
                 cursor.frame_fitted = true;
                 cursor.phase_start  = system.time();
               }
