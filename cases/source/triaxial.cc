@@ -305,6 +305,9 @@ namespace cases
                        boundary->walls(),
                        p.system);
     system.set_time(time);
+    // The grains keep consolidating with the damping they had (a restart
+    // in this stage sets it anew, and must give the same run).
+    system.set_velocity_damping(state.system.get_velocity_damping());
     state.system   = std::move(system);
     state.boundary = std::move(boundary);
 #endif
@@ -531,9 +534,6 @@ namespace cases
             if (elastic)
               {
                 take_over_consolidated_specimen(state, p);
-                // A new dem::System: its velocity damping as well (a
-                // restart in this stage sets it above).
-                system.set_velocity_damping(c.damping);
                 cursor.frame_fitted = true;
                 cursor.phase_start  = system.time();
               }

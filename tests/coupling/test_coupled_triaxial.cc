@@ -152,6 +152,25 @@ TEST(CoupledTriaxial, NoGrainLeavesTheFrameOverTenCycles)
 }
 
 
+// The elastic frame takes over the consolidated specimen in a new
+// dem::System: the grains keep their velocity damping (and the time). A
+// restart in the consolidation against the frame sets the damping anew, so
+// a lost damping made restarted runs differ from uninterrupted ones.
+TEST(CoupledTriaxial, TakeOverKeepsTheVelocityDamping)
+{
+  const Case                      c(coupled_case(random_specimen, 1, "auto"));
+  const cases::TriaxialParameters p     = c.parameters();
+  cases::SpecimenState            state = cases::build_specimen(p);
+  ASSERT_EQ(state.boundary->name(), "rigid");
+  state.system.set_velocity_damping(123.);
+  state.system.set_time(0.25);
+  cases::take_over_consolidated_specimen(state, p);
+  ASSERT_EQ(state.boundary->name(), "elastic");
+  EXPECT_EQ(state.system.get_velocity_damping(), 123.);
+  EXPECT_EQ(state.system.time(), 0.25);
+}
+
+
 // FE sub-stepping: m = 1 and the default m (auto, 4) give
 // loops whose stress amplitudes differ by less than 2 %. A regular lattice
 // specimen, so that the consolidated states of the two runs are the same
