@@ -41,7 +41,7 @@ if(NOT DEMFEM_PYTHON)
 endif()
 
 # Optimisation for every target (deal.II's own flags follow on the targets
-# that use it).
+# that use it, less their -O2: demfem_use_deal_ii).
 set(DEMFEM_WARNINGS -Wall -Wextra -Wpedantic)
 set(DEMFEM_OPTIMISE $<$<CONFIG:Release>:-O3>)
 if(DEMFEM_NATIVE)
