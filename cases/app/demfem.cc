@@ -128,6 +128,11 @@ main(int argc, char **argv)
         }
       return fail("unknown command '" + command + "' (see demfem --help)");
     }
+  catch (const cases::Stopped &e)
+    {
+      std::cout << e.what() << std::endl;
+      return 0;
+    }
   catch (const cases::Interrupted &e)
     {
       std::cerr << "demfem: stopped: " << e.what() << '\n';

@@ -536,6 +536,8 @@ namespace cases
                 take_over_consolidated_specimen(state, p);
                 cursor.frame_fitted = true;
                 cursor.phase_start  = system.time();
+                say("run: the elastic frame takes over at t = " +
+                    format(system.time()) + " s");
               }
           }
         if (cursor.frame_fitted)

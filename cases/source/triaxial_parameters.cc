@@ -331,6 +331,14 @@ namespace cases
                         Patterns::Double(0),
                         "Write checkpoint.h5 every this much wall-clock time "
                         "(s; 0: never).");
+      prm.declare_entry("stop time",
+                        "0",
+                        Patterns::Double(0),
+                        "demfem run stops at this simulated time (s) with "
+                        "checkpoint.h5 and exit status 0, for a run in stages "
+                        "or within a batch time limit; demfem restart then "
+                        "continues to the end. 0: run to the end. The sweep "
+                        "and compare commands ignore it.");
       prm.leave_subsection();
 
       declare_contact_parameters(prm);
@@ -560,6 +568,7 @@ namespace cases
       static_cast<unsigned>(prm.get_integer("snapshots per cycle"));
     p.checkpoint_interval      = prm.get_double("checkpoint interval");
     p.checkpoint_wall_interval = prm.get_double("checkpoint wall interval");
+    p.stop_time                = prm.get_double("stop time");
     prm.leave_subsection();
     if (p.output_directory.empty())
       throw dem::Error("entry 'output/output directory' is empty");

@@ -138,14 +138,19 @@ namespace cases
     }
 
     /// Writes checkpoints at the intervals of the parameters, and a last one
-    /// when a stop signal arrived (then throws Interrupted).
+    /// when a stop signal arrived (then throws Interrupted) or at the stop
+    /// time (then throws Stopped). A run that starts at or after the stop
+    /// time, the restart from that checkpoint, runs to the end.
     class Checkpointer
     {
     public:
-      Checkpointer(const TriaxialParameters &p, std::string path)
+      Checkpointer(const TriaxialParameters &p,
+                   std::string               path,
+                   const double              start_time)
         : parameters(p)
         , file(std::move(path))
         , next_time(p.checkpoint_interval)
+        , stop_pending(p.stop_time > 0 && start_time < p.stop_time)
         , last_wall(std::chrono::steady_clock::now())
       {}
 
@@ -171,13 +176,19 @@ namespace cases
                 last_wall = now;
               }
           }
-        const int signal = stop_signal.load();
-        if (due || signal != 0)
+        const int  signal = stop_signal.load();
+        const bool stop   = stop_pending && t >= parameters.stop_time;
+        if (due || signal != 0 || stop)
           dem::write_checkpoint(file, make_checkpoint(state, parameters));
         if (signal != 0)
           throw Interrupted(
             std::string(signal == SIGINT ? "SIGINT" : "SIGTERM") +
             " at t = " + format(t) + " s; a checkpoint is in " + file +
+            "; continue with: demfem restart " + file);
+        if (stop)
+          throw Stopped(
+            "run: stopped at t = " + format(t) + " s (output/stop time = " +
+            format(parameters.stop_time) + " s); a checkpoint is in " + file +
             "; continue with: demfem restart " + file);
       }
 
@@ -185,6 +196,7 @@ namespace cases
       TriaxialParameters                    parameters;
       std::string                           file;
       double                                next_time;
+      bool                                  stop_pending;
       std::chrono::steady_clock::time_point last_wall;
     };
 
@@ -246,7 +258,9 @@ namespace cases
               << " s (stable "
               << format(state.system.time_step_limits().stable()) << " s), "
               << p.boundary.boundary << " boundary" << std::endl;
-    state.after_step = Checkpointer(p, p.output_directory + "/checkpoint.h5");
+    state.after_step = Checkpointer(p,
+                                    p.output_directory + "/checkpoint.h5",
+                                    state.system.time());
     continue_run(state, p);
   }
 
@@ -346,10 +360,15 @@ namespace cases
 
     prepare_output_directory(p.output_directory);
     std::cout << "restart: t = " << format(state.system.time()) << " s, phase "
-              << phase_name(cursor.phase) << ", "
-              << state.system.particles().size() << " particles; results in "
-              << p.output_directory << std::endl;
-    state.after_step = Checkpointer(p, p.output_directory + "/checkpoint.h5");
+              << phase_name(cursor.phase)
+              << (cursor.phase == Phase::consolidate && cursor.frame_fitted ?
+                    " (against the elastic frame)" :
+                    "")
+              << ", " << state.system.particles().size()
+              << " particles; results in " << p.output_directory << std::endl;
+    state.after_step = Checkpointer(p,
+                                    p.output_directory + "/checkpoint.h5",
+                                    state.system.time());
     continue_run(state, p);
   }
 } // namespace cases

@@ -25,6 +25,11 @@ add_test(NAME RestartAfterKillRigid
           ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-rigid.prm
           ${CMAKE_CURRENT_BINARY_DIR}/restart_rigid 3)
 set_tests_properties(RestartAfterKillRigid PROPERTIES LABELS case)
+add_test(NAME RestartAfterStopInEveryStageRigid
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_restart_test.sh $<TARGET_FILE:demfem>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-rigid.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/stop_restart_rigid)
+set_tests_properties(RestartAfterStopInEveryStageRigid PROPERTIES LABELS case)
 
 # The same for the coupled model (DEM grains in the deal.II frame); the kills
 # come 3 s or more after the first checkpoint, mostly in the cyclic phase.
@@ -34,4 +39,11 @@ if(TARGET coupling)
             ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm
             ${CMAKE_CURRENT_BINARY_DIR}/restart_elastic 2 3)
   set_tests_properties(RestartAfterKillElastic PROPERTIES LABELS "case;coupling")
+  # Stops in the middle of every stage, the frame's consolidation included.
+  add_test(NAME RestartAfterStopInEveryStageElastic
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_restart_test.sh $<TARGET_FILE:demfem>
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm
+            ${CMAKE_CURRENT_BINARY_DIR}/stop_restart_elastic)
+  set_tests_properties(RestartAfterStopInEveryStageElastic PROPERTIES
+    LABELS "case;coupling")
 endif()

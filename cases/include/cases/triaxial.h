@@ -192,6 +192,16 @@ namespace cases
     {}
   };
 
+  /// Thrown when a run reached its stop time (output/stop time) and wrote
+  /// its checkpoint: a planned stop, not an error.
+  class Stopped : public std::runtime_error
+  {
+  public:
+    explicit Stopped(const std::string &message)
+      : std::runtime_error(message)
+    {}
+  };
+
   /// Installs the SIGINT/SIGTERM handlers that let a run stop cleanly.
   void
   install_signal_handlers();

@@ -143,6 +143,9 @@ namespace cases
     /// this much wall time (s; 0: never).
     double checkpoint_interval      = 0;
     double checkpoint_wall_interval = 600;
+    /// `demfem run` stops at this simulated time with a checkpoint (s; 0:
+    /// runs to the end).
+    double stop_time = 0;
     /// Every parameter as used, in .prm form.
     std::string parameters_text;
 
