@@ -337,8 +337,8 @@ namespace cases
                         "demfem run stops at this simulated time (s) with "
                         "checkpoint.h5 and exit status 0, for a run in stages "
                         "or within a batch time limit; demfem restart then "
-                        "continues to the end. 0: run to the end. The sweep "
-                        "and compare commands ignore it.");
+                        "continues to the end. 0: run to the end (sweep and "
+                        "compare need 0).");
       prm.leave_subsection();
 
       declare_contact_parameters(prm);
@@ -569,6 +569,11 @@ namespace cases
     p.checkpoint_interval      = prm.get_double("checkpoint interval");
     p.checkpoint_wall_interval = prm.get_double("checkpoint wall interval");
     p.stop_time                = prm.get_double("stop time");
+    if (sweep && p.stop_time > 0)
+      invalid("output/stop time",
+              p.stop_time,
+              "demfem sweep and compare run to the end (they write no "
+              "checkpoints): 0 for them, or stop a demfem run");
     prm.leave_subsection();
     if (p.output_directory.empty())
       throw dem::Error("entry 'output/output directory' is empty");

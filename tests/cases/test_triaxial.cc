@@ -201,7 +201,14 @@ TEST(Triaxial, BadInputStopsBeforeAnythingRuns)
     {"cyclic loading", "amplitudes", "1e-5, -2e-5", "amplitudes", true},
     {"specimen", "ellipse fraction", "0.7", "at most 0.5", false},
     {"specimen", "disk material", "7", "no such material", false},
-    {"cyclic loading", "amplitude", "0.5", "quarter of the specimen", false}};
+    {"cyclic loading", "amplitude", "0.5", "quarter of the specimen", false},
+    {"output", "stop time", "-1", "stop time", false},
+    // (with an amplitude for the sweep, which needs one first)
+    {"output",
+     "stop time",
+     "0.01\nend\nsubsection cyclic loading\n  set amplitudes = 1e-5",
+     "sweep and compare run to the end",
+     true}};
   for (const Bad &b : cases_)
     {
       const std::string prm = "subsection " + b.section + "\n  set " + b.entry +
