@@ -1873,6 +1873,15 @@ namespace fem
 
 
   template <int dim>
+  bool
+  ElasticBody<dim>::has_solve_thread() const
+  {
+    return impl->worker != nullptr;
+  }
+
+
+
+  template <int dim>
   unsigned int
   ElasticBody<dim>::add_dirichlet_boundary(const types::boundary_id boundary_id,
                                            const ComponentMask     &components,

@@ -463,6 +463,14 @@ namespace fem
 
 
 
+  bool
+  ElasticFrame::has_solve_thread() const
+  {
+    return impl->body->has_solve_thread();
+  }
+
+
+
   std::array<double, 2>
   ElasticFrame::reaction_force(const FrameFace face) const
   {

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <thread>
 
 namespace
 {
@@ -46,6 +47,7 @@ namespace
     // body's displacement, velocity and acceleration at the end.
     std::array<std::vector<double>, 5> trace;
     unsigned int                       n_deferred_steps = 0;
+    bool                               solve_thread     = false;
   };
 
   /// ElasticBodyParameters::overlap_solves and solve_thread.
@@ -211,6 +213,7 @@ namespace
     check.trace[3]              = state.body.velocity;
     check.trace[4]              = state.body.acceleration;
     check.n_deferred_steps      = frame.n_deferred_steps();
+    check.solve_thread          = frame.has_solve_thread();
     std::cout << (dynamic ? "Newmark" : "quasi-static") << ", " << n_springs
               << " springs: |ΣF| = " << check.force_scale
               << " N/m, force error " << check.force_error << ", moment error "
@@ -274,6 +277,15 @@ TEST(PointSpring, DeferredCorrectionAgreesWithTheWholeSolve)
   EXPECT_EQ(threaded.n_deferred_steps, 20u);
   EXPECT_EQ(in_turn.n_deferred_steps, 20u);
   EXPECT_EQ(whole.n_deferred_steps, 0u);
+  // The thread half compares two different executions only if the worker
+  // ran: it must wherever a second core is free for it.
+  EXPECT_FALSE(in_turn.solve_thread);
+  if (std::thread::hardware_concurrency() >= 2)
+    EXPECT_TRUE(threaded.solve_thread);
+  else
+    std::cout << "one core: no worker thread, the thread half compares the "
+                 "same execution twice"
+              << std::endl;
   EXPECT_LT(threaded.force_error, 1e-9);
   EXPECT_LT(threaded.moment_error, 1e-9);
   const char *names[5] = {"polyline displacement",

@@ -99,6 +99,11 @@ namespace fem
     unsigned int
     n_deferred_steps() const;
 
+    /// Whether the deferred solves run on a worker thread
+    /// (ElasticBodyParameters::solve_thread, and a core free for it).
+    bool
+    has_solve_thread() const;
+
     /// @name Prescribed displacements
     /// @{
 

@@ -290,6 +290,10 @@ namespace fem
     unsigned int
     n_deferred_steps() const;
 
+    /// ElasticBody::has_solve_thread().
+    bool
+    has_solve_thread() const;
+
     /// @}
     /// @name Measurements
     /// @{
