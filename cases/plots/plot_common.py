@@ -25,7 +25,7 @@ try:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection, PatchCollection
-    from matplotlib.patches import Circle, Ellipse
+    from matplotlib.patches import Circle, Ellipse, Patch, Polygon
 except ImportError as error:
     sys.exit(
         f"{os.path.basename(sys.argv[0])}: error: {error} for {sys.executable}; "
@@ -40,7 +40,9 @@ __all__ = [
     "Circle",
     "Ellipse",
     "LineCollection",
+    "Patch",
     "PatchCollection",
+    "Polygon",
     "np",
     "plt",
     # input

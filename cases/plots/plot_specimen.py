@@ -2,13 +2,15 @@
 """A particle snapshot of the specimen, to scale, coloured by contact force.
 
     /usr/bin/python3 plot_specimen.py SNAPSHOT.csv --boundary BOUNDARY.csv \\
-        --output specimen.png [--title T]
+        [--frame FRAME.csv] --output specimen.png [--title T]
 
 SNAPSHOT.csv columns: id,shape,x,y,theta,r,a,b,material,contact_force
 (shape disk|ellipse, theta in rad, r for disks, semi-axes a, b for ellipses;
 the unused size fields may be empty; contact_force = sum of |normal contact
 force| on the particle, N/m). BOUNDARY.csv columns: wall,x0,y0,x1,y1, one
-row per segment, drawn as black lines.
+row per segment, drawn as black lines. FRAME.csv (the elastic frame's
+deformed cells) columns: cell,part,x,y, the outline points of each cell in
+order (part platen|membrane), drawn filled under the grains.
 """
 
 import argparse
@@ -19,7 +21,9 @@ from plot_common import (
     Ellipse,
     InputError,
     LineCollection,
+    Patch,
     PatchCollection,
+    Polygon,
     np,
     plt,
     read_csv,
@@ -95,10 +99,38 @@ def boundary_segments(path):
     return segments
 
 
+FRAME_COLOURS = {"platen": "#c3c8cf", "membrane": "#e9b872"}
+
+
+def frame_cells(path):
+    """[(part, points (k × 2)), ...] of a frame file, one per cell."""
+    data = read_csv(path, numeric=("cell", "x", "y"), text=("part",))
+    cell, part = data["cell"], data["part"]
+    if len(cell) == 0:
+        raise InputError(f"'{path}' has no cell")
+    points = np.column_stack((data["x"], data["y"]))
+    if not np.all(np.isfinite(points)):
+        raise InputError(f"'{path}': non-finite coordinates")
+    cells = []
+    starts = np.flatnonzero(np.r_[True, cell[1:] != cell[:-1]])
+    for begin, end in zip(starts, np.r_[starts[1:], len(cell)]):
+        kind = part[begin]
+        if kind not in FRAME_COLOURS:
+            raise InputError(
+                f"'{path}': cell {cell[begin]:.0f} has part '{kind}' "
+                "(allowed: platen, membrane)"
+            )
+        if end - begin < 3:
+            raise InputError(f"'{path}': cell {cell[begin]:.0f} has < 3 points")
+        cells.append((kind, points[begin:end]))
+    return cells
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("snapshot", metavar="SNAPSHOT.csv")
     parser.add_argument("--boundary", required=True, metavar="BOUNDARY.csv")
+    parser.add_argument("--frame", default=None, metavar="FRAME.csv")
     parser.add_argument("--output", required=True, metavar="PNG")
     parser.add_argument("--title", default=None)
     parser.add_argument("--dpi", type=int, default=200)
@@ -106,23 +138,64 @@ def main():
 
     patches, force, x_range, y_range = particle_patches(args.snapshot)
     segments = boundary_segments(args.boundary)
+    cells = frame_cells(args.frame) if args.frame else []
+    every_point = np.concatenate(
+        [segments.reshape(-1, 2)] + [points for _, points in cells]
+    )
     x_range = (
-        min(x_range[0], segments[..., 0].min()),
-        max(x_range[1], segments[..., 0].max()),
+        min(x_range[0], every_point[:, 0].min()),
+        max(x_range[1], every_point[:, 0].max()),
     )
     y_range = (
-        min(y_range[0], segments[..., 1].min()),
-        max(y_range[1], segments[..., 1].max()),
+        min(y_range[0], every_point[:, 1].min()),
+        max(y_range[1], every_point[:, 1].max()),
     )
     width, height = x_range[1] - x_range[0], y_range[1] - y_range[0]
     margin = 0.02 * max(width, height)
 
-    aspect = height / width if width > 0 else 1.0
-    figure_height = min(max(5.0 * aspect, 3.0), 11.0)
-    figure, ax = plt.subplots(
-        figsize=(figure_height / aspect + 1.6, figure_height + 0.6),
-        constrained_layout=True,
+    # The axes to scale, H high and H / aspect wide, with fixed margins in
+    # inches around them for the labels, the title and the colour bar.
+    aspect = (height + 2 * margin) / (width + 2 * margin)
+    axes_height = min(max(5.0 * aspect, 3.0), 11.0)
+    axes_width = axes_height / aspect
+    left, bottom, top, gap, bar, right = 0.95, 0.6, 0.55, 0.2, 0.22, 1.05
+    figure_width = left + axes_width + gap + bar + right
+    figure_height = bottom + axes_height + top
+    figure = plt.figure(figsize=(figure_width, figure_height))
+    ax = figure.add_axes(
+        (
+            left / figure_width,
+            bottom / figure_height,
+            axes_width / figure_width,
+            axes_height / figure_height,
+        )
     )
+    colour_bar_axes = figure.add_axes(
+        (
+            (left + axes_width + gap) / figure_width,
+            (bottom + 0.1 * axes_height) / figure_height,
+            bar / figure_width,
+            0.8 * axes_height / figure_height,
+        )
+    )
+    if cells:
+        ax.add_collection(
+            PatchCollection(
+                [Polygon(points, closed=True) for _, points in cells],
+                facecolors=[FRAME_COLOURS[kind] for kind, _ in cells],
+                edgecolors="#6f6f6f",
+                linewidths=0.2,
+            )
+        )
+        ax.legend(
+            handles=[
+                Patch(facecolor=colour, edgecolor="#6f6f6f", label=f"{kind} (FE)")
+                for kind, colour in FRAME_COLOURS.items()
+            ],
+            loc="upper right",
+            fontsize="small",
+            framealpha=0.9,
+        )
     particles = PatchCollection(patches, cmap="viridis", edgecolor="none")
     particles.set_array(force)
     ax.add_collection(particles)
@@ -133,8 +206,11 @@ def main():
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     if args.title:
-        ax.set_title(args.title)
-    figure.colorbar(particles, ax=ax, label="contact force $\\sum|F_n|$ (N/m)")
+        # Over the whole figure: a long title may be wider than the axes.
+        figure.suptitle(args.title, y=1 - 0.12 / figure_height, va="top")
+    figure.colorbar(
+        particles, cax=colour_bar_axes, label="contact force $\\sum|F_n|$ (N/m)"
+    )
     save(figure, args.output, dpi=args.dpi)
 
 

@@ -139,6 +139,8 @@ namespace cases
              {peak + "/specimen_peak.csv",
               "--boundary",
               peak + "/boundary_specimen_peak.csv",
+              "--frame",
+              peak + "/frame_specimen_peak.csv",
               "--output",
               dir + "/deformed_frame.png",
               "--title",

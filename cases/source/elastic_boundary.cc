@@ -1,6 +1,7 @@
 #ifdef DEMFEM_WITH_COUPLING
 // The elastic boundary exists only when the coupling module is built.
 
+#  include <cases/atomic_file.h>
 #  include <cases/elastic_boundary.h>
 #  include <dem/exceptions.h>
 
@@ -285,6 +286,25 @@ namespace cases
                                 const double       time)
   {
     coupler->frame().write_output(directory, index, time);
+  }
+
+
+  bool
+  ElasticBoundary::write_outline(const std::string &path) const
+  {
+    AtomicFile    file(path);
+    std::ostream &out = file.stream();
+    out.precision(10);
+    out << "cell,part,x,y\n";
+    const auto outlines = coupler->frame().deformed_cell_outlines(4);
+    for (std::size_t c = 0; c < outlines.size(); ++c)
+      for (const auto &x : outlines[c].points)
+        out << c << ','
+            << (outlines[c].material == fem::frame_ids::platen ? "platen" :
+                                                                 "membrane")
+            << ',' << x[0] << ',' << x[1] << '\n';
+    file.commit();
+    return true;
   }
 } // namespace cases
 

@@ -69,23 +69,31 @@ namespace cases
       file.commit();
     }
 
+    /// NAME.csv (the grains), boundary_NAME.csv (the walls the grains
+    /// touch), frame_NAME.csv (the FE frame's deformed cells, if elastic) and
+    /// NAME.png of them all.
     void
-    picture(const dem::System &system,
-            const std::string &directory,
-            const std::string &name,
-            const std::string &title)
+    picture(const dem::System      &system,
+            const SpecimenBoundary &boundary,
+            const std::string      &directory,
+            const std::string      &name,
+            const std::string      &title)
     {
       const std::string base = directory + "/" + name;
       write_snapshot(base + ".csv", system);
       write_boundary(directory + "/boundary_" + name + ".csv", system.walls());
-      run_plot("plot_specimen.py",
-               {base + ".csv",
-                "--boundary",
-                directory + "/boundary_" + name + ".csv",
-                "--output",
-                base + ".png",
-                "--title",
-                title});
+      std::vector<std::string> arguments = {base + ".csv",
+                                            "--boundary",
+                                            directory + "/boundary_" + name +
+                                              ".csv",
+                                            "--output",
+                                            base + ".png",
+                                            "--title",
+                                            title};
+      const std::string        frame = directory + "/frame_" + name + ".csv";
+      if (boundary.write_outline(frame))
+        arguments.insert(arguments.end(), {"--frame", frame});
+      run_plot("plot_specimen.py", arguments);
     }
   } // namespace
 
@@ -555,6 +563,7 @@ namespace cases
         if (p.snapshots && !directory.empty())
           {
             picture(system,
+                    *state.boundary,
                     directory,
                     "specimen_consolidated",
                     "after consolidation, p = " + format(c.confining_pressure) +
@@ -644,6 +653,7 @@ namespace cases
             if (p.snapshots)
               {
                 picture(system,
+                        *state.boundary,
                         directory,
                         "specimen_peak",
                         "peak load, s0 = " + format(amplitude) + " m");

@@ -2679,6 +2679,52 @@ namespace fem
 
 
   template <int dim>
+  std::vector<typename ElasticBody<dim>::CellOutline>
+  ElasticBody<dim>::deformed_cell_outlines(
+    const unsigned int points_per_edge) const
+  {
+    AssertThrow(dim == 2, ExcMessage("cell outlines are 2D"));
+    AssertThrow(points_per_edge >= 1, ExcMessage("need points_per_edge >= 1"));
+    impl->finish_step();
+    impl->update_ghosts();
+    // The unit square's edges counter-clockwise from (0, 0).
+    const std::array<Point<dim>, 4> corner = {
+      {Point<dim>(0, 0), Point<dim>(1, 0), Point<dim>(1, 1), Point<dim>(0, 1)}};
+    std::vector<Point<dim>> unit_points;
+    for (unsigned int e = 0; e < 4; ++e)
+      for (unsigned int k = 0; k < points_per_edge; ++k)
+        {
+          const double s = static_cast<double>(k) / points_per_edge;
+          unit_points.push_back(corner[e] +
+                                s * (corner[(e + 1) % 4] - corner[e]));
+        }
+    FEValues<dim>               fe_values(impl->mapping,
+                            impl->fe,
+                            Quadrature<dim>(unit_points),
+                            update_values | update_quadrature_points);
+    std::vector<Vector<double>> u(unit_points.size(), Vector<double>(dim));
+    std::vector<CellOutline>    outlines;
+    for (const auto &cell : impl->dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          fe_values.get_function_values(impl->ghosted_displacement, u);
+          CellOutline outline{cell->material_id(), {}};
+          for (unsigned int q = 0; q < unit_points.size(); ++q)
+            {
+              Point<dim> x = fe_values.quadrature_point(q);
+              for (unsigned int c = 0; c < dim; ++c)
+                x[c] += u[q](c);
+              outline.points.push_back(x);
+            }
+          outlines.push_back(std::move(outline));
+        }
+    return outlines;
+  }
+
+
+
+  template <int dim>
   SymmetricTensor<2, dim>
   ElasticBody<dim>::stress_at(const Point<dim> &point) const
   {

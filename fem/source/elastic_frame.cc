@@ -542,6 +542,22 @@ namespace fem
 
 
 
+  std::vector<ElasticFrame::CellOutline>
+  ElasticFrame::deformed_cell_outlines(const unsigned int points_per_edge) const
+  {
+    std::vector<CellOutline> outlines;
+    for (const auto &cell : impl->body->deformed_cell_outlines(points_per_edge))
+      {
+        CellOutline outline{cell.material, {}};
+        for (const Point<2> &p : cell.points)
+          outline.points.push_back({{p[0], p[1]}});
+        outlines.push_back(std::move(outline));
+      }
+    return outlines;
+  }
+
+
+
   void
   ElasticFrame::write_output(const std::string &directory,
                              const unsigned int step,

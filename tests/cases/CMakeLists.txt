@@ -11,6 +11,12 @@ add_test(NAME PlotLimitsKeepEveryPoint
   COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_limits.py)
 set_tests_properties(PlotLimitsKeepEveryPoint PROPERTIES LABELS case)
 
+# The specimen picture: labels inside the figure, the FE frame's cells in
+# view, a bad frame file refused.
+add_test(NAME PlotSpecimenWithTheFrame
+  COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_specimen.py)
+set_tests_properties(PlotSpecimenWithTheFrame PROPERTIES LABELS case)
+
 # A sweep on 2 MPI ranks gives the serial sweep's results bitwise.
 add_test(NAME MpiSweepMatchesSerial
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh $<TARGET_FILE:demfem>

@@ -220,6 +220,81 @@ TEST(Frame, SwitchToDisplacementControlKeepsTheState)
               1e-9 * resultant);
 }
 
+// The deformed cell outlines of the pictures: one per cell with its
+// material, 4 n points, counter-clockwise. With two points an edge they are
+// the Q2 vertices and edge midpoints, support points: the points on the
+// inner faces are the polylines' own (positions from the nodal values),
+// to round-off. The undeformed frame gives the mesh itself.
+TEST(Frame, DeformedCellOutlines)
+{
+  fem::FrameParameters prm = coarse_frame();
+  prm.integration          = fem::TimeIntegration::quasi_static;
+  // A steel membrane: the empty frame's membranes are unsupported beams.
+  prm.membrane = {2e11, 0.3, 7850.};
+  Triangulation<2> tria;
+  fem::make_frame_mesh(tria, prm);
+  std::map<unsigned int, unsigned int> n_cells;
+  for (const auto &cell : tria.active_cell_iterators())
+    ++n_cells[cell->material_id()];
+
+  fem::ElasticFrame frame(prm, MPI_COMM_SELF);
+  const auto        signed_area = [](const std::vector<Vec> &p) {
+    double a = 0.;
+    for (unsigned int i = 0; i < p.size(); ++i)
+      {
+        const Vec &u = p[i], &v = p[(i + 1) % p.size()];
+        a += 0.5 * (u[0] * v[1] - v[0] * u[1]);
+      }
+    return a;
+  };
+  double area = 0.;
+  for (const auto &outline : frame.deformed_cell_outlines(2))
+    area += signed_area(outline.points);
+  // The frame less its hole: (L + 2 t_m)(h + 2 t_p) − L h.
+  const double full_area = (prm.width + 2 * prm.membrane_thickness) *
+                             (prm.height + 2 * prm.platen_thickness) -
+                           prm.width * prm.height;
+  EXPECT_NEAR(area, full_area, 1e-12 * full_area);
+
+  frame.set_top_pressure(2e5);
+  frame.set_cell_pressure(1e5);
+  frame.advance(1.);
+  const auto outlines = frame.deformed_cell_outlines(2);
+  std::map<unsigned int, unsigned int> n_outlines;
+  std::vector<Vec>                     points;
+  for (const auto &outline : outlines)
+    {
+      ++n_outlines[outline.material];
+      ASSERT_EQ(outline.points.size(), 8u);
+      EXPECT_GT(signed_area(outline.points), 0.);
+      points.insert(points.end(), outline.points.begin(), outline.points.end());
+    }
+  EXPECT_EQ(n_outlines, n_cells);
+  double u_max = 0., mismatch = 0.;
+  for (const fem::FrameFace face : {fem::FrameFace::bottom,
+                                    fem::FrameFace::top,
+                                    fem::FrameFace::left,
+                                    fem::FrameFace::right})
+    {
+      const auto polyline = frame.inner_face_polyline(face);
+      u_max               = std::max(u_max,
+                       max_difference(polyline.positions,
+                                      polyline.reference_positions));
+      for (const Vec &x : polyline.positions)
+        {
+          double nearest = 1e300;
+          for (const Vec &y : points)
+            nearest = std::min(nearest, std::hypot(x[0] - y[0], x[1] - y[1]));
+          mismatch = std::max(mismatch, nearest);
+        }
+    }
+  std::cout << "largest displacement of the inner faces " << u_max
+            << " m; outline points off the polylines by " << mismatch << " m"
+            << std::endl;
+  EXPECT_GT(u_max, 1e-5);
+  EXPECT_LT(mismatch, 1e-12 * u_max);
+}
+
 // Displacement control with s(t) = s0 (1 − cos ωt), a new value every step:
 // one factorisation for all steps; a change of boundary-condition type
 // (switch) or of Δt refactorises once. The mean top displacement is the

@@ -83,6 +83,11 @@ namespace cases
                  unsigned int       index,
                  double             time) override;
 
+    /// The frame's cells, deformed: `part` is platen or membrane, the
+    /// points of each cell run counter-clockwise, 4 on every edge.
+    bool
+    write_outline(const std::string &path) const override;
+
     coupling::FrameCoupler &
     frame_coupler()
     {

@@ -137,6 +137,15 @@ namespace cases
                  unsigned int /*index*/,
                  double /*time*/)
     {}
+
+    /// Writes the boundary's deformed bodies for pictures and returns true
+    /// (the FE frame: `cell,part,x,y`, a row per outline point), or writes
+    /// nothing and returns false (rigid walls).
+    virtual bool
+    write_outline(const std::string & /*path*/) const
+    {
+      return false;
+    }
   };
 
   /// Indices of the four walls of the rigid box.

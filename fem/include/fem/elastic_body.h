@@ -324,6 +324,23 @@ namespace fem
     dealii::Tensor<1, dim>
     displacement_at(const dealii::Point<dim> &point) const;
 
+    /// One cell's deformed outline: its material id and the points x + u(x)
+    /// along its edges.
+    struct CellOutline
+    {
+      dealii::types::material_id      material;
+      std::vector<dealii::Point<dim>> points;
+    };
+
+    /**
+     * The deformed outline of every cell this rank owns (all of them on
+     * one rank), for pictures: @p points_per_edge points on each edge (a
+     * vertex and equally spaced points towards the next vertex),
+     * counter-clockwise from the cell's first vertex. 2D only.
+     */
+    std::vector<CellOutline>
+    deformed_cell_outlines(const unsigned int points_per_edge) const;
+
     /// The in-plane stress at a point (σ_zz = λ tr ε in plane strain).
     dealii::SymmetricTensor<2, dim>
     stress_at(const dealii::Point<dim> &point) const;

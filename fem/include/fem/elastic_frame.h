@@ -329,6 +329,19 @@ namespace fem
     double
     external_work() const;
 
+    /// A cell's deformed outline: frame_ids::platen or membrane, and the
+    /// points (x, y) + u counter-clockwise along its edges.
+    struct CellOutline
+    {
+      unsigned int                       material;
+      std::vector<std::array<double, 2>> points;
+    };
+
+    /// ElasticBody::deformed_cell_outlines(): every cell of the frame
+    /// (on one rank), @p points_per_edge points on each edge.
+    std::vector<CellOutline>
+    deformed_cell_outlines(const unsigned int points_per_edge) const;
+
     /**
      * Displacement, velocity, stresses, von Mises stress and material id:
      * `frame_<step>.pvtu` with `frame.pvd`, `frame_<step>.h5` with
