@@ -336,7 +336,7 @@ namespace fem
      * The deformed outline of every cell this rank owns (all of them on
      * one rank), for pictures: @p points_per_edge points on each edge (a
      * vertex and equally spaced points towards the next vertex),
-     * counter-clockwise from the cell's first vertex. 2D only.
+     * counter-clockwise from the cell's first vertex. 2D only; collective.
      */
     std::vector<CellOutline>
     deformed_cell_outlines(const unsigned int points_per_edge) const;
