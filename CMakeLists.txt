@@ -70,6 +70,9 @@ function(demfem_use_deal_ii target)
   string(REPLACE " -O2 " " " DEAL_II_CXX_FLAGS "${DEAL_II_CXX_FLAGS}")
   string(REPLACE "-O2 " "" DEAL_II_CXX_FLAGS_RELEASE "${DEAL_II_CXX_FLAGS_RELEASE} ")
   deal_ii_setup_target(${target})
+  # deal.II 9.4's headers use Boost.Bind's global placeholders, which Boost
+  # keeps only with a printed deprecation note unless this is defined.
+  target_compile_definitions(${target} PRIVATE BOOST_BIND_GLOBAL_PLACEHOLDERS)
 endfunction()
 
 function(demfem_module_flags target)

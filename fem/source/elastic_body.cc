@@ -2190,15 +2190,19 @@ namespace fem
     AssertThrow(segment < pl.data.n_segments(),
                 ExcMessage("segment " + std::to_string(segment) +
                            " out of range"));
-    const double tc = std::clamp(t, 0., 1.);
+    const double                                 tc = std::clamp(t, 0., 1.);
+    PointVector<std::pair<unsigned int, double>> weights;
     if (interpolation == PointInterpolation::segment)
-      return {{segment, 1. - tc}, {segment + 1, tc}};
+      {
+        weights.emplace_back(segment, 1. - tc);
+        weights.emplace_back(segment + 1, tc);
+        return weights;
+      }
     const unsigned int         p  = pl.data.degree;
     const unsigned int         e  = segment / p;
     const unsigned int         j  = segment % p;
     const std::vector<double> &xi = pl.data.element_coordinates;
     const double               x  = xi[j] + tc * (xi[j + 1] - xi[j]);
-    PointVector<std::pair<unsigned int, double>> weights;
     for (unsigned int a = 0; a <= p; ++a)
       weights.emplace_back(e * p + a, lagrange(xi, a, x));
     return weights;
