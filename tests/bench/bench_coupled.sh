@@ -3,11 +3,12 @@
 # file with `boundary = elastic` and with `boundary = rigid` (same specimen,
 # same number of DEM steps), REPETITIONS times each, alternating. Prints the
 # cyclic-phase wall seconds of every run (run.json: wall_seconds), the
-# medians and their ratio, and where the elastic runs' extra time went
-# (run.json: boundary_seconds: FE solve, load assembly, segment update, load
-# accumulation; medians). A third run in each repetition has the elastic
-# frame with `overlap solves = false` (every FE step solved whole before
-# its DEM sub-steps), for the gain of the overlap in the same invocation.
+# spread and the medians of each kind of run and their ratio, and where the
+# elastic runs' extra time went (run.json: boundary_seconds: FE solve, load
+# assembly, segment update, load accumulation; medians). A third run in each
+# repetition has the elastic frame with `overlap solves = false` (every FE
+# step solved whole before its DEM sub-steps), for the gain of the overlap
+# in the same invocation.
 #   tests/bench/bench_coupled.sh [DEMFEM] [FILE.prm] [REPETITIONS]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -37,9 +38,11 @@ for k in $(seq 1 "$repetitions"); do
   done
 done
 median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : 0.5*(a[NR/2]+a[NR/2+1]))}'; }
+spread() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk 'NR == 1 {lo = $1} {hi = $1} END {printf "%.3g-%.3g s", lo, hi}'; }
 r=$(echo "${times[rigid]}" | median)
 e=$(echo "${times[elastic]}" | median)
 w=$(echo "${times[whole]}" | median)
+echo "spread of the runs: rigid $(echo "${times[rigid]}" | spread), elastic $(echo "${times[elastic]}" | spread), without the overlap $(echo "${times[whole]}" | spread)"
 echo "median cyclic phase: rigid $r s, elastic $e s, elastic/rigid $(awk -v e="$e" -v r="$r" 'BEGIN {printf "%.2f", e/r}')"
 echo "without the overlap (overlap solves = false): $w s, elastic/rigid $(awk -v w="$w" -v r="$r" 'BEGIN {printf "%.2f", w/r}'), elastic/without $(awk -v e="$e" -v w="$w" 'BEGIN {printf "%.3f", e/w}')"
 /usr/bin/python3 - "$work" "$repetitions" <<'PY'
