@@ -594,6 +594,25 @@ namespace fem
           spring.weight[e] * slot_values[slot_position[spring.interface[e]]];
       return sum;
     }
+    /// The lower triangle of G = K⁻¹ + Wᵀ S W for the springs spring(0), …,
+    /// spring(n − 1), column-major n × n into g: G(i, j) = w_i · E e_j +
+    /// δ_ij / κ_j.
+    template <typename SpringIndex>
+    void
+    woodbury_lower_triangle(const unsigned int         n,
+                            const SpringIndex         &spring,
+                            const std::vector<double> &kappa,
+                            double                    *g) const
+    {
+      for (unsigned int j = 0; j < n; ++j)
+        {
+          const double *column = spring_compliance.col(spring(j)).data();
+          for (unsigned int i = j; i < n; ++i)
+            g[static_cast<std::size_t>(j) * n + i] =
+              spring_dot(springs[spring(i)], column);
+          g[static_cast<std::size_t>(j) * n + j] += 1. / kappa[spring(j)];
+        }
+    }
     LA::MPI::Vector correction;
 
     std::vector<DirichletGroup> dirichlet_groups;
@@ -1632,14 +1651,8 @@ namespace fem
   {
     const unsigned int r = springs.size();
     woodbury.resize(static_cast<std::size_t>(r) * r);
-    for (unsigned int j = 0; j < r; ++j)
-      {
-        const double *column = spring_compliance.col(j).data();
-        for (unsigned int i = j; i < r; ++i)
-          woodbury[static_cast<std::size_t>(j) * r + i] =
-            spring_dot(springs[i], column);
-        woodbury[static_cast<std::size_t>(j) * r + j] += 1. / kappa[j];
-      }
+    woodbury_lower_triangle(
+      r, [](const unsigned int c) { return c; }, kappa, woodbury.data());
     {
       Eigen::Map<Eigen::MatrixXd>             g(woodbury.data(), r, r);
       Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> cholesky(g);
@@ -1678,13 +1691,11 @@ namespace fem
         if (n == 0)
           continue;
         woodbury_block.resize(n, n);
-        for (unsigned int j = 0; j < n; ++j)
-          {
-            const double *column = spring_compliance.col(group[j]).data();
-            for (unsigned int i = j; i < n; ++i)
-              woodbury_block(i, j) = spring_dot(springs[group[i]], column);
-            woodbury_block(j, j) += 1. / kappa[group[j]];
-          }
+        woodbury_lower_triangle(
+          n,
+          [&group](const unsigned int k) { return group[k]; },
+          kappa,
+          woodbury_block.data());
         polyline_woodbury[p].compute(woodbury_block);
         AssertThrow(polyline_woodbury[p].info() == Eigen::Success,
                     ExcMessage("a block of the Woodbury matrix of the point "
