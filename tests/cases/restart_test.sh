@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A run killed with SIGKILL at a random moment and restarted from its last
 # checkpoint finishes with results bitwise identical to the uninterrupted
-# run; SIGINT stops a run with a final checkpoint and status 130.
+# run; SIGINT and SIGTERM stop a run with a final checkpoint and status 130.
 #   restart_test.sh DEMFEM PRM WORKDIR [KILLS] [DELAY]
 # DELAY (s, default 0) is added before the random moment, to kill later
 # phases of the run.
@@ -29,15 +29,18 @@ for k in $(seq 1 "$kills"); do
   done
   [[ -f "$out/checkpoint.h5" ]] && { echo "kill $k: the finished run left its checkpoint"; status=1; }
 done
-# SIGINT: a final checkpoint and exit status 130.
-out="$work/interrupted"
-"$demfem" run "$prm" --output "$out" > "$out.log" 2>&1 &
-pid=$!
-for _ in $(seq 1 600); do [[ -f "$out/checkpoint.h5" ]] && break; sleep 0.05; done
-kill -INT "$pid"; wait "$pid"; code=$?
-[[ $code -eq 130 ]] || { echo "SIGINT: exit status $code, expected 130"; status=1; }
-grep -q "demfem restart" "$out.log" || { echo "SIGINT: no restart hint"; status=1; }
-"$demfem" restart "$out/checkpoint.h5" > "$out.restart.log" 2>&1 || { echo "restart after SIGINT failed"; cat "$out.restart.log"; status=1; }
-cmp -s "$work/full/history.csv" "$out/history.csv" || { echo "SIGINT: history differs"; status=1; }
+# SIGINT and SIGTERM (a batch system's time limit): a final checkpoint and
+# exit status 130.
+for signal in INT TERM; do
+  out="$work/interrupted_$signal"
+  "$demfem" run "$prm" --output "$out" > "$out.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 600); do [[ -f "$out/checkpoint.h5" ]] && break; sleep 0.05; done
+  kill -"$signal" "$pid"; wait "$pid"; code=$?
+  [[ $code -eq 130 ]] || { echo "SIG$signal: exit status $code, expected 130"; status=1; }
+  grep -q "SIG$signal at t = .*demfem restart" "$out.log" || { echo "SIG$signal: no restart hint"; status=1; }
+  "$demfem" restart "$out/checkpoint.h5" > "$out.restart.log" 2>&1 || { echo "restart after SIG$signal failed"; cat "$out.restart.log"; status=1; }
+  cmp -s "$work/full/history.csv" "$out/history.csv" || { echo "SIG$signal: history differs"; status=1; }
+done
 [[ $status -eq 0 ]] && { echo "restarts are bitwise identical to the uninterrupted run"; rm -rf "$work"; }
 exit $status
