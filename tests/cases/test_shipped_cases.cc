@@ -1,0 +1,97 @@
+// The parameter files shipped in cases/ read and pass every check of the
+// readers (a broken entry would stop a user's first run), and the coupled
+// default case is the specimen and protocol of rigid-backbone.prm, as
+// cases/README.md says, so that its rigid half is that experiment.
+
+#include <cases/scene.h>
+#include <cases/triaxial_parameters.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+  const fs::path cases_dir = fs::path(DEMFEM_SOURCE_DIR) / "cases";
+
+  cases::TriaxialParameters
+  read_case(const std::string &name)
+  {
+    return cases::read_triaxial_parameters((cases_dir / name).string(),
+                                           true,
+                                           "unused-output");
+  }
+} // namespace
+
+
+TEST(ShippedCases, EveryTriaxialFileReads)
+{
+  std::vector<fs::path> files;
+  for (const fs::directory_entry &e : fs::directory_iterator(cases_dir))
+    if (e.path().extension() == ".prm")
+      files.push_back(e.path());
+  // coupled-backbone, lattice-backbone, rigid-backbone at least.
+  ASSERT_GE(files.size(), 3u);
+  for (const fs::path &file : files)
+    {
+      SCOPED_TRACE(file.string());
+      EXPECT_NO_THROW(
+        cases::read_triaxial_parameters(file.string(), true, "unused-output"));
+    }
+  EXPECT_FALSE(fs::exists("unused-output")) << "a reader wrote output";
+}
+
+
+TEST(ShippedCases, SceneFileReads)
+{
+  EXPECT_NO_THROW(cases::read_scene_parameters(
+    (cases_dir / "settling" / "settling.prm").string(), "unused-output"));
+  EXPECT_FALSE(fs::exists("unused-output")) << "a reader wrote output";
+}
+
+
+TEST(ShippedCases, CoupledDefaultIsTheRigidExperimentsSpecimen)
+{
+  const cases::TriaxialParameters coupled = read_case("coupled-backbone.prm");
+  const cases::TriaxialParameters rigid   = read_case("rigid-backbone.prm");
+  EXPECT_EQ(coupled.boundary.boundary, "elastic");
+  EXPECT_EQ(rigid.boundary.boundary, "rigid");
+
+  const cases::SpecimenParameters &a = coupled.specimen;
+  const cases::SpecimenParameters &b = rigid.specimen;
+  EXPECT_EQ(a.arrangement, b.arrangement);
+  EXPECT_EQ(a.particle_radius, b.particle_radius);
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.height, b.height);
+  EXPECT_EQ(a.ellipse_fraction, b.ellipse_fraction);
+  EXPECT_EQ(a.min_radius_ratio, b.min_radius_ratio);
+  EXPECT_EQ(a.aspect_ratio, b.aspect_ratio);
+  EXPECT_EQ(a.seed, b.seed);
+
+  // The grains' materials, the confining pressure and the cycles' drive.
+  for (const unsigned m : {a.disk_material, a.ellipse_material})
+    {
+      SCOPED_TRACE("material " + std::to_string(m));
+      ASSERT_LT(m, coupled.materials.size());
+      ASSERT_LT(m, rigid.materials.size());
+      EXPECT_EQ(coupled.materials[m].density, rigid.materials[m].density);
+      EXPECT_EQ(coupled.materials[m].young_modulus,
+                rigid.materials[m].young_modulus);
+      EXPECT_EQ(coupled.materials[m].poisson_ratio,
+                rigid.materials[m].poisson_ratio);
+      EXPECT_EQ(coupled.materials[m].friction, rigid.materials[m].friction);
+      EXPECT_EQ(coupled.materials[m].restitution,
+                rigid.materials[m].restitution);
+    }
+  EXPECT_EQ(coupled.consolidation.confining_pressure,
+            rigid.consolidation.confining_pressure);
+  EXPECT_EQ(coupled.cyclic.amplitudes, rigid.cyclic.amplitudes);
+  EXPECT_EQ(coupled.cyclic.frequency, rigid.cyclic.frequency);
+  EXPECT_EQ(coupled.cyclic.cycles, rigid.cyclic.cycles);
+  EXPECT_EQ(coupled.system.time_step, rigid.system.time_step);
+  EXPECT_EQ(coupled.system.time_step_safety, rigid.system.time_step_safety);
+}
