@@ -132,6 +132,18 @@ namespace cases
                          compare_backbones(backbones[0], backbones[1]));
     run_plot("plot_comparison.py",
              {dir + "/rigid", dir + "/elastic", "--output-dir", dir});
+    if (!p.snapshots)
+      {
+        // Without the pictures the runs wrote no specimen files of the
+        // peak to draw.
+        std::cout
+          << "compare: results in " << dir
+          << " (comparison.csv, comparison.png, comparison_loops.png; "
+             "the sweeps in rigid/ and elastic/; no deformed_frame.png: "
+             "output/snapshots = false)"
+          << std::endl;
+        return;
+      }
     // The grains in the deformed frame at the peak of the largest amplitude.
     const std::string peak =
       amplitude_directory(dir + "/elastic", p.cyclic.amplitudes.size() - 1);

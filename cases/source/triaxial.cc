@@ -843,7 +843,7 @@ namespace cases
         std::rethrow_exception(e);
 
     // Gather the backbone on every rank (each value comes from one rank).
-    constexpr int       n_values = 9;
+    constexpr int       n_values = 10;
     std::vector<double> values(n_values * amplitudes.size(), 0.0);
     for (const std::size_t k : mine)
       {
@@ -856,7 +856,8 @@ namespace cases
                                       b.secant_modulus,
                                       b.damping_ratio,
                                       b.shear_strain_amplitude_assumed,
-                                      b.shear_modulus};
+                                      b.shear_modulus,
+                                      static_cast<double>(b.n_loops)};
         std::copy(row, row + n_values, values.begin() + n_values * k);
       }
     MPI_Allreduce(MPI_IN_PLACE,
@@ -879,6 +880,7 @@ namespace cases
         b.damping_ratio                  = v[6];
         b.shear_strain_amplitude_assumed = v[7];
         b.shear_modulus                  = v[8];
+        b.n_loops                        = static_cast<unsigned int>(v[9]);
       }
 
     if (rank == 0)

@@ -52,4 +52,12 @@ if(TARGET coupling)
             ${CMAKE_CURRENT_BINARY_DIR}/stop_restart_elastic)
   set_tests_properties(RestartAfterStopInEveryStageElastic PROPERTIES
     LABELS "case;coupling")
+  # demfem compare: comparison.csv against the two sweeps' own files, the
+  # sweeps' n_loops, 2 MPI ranks bitwise equal to serial, the plots.
+  add_test(NAME CompareTableAndRanks
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.sh $<TARGET_FILE:demfem>
+            ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/data/small-compare.prm
+            ${CMAKE_CURRENT_BINARY_DIR}/compare ${DEMFEM_PYTHON})
+  set_tests_properties(CompareTableAndRanks PROPERTIES LABELS "case;coupling"
+    PROCESSORS 2 ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
 endif()
