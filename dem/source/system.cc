@@ -464,8 +464,9 @@ namespace dem
         s.theta[i] += h * s.omega[i];
         if (s.shape[i] == Shape::ellipse)
           {
-            s.axis_x[i] = std::cos(s.theta[i]);
-            s.axis_y[i] = std::sin(s.theta[i]);
+            const Vec2 axis = unit_vector(s.theta[i]);
+            s.axis_x[i]     = axis.x;
+            s.axis_y[i]     = axis.y;
           }
         const double r = s.semi_minor[i];
         max_step_ratio_sq =

@@ -100,11 +100,15 @@ namespace dem
             sin_angle * a.x + cos_angle * a.y};
   }
 
-  /// The unit vector at the given angle from the x axis.
+  /// The unit vector at the given angle from the x axis. One call of
+  /// glibc's sincos, which gives the bits of std::cos and std::sin (the
+  /// compiler does not always merge the two calls itself).
   inline Vec2
   unit_vector(const double angle)
   {
-    return {std::cos(angle), std::sin(angle)};
+    Vec2 u;
+    ::sincos(angle, &u.y, &u.x);
+    return u;
   }
 } // namespace dem
 
