@@ -115,8 +115,19 @@ main(int argc, char **argv)
             }
           if (file.empty())
             return fail("demfem " + command + " needs a parameter file");
-          const cases::TriaxialParameters parameters =
-            cases::read_triaxial_parameters(file, command != "run", output);
+          cases::TriaxialParameters parameters;
+          try
+            {
+              parameters =
+                cases::read_triaxial_parameters(file, command != "run", output);
+            }
+          catch (const dem::Error &e)
+            {
+              // Every rank reads the same file and fails alike: one message.
+              const bool first =
+                dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+              return first ? fail(e.what()) : 1;
+            }
           cases::install_signal_handlers();
           if (command == "run")
             cases::run_triaxial(parameters);

@@ -3,11 +3,12 @@
 # backbone values and their difference, then both fits, all as the sweeps
 # wrote them; n_loops counts the loops each backbone point averages; two MPI
 # ranks give the serial files bitwise (the default case runs on all cores);
-# the comparison plots are written.
+# the comparison plots are written; bad input on 2 ranks stops with one
+# message.
 #   compare_test.sh DEMFEM MPIEXEC PRM WORKDIR PYTHON
 set -euo pipefail
 demfem=$1 mpiexec=$2 prm=$3 work=$4 python=$5
-rm -rf "$work" "$work".*.log
+rm -rf "$work" "$work".*
 DEMFEM_NO_PLOTS=1 "$demfem" compare "$prm" --output "$work/serial" > "$work.serial.log" 2>&1 || { cat "$work.serial.log"; exit 1; }
 "$mpiexec" --allow-run-as-root --oversubscribe -np 2 "$demfem" compare "$prm" --output "$work/ranks" > "$work.ranks.log" 2>&1 || { cat "$work.ranks.log"; exit 1; }
 status=0
@@ -57,6 +58,16 @@ for j, name in enumerate(fits):
     check(row, models["rigid"][name], models["elastic"][name])
 print(f"comparison.csv: {len(table)} rows as the two sweeps wrote them")
 PY
-[[ $status -eq 0 ]] && echo "compare: table checked; 2 ranks = serial, bitwise; plots written"
-rm -rf "$work" "$work".*.log
+# Bad input on 2 ranks: one message naming the entry, a non-zero status,
+# nothing written. (When every rank printed it, the second message got out
+# before mpirun ended the job in 3 of 5 tries.)
+sed 's/^\( *set amplitudes *=\).*/\1 2e-5, -1e-4/' "$prm" > "$work.bad.prm"
+if "$mpiexec" --allow-run-as-root --oversubscribe -np 2 "$demfem" compare "$work.bad.prm" --output "$work/bad" > "$work.bad.log" 2>&1; then
+  echo "a negative amplitude ran"; status=1
+fi
+messages=$(grep -c "demfem: error: entry 'cyclic loading/amplitudes'" "$work.bad.log" || true)
+[[ $messages -eq 1 ]] || { echo "bad input on 2 ranks: $messages error messages, expected 1"; cat "$work.bad.log"; status=1; }
+[[ ! -e "$work/bad" ]] || { echo "bad input wrote $work/bad"; status=1; }
+[[ $status -eq 0 ]] && echo "compare: table checked; 2 ranks = serial, bitwise; plots written; bad input stopped once"
+rm -rf "$work" "$work".*
 exit $status
