@@ -7,6 +7,8 @@ Reads RUN_DIR/history.csv (columns time, phase, axial_strain,
 deviator_stress, ...) and plots deviator stress against axial strain over the
 cyclic phase, one colour per run, labelled with the amplitude s0 of
 RUN_DIR/run.json (key "amplitude", m) if present, else the directory name.
+With "axial_stress": "grains" in run.json the deviator is
+bottom_grain_stress - confining_stress (the stress of the run's loops).
 """
 
 import argparse
@@ -21,19 +23,13 @@ def load_run(directory):
     phase of a run."""
     if not os.path.isdir(directory):
         raise InputError(f"'{directory}' is not a directory")
-    path = os.path.join(directory, "history.csv")
-    history = read_csv(
-        path, numeric=("time", "axial_strain", "deviator_stress"), text=("phase",)
-    )
-    cyclic = np.array([phase == "cyclic" for phase in history["phase"]], dtype=bool)
-    if not np.any(cyclic):
-        raise InputError(f"'{path}' has no row in phase 'cyclic'")
-
     name = os.path.basename(os.path.normpath(directory))
     amplitude = None
+    axial_stress = "load_cell"
     run_json = os.path.join(directory, "run.json")
     if os.path.exists(run_json):
-        value = read_json(run_json).get("amplitude")
+        summary = read_json(run_json)
+        value = summary.get("amplitude")
         if value is not None:
             if (
                 isinstance(value, bool)
@@ -42,13 +38,32 @@ def load_run(directory):
             ):
                 raise InputError(f"'{run_json}': \"amplitude\" is not a number")
             amplitude = float(value)
-    label = f"$s_0$ = {amplitude:.3g} m" if amplitude is not None else name
-    return (
-        label,
-        amplitude,
-        history["axial_strain"][cyclic],
-        history["deviator_stress"][cyclic],
+        axial_stress = summary.get("axial_stress", "load_cell")
+        if axial_stress not in ("load_cell", "grains"):
+            raise InputError(
+                f"'{run_json}': \"axial_stress\" is '{axial_stress}' "
+                "(allowed: load_cell, grains)"
+            )
+
+    path = os.path.join(directory, "history.csv")
+    columns = (
+        ("bottom_grain_stress", "confining_stress")
+        if axial_stress == "grains"
+        else ("deviator_stress",)
     )
+    history = read_csv(
+        path, numeric=("time", "axial_strain") + columns, text=("phase",)
+    )
+    cyclic = np.array([phase == "cyclic" for phase in history["phase"]], dtype=bool)
+    if not np.any(cyclic):
+        raise InputError(f"'{path}' has no row in phase 'cyclic'")
+    if axial_stress == "grains":
+        deviator = history["bottom_grain_stress"] - history["confining_stress"]
+    else:
+        deviator = history["deviator_stress"]
+
+    label = f"$s_0$ = {amplitude:.3g} m" if amplitude is not None else name
+    return (label, amplitude, history["axial_strain"][cyclic], deviator[cyclic])
 
 
 def main():

@@ -669,6 +669,13 @@ namespace cases
 
     // Loops of the cyclic phase (§2.6 items 5–6), from the consolidated
     // state at t0 on.
+    // The deviator of the load cell, or of the grains on the bottom platen
+    // (cyclic loading/axial stress).
+    const bool grain_stress = p.cyclic.axial_stress == "grains";
+    const auto deviator     = [grain_stress](const HistoryRow &r) {
+      return grain_stress ? r.bottom_grain_stress - r.confining_stress :
+                                r.deviator_stress;
+    };
     CyclicSeries      series;
     const HistoryRow *start = nullptr;
     for (const HistoryRow &r : state.history)
@@ -676,14 +683,14 @@ namespace cases
         start = &r;
     series.time.push_back(t0);
     series.axial_strain.push_back(0);
-    series.deviator_stress.push_back(start ? start->deviator_stress : 0);
+    series.deviator_stress.push_back(start ? deviator(*start) : 0);
     series.lateral_strain.push_back(0);
     for (const HistoryRow &r : state.history)
       if (r.phase == Phase::cyclic)
         {
           series.time.push_back(r.time);
           series.axial_strain.push_back(r.axial_strain);
-          series.deviator_stress.push_back(r.deviator_stress);
+          series.deviator_stress.push_back(deviator(r));
           series.lateral_strain.push_back(r.lateral_strain);
         }
     LoopParameters loop_parameters;
@@ -713,6 +720,7 @@ namespace cases
         << "{\n"
         << "  \"amplitude\": " << json_number(amplitude) << ",\n"
         << "  \"boundary\": \"" << state.boundary->name() << "\",\n"
+        << "  \"axial_stress\": \"" << p.cyclic.axial_stress << "\",\n"
         << "  \"strain_amplitude\": " << json_number(b.strain_amplitude)
         << ",\n"
         << "  \"stress_amplitude\": " << json_number(b.stress_amplitude)

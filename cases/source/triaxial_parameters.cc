@@ -277,6 +277,16 @@ namespace cases
                         Patterns::Selection("mean_of_last_half|last_cycle"),
                         "The loop of a run that enters the backbone: the mean "
                         "of the last ceil(n/2) cycles, or the last one.");
+      prm.declare_entry("axial stress",
+                        "load_cell",
+                        Patterns::Selection("load_cell|grains"),
+                        "The axial stress of the loops and the backbone: "
+                        "load_cell = the reaction under the bottom platen "
+                        "(history.csv axial_stress; with the elastic frame it "
+                        "holds the force the membranes carry, as a laboratory "
+                        "load cell), grains = the grains' force on the bottom "
+                        "platen's inner face (bottom_grain_stress: the "
+                        "membrane correction). The same for rigid walls.");
       prm.declare_entry("parallel runs",
                         "0",
                         Patterns::Integer(0, 4096),
@@ -522,6 +532,7 @@ namespace cases
     y.samples_per_cycle =
       static_cast<unsigned>(prm.get_integer("samples per cycle"));
     y.representative_loop = prm.get("representative loop");
+    y.axial_stress        = prm.get("axial stress");
     y.parallel_runs = static_cast<unsigned>(prm.get_integer("parallel runs"));
     p.analysis_poisson_ratio = prm.get_double("poisson ratio");
     prm.leave_subsection();

@@ -11,6 +11,12 @@ add_test(NAME PlotLimitsKeepEveryPoint
   COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_limits.py)
 set_tests_properties(PlotLimitsKeepEveryPoint PROPERTIES LABELS case)
 
+# The loops drawn from the stress the analysis used (cyclic loading/axial
+# stress), a bad run.json refused.
+add_test(NAME PlotLoopsFollowTheAxialStress
+  COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_loops.py)
+set_tests_properties(PlotLoopsFollowTheAxialStress PROPERTIES LABELS case)
+
 # The specimen picture: labels inside the figure, the FE frame's cells in
 # view, a bad frame file refused.
 add_test(NAME PlotSpecimenWithTheFrame

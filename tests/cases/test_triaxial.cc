@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -156,6 +157,33 @@ TEST(Triaxial, ServoHoldsConfiningPressureDuringCycles)
   // The loops are real: the stress follows the strain.
   EXPECT_GT(r.backbone.stress_amplitude, 1e3);
   EXPECT_GT(r.backbone.damping_ratio, 0.0);
+}
+
+
+// With rigid walls the load cell is the bottom wall's force on the grains,
+// so `axial stress = grains` gives the same loops, bit for bit.
+TEST(Triaxial, RigidWallsGiveTheSameLoopsForEitherAxialStress)
+{
+  const Case c_load_cell(random_specimen);
+  const Case c_grains(random_specimen + R"(
+subsection cyclic loading
+  set axial stress = grains
+end
+)");
+  c_load_cell.run_cyclic();
+  c_grains.run_cyclic();
+  const auto text = [](const std::filesystem::path &path) {
+    std::ifstream      in(path);
+    std::ostringstream out;
+    out << in.rdbuf();
+    return out.str();
+  };
+  const std::string loops = text(c_load_cell.dir / "out" / "loops.csv");
+  EXPECT_GT(loops.size(), 100u);
+  EXPECT_EQ(loops, text(c_grains.dir / "out" / "loops.csv"));
+  EXPECT_NE(text(c_grains.dir / "out" / "run.json")
+              .find("\"axial_stress\": \"grains\""),
+            std::string::npos);
 }
 
 // A regular lattice with the linear law, e = 1 and μ = 0 is elastic under

@@ -302,6 +302,79 @@ TEST(CoupledTriaxial, SofterMembranesAndStifferPlatensApproachTheRigidWalls)
 }
 
 
+
+namespace
+{
+  /// The whole text of a file.
+  std::string
+  read_file(const fs::path &path)
+  {
+    std::ifstream      in(path);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+  /// The number after "key": in a run.json.
+  double
+  json_number(const std::string &json, const std::string &key)
+  {
+    const std::string quoted = "\"" + key + "\": ";
+    const std::size_t at     = json.find(quoted);
+    if (at == std::string::npos)
+      throw std::runtime_error("no " + key + " in run.json");
+    return std::stod(json.substr(at + quoted.size()));
+  }
+} // namespace
+
+
+// `axial stress = grains` takes the loops from the grains' force on the
+// bottom platen: the run itself is the same bit for bit (history.csv), and
+// the stress amplitude falls by the membranes' share of the load cell. That
+// share, for two strips of thickness t_m compressed with the specimen's
+// axial strain in plane strain, is 2 t_m E_m/(1 − ν_m²) ε_a / L; the strips
+// also bend between the grains and are tied to the platens, so the test
+// allows 30 %.
+TEST(CoupledTriaxial, GrainStressLeavesOutTheMembranesShare)
+{
+  std::string       prm             = coupled_case(random_specimen, 2, "auto");
+  const std::string amplitude_entry = "set amplitude         = 2e-5";
+  const std::size_t at              = prm.find(amplitude_entry);
+  ASSERT_NE(at, std::string::npos);
+  prm.replace(at, amplitude_entry.size(), "set amplitude = 2e-4");
+  const std::string grains_prm =
+    prm + "subsection cyclic loading\n  set axial stress = grains\nend\n";
+
+  const Case                load_cell(prm), grains(grains_prm);
+  const cases::CyclicResult a = load_cell.run_cyclic();
+  const cases::CyclicResult b = grains.run_cyclic();
+  EXPECT_EQ(read_file(load_cell.dir / "out" / "history.csv"),
+            read_file(grains.dir / "out" / "history.csv"));
+  EXPECT_NE(read_file(load_cell.dir / "out" / "loops.csv"),
+            read_file(grains.dir / "out" / "loops.csv"));
+  EXPECT_NE(read_file(grains.dir / "out" / "run.json")
+              .find("\"axial_stress\": \"grains\""),
+            std::string::npos);
+
+  const cases::TriaxialParameters p = load_cell.parameters();
+  const dem::Material &membrane     = p.materials.at(p.frame.membrane_material);
+  const double width = json_number(read_file(grains.dir / "out" / "run.json"),
+                                   "consolidated_width");
+  const double share = 2 * p.frame.membrane_thickness * membrane.young_modulus /
+                       (1 - membrane.poisson_ratio * membrane.poisson_ratio) *
+                       b.backbone.strain_amplitude / width;
+  const double measured =
+    a.backbone.stress_amplitude - b.backbone.stress_amplitude;
+  std::cout << "stress amplitude: load cell " << a.backbone.stress_amplitude
+            << " Pa, grains " << b.backbone.stress_amplitude
+            << " Pa; difference " << measured << " Pa, strip estimate " << share
+            << " Pa (width " << width << " m, strain amplitude "
+            << b.backbone.strain_amplitude << ")" << std::endl;
+  EXPECT_EQ(a.backbone.strain_amplitude, b.backbone.strain_amplitude);
+  EXPECT_NEAR(measured / share, 1.0, 0.3);
+}
+
+
 int
 main(int argc, char **argv)
 {
