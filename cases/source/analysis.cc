@@ -636,12 +636,20 @@ namespace cases
 
 
   CyclicSeries
-  cyclic_series(const CsvTable &history)
+  cyclic_series(const CsvTable &history, const std::string &axial_stress)
   {
+    if (axial_stress != "load_cell" && axial_stress != "grains")
+      throw dem::Error("axial stress '" + axial_stress +
+                       "' is neither load_cell nor grains");
+    const bool  grains  = axial_stress == "grains";
     const auto &phase   = history.text_column("phase");
     const auto &time    = history.column("time");
     const auto &strain  = history.column("axial_strain");
-    const auto &stress  = history.column("deviator_stress");
+    // The load cell's deviator, or the grains' on the bottom platen.
+    const auto &stress =
+      history.column(grains ? "bottom_grain_stress" : "deviator_stress");
+    const std::vector<double> *confining =
+      grains ? &history.column("confining_stress") : nullptr;
     const auto &lateral = history.column("lateral_strain");
 
     CyclicSeries series;
@@ -650,7 +658,8 @@ namespace cases
         {
           series.time.push_back(time[i]);
           series.axial_strain.push_back(strain[i]);
-          series.deviator_stress.push_back(stress[i]);
+          series.deviator_stress.push_back(
+            confining ? stress[i] - (*confining)[i] : stress[i]);
           series.lateral_strain.push_back(lateral[i]);
         }
     if (series.time.empty())

@@ -657,6 +657,38 @@ TEST(CsvReader, HistoryTable)
 
 
 
+// The series of `axial stress = grains`: bottom_grain_stress −
+// confining_stress; a table without those columns and an unknown choice
+// are refused.
+TEST(CsvReader, GrainStressSeries)
+{
+  const auto directory = scratch_directory();
+  const auto path      = (directory / "history.csv").string();
+  write_text(path,
+             "time,phase,axial_strain,deviator_stress,lateral_strain,"
+             "bottom_grain_stress,confining_stress\n"
+             "0,consolidate,0,0,0,1e5,1e5\n"
+             "0.5,cyclic,1e-3,2.5e3,-1e-4,101500,1e5\n"
+             "1.0,cyclic,2e-3,5e3,-2e-4,104000,100500\n");
+  const auto table = cases::read_csv_table(path);
+  EXPECT_EQ(cases::cyclic_series(table).deviator_stress,
+            (std::vector<double>{2.5e3, 5e3}));
+  const auto grains = cases::cyclic_series(table, "grains");
+  EXPECT_EQ(grains.deviator_stress, (std::vector<double>{1.5e3, 3.5e3}));
+  EXPECT_EQ(grains.time, (std::vector<double>{0.5, 1.0}));
+  expect_error([&] { cases::cyclic_series(table, "membrane"); },
+               "axial stress 'membrane' is neither load_cell nor grains");
+
+  write_text(path,
+             "time,phase,axial_strain,deviator_stress,lateral_strain\n"
+             "0.5,cyclic,1e-3,2.5e3,-1e-4\n");
+  expect_error(
+    [&] { cases::cyclic_series(cases::read_csv_table(path), "grains"); },
+    "no numeric column 'bottom_grain_stress'");
+}
+
+
+
 TEST(CsvReader, Errors)
 {
   const auto directory = scratch_directory();

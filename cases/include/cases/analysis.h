@@ -357,11 +357,15 @@ namespace cases
 
   /**
    * The rows of a history table whose `phase` is `cyclic`, as a series
-   * (columns time, axial_strain, deviator_stress, lateral_strain). Throws
-   * dem::Error if a column is missing or there is no cyclic row.
+   * (columns time, axial_strain, deviator_stress, lateral_strain). With
+   * @p axial_stress `grains` (cyclic loading/axial stress) the deviator is
+   * bottom_grain_stress − confining_stress instead. Throws dem::Error if a
+   * column is missing, there is no cyclic row, or @p axial_stress is
+   * neither `load_cell` nor `grains`.
    */
   CyclicSeries
-  cyclic_series(const CsvTable &history);
+  cyclic_series(const CsvTable    &history,
+                const std::string &axial_stress = "load_cell");
 } // namespace cases
 
 #endif
