@@ -641,10 +641,10 @@ namespace cases
     if (axial_stress != "load_cell" && axial_stress != "grains")
       throw dem::Error("axial stress '" + axial_stress +
                        "' is neither load_cell nor grains");
-    const bool  grains  = axial_stress == "grains";
-    const auto &phase   = history.text_column("phase");
-    const auto &time    = history.column("time");
-    const auto &strain  = history.column("axial_strain");
+    const bool  grains = axial_stress == "grains";
+    const auto &phase  = history.text_column("phase");
+    const auto &time   = history.column("time");
+    const auto &strain = history.column("axial_strain");
     // The load cell's deviator, or the grains' on the bottom platen.
     const auto &stress =
       history.column(grains ? "bottom_grain_stress" : "deviator_stress");
