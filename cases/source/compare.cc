@@ -132,40 +132,36 @@ namespace cases
                          compare_backbones(backbones[0], backbones[1]));
     run_plot("plot_comparison.py",
              {dir + "/rigid", dir + "/elastic", "--output-dir", dir});
-    if (!p.snapshots)
+    // The grains in the deformed frame at the peak of the largest
+    // amplitude; without the pictures the runs wrote no peak files to draw.
+    if (p.snapshots)
       {
-        // Without the pictures the runs wrote no specimen files of the
-        // peak to draw.
-        std::cout
-          << "compare: results in " << dir
-          << " (comparison.csv, comparison.png, comparison_loops.png; "
-             "the sweeps in rigid/ and elastic/; no deformed_frame.png: "
-             "output/snapshots = false)"
-          << std::endl;
-        return;
+        const std::string peak =
+          amplitude_directory(dir + "/elastic", p.cyclic.amplitudes.size() - 1);
+        run_plot("plot_specimen.py",
+                 {peak + "/specimen_peak.csv",
+                  "--boundary",
+                  peak + "/boundary_specimen_peak.csv",
+                  "--frame",
+                  peak + "/frame_specimen_peak.csv",
+                  "--output",
+                  dir + "/deformed_frame.png",
+                  "--title",
+                  "elastic frame at peak load, s0 = " +
+                    [&] {
+                      std::ostringstream s;
+                      s << p.cyclic.amplitudes.back();
+                      return s.str();
+                    }() +
+                    " m"});
       }
-    // The grains in the deformed frame at the peak of the largest amplitude.
-    const std::string peak =
-      amplitude_directory(dir + "/elastic", p.cyclic.amplitudes.size() - 1);
-    run_plot("plot_specimen.py",
-             {peak + "/specimen_peak.csv",
-              "--boundary",
-              peak + "/boundary_specimen_peak.csv",
-              "--frame",
-              peak + "/frame_specimen_peak.csv",
-              "--output",
-              dir + "/deformed_frame.png",
-              "--title",
-              "elastic frame at peak load, s0 = " +
-                [&] {
-                  std::ostringstream s;
-                  s << p.cyclic.amplitudes.back();
-                  return s.str();
-                }() +
-                " m"});
     std::cout << "compare: results in " << dir
               << " (comparison.csv, comparison.png, comparison_loops.png, "
-                 "deformed_frame.png; the sweeps in rigid/ and elastic/)"
-              << std::endl;
+              << (p.snapshots ? "deformed_frame.png; " : "")
+              << "the sweeps in rigid/ and elastic/"
+              << (p.snapshots ? "" :
+                                "; no deformed_frame.png: output/snapshots = "
+                                "false")
+              << ")" << std::endl;
   }
 } // namespace cases
