@@ -49,6 +49,9 @@ namespace cases
     coupling::CouplingParameters c;
     if (f.sub_steps > 0)
       c.sub_steps = f.sub_steps;
+    cyclic_sub_steps = c.sub_steps;
+    if (f.consolidation_sub_steps > 0)
+      c.sub_steps = f.consolidation_sub_steps;
     c.first_wall        = 0;
     c.platen_material   = f.platen_material;
     c.membrane_material = f.membrane_material;
@@ -69,6 +72,7 @@ namespace cases
     , cyclic_started(other.cyclic_started)
     , cyclic_start(other.cyclic_start)
     , function_installed(other.function_installed)
+    , cyclic_sub_steps(other.cyclic_sub_steps)
   {}
 
 
@@ -92,6 +96,7 @@ namespace cases
         const auto   lowering = targets.lowering;
         coupler->switch_top_to_displacement_control(
           [start, lowering](const double t) { return start - lowering(t); });
+        coupler->set_sub_steps(cyclic_sub_steps);
         cyclic_started     = true;
         function_installed = true;
       }
@@ -209,7 +214,9 @@ namespace cases
                                                  c.frame.top_control),
                                                c.sub_step,
                                                c.n_windows,
-                                               cyclic_started ? 1u : 0u};
+                                               cyclic_started ? 1u : 0u,
+                                               c.sub_steps,
+                                               c.next_sub_steps};
   }
 
 
@@ -232,7 +239,7 @@ namespace cases
     const std::vector<double> v   = real("elastic scalars");
     const auto counters = checkpoint.integers.find("elastic counters");
     if (v.size() != 10 || counters == checkpoint.integers.end() ||
-        counters->second.size() != 4)
+        counters->second.size() != 6)
       throw dem::Error("checkpoint: the elastic frame state is malformed");
     c.frame.body.time            = v[0];
     c.frame.body.external_work   = v[1];
@@ -265,6 +272,8 @@ namespace cases
     c.sub_step          = static_cast<unsigned>(counters->second[1]);
     c.n_windows         = counters->second[2];
     cyclic_started      = counters->second[3] != 0;
+    c.sub_steps         = static_cast<unsigned>(counters->second[4]);
+    c.next_sub_steps    = static_cast<unsigned>(counters->second[5]);
     function_installed  = false;
     coupler->set_state(c);
   }

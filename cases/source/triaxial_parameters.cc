@@ -174,7 +174,15 @@ namespace cases
       prm.declare_entry("sub steps",
                         "auto",
                         Patterns::Anything(),
-                        "DEM steps per FE step m (>= 1), or auto.");
+                        "DEM steps per FE step m (>= 1) in the cyclic phase, "
+                        "or auto (4).");
+      prm.declare_entry("consolidation sub steps",
+                        "1",
+                        Patterns::Anything(),
+                        "m while the specimen consolidates against the frame "
+                        "(>= 1), or auto (= sub steps). 1: with m = 4 a "
+                        "random specimen settles about 0.1 % looser after the "
+                        "frame takes over (cases/README.md, Sub-stepping).");
       prm.declare_entry("grain motion",
                         "ballistic",
                         Patterns::Selection("ballistic|stationary"),
@@ -485,9 +493,19 @@ namespace cases
                                                   100000);
     if (sub_steps != std::floor(sub_steps))
       invalid("elastic frame/sub steps", sub_steps, "a whole number >= 1");
-    f.sub_steps        = static_cast<unsigned>(sub_steps);
-    f.ballistic_grains = prm.get("grain motion") == "ballistic";
-    f.overlap_solves   = prm.get_bool("overlap solves");
+    f.sub_steps = static_cast<unsigned>(sub_steps);
+    const double consolidation_sub_steps =
+      parse_auto_or_number(prm.get("consolidation sub steps"),
+                           "elastic frame/consolidation sub steps",
+                           1,
+                           100000);
+    if (consolidation_sub_steps != std::floor(consolidation_sub_steps))
+      invalid("elastic frame/consolidation sub steps",
+              consolidation_sub_steps,
+              "a whole number >= 1");
+    f.consolidation_sub_steps = static_cast<unsigned>(consolidation_sub_steps);
+    f.ballistic_grains        = prm.get("grain motion") == "ballistic";
+    f.overlap_solves          = prm.get_bool("overlap solves");
     prm.leave_subsection();
 
     for (const auto &[entry, index] :

@@ -112,12 +112,16 @@ namespace coupling
     std::vector<dem::Vec2> window_start_particles;
     /// Their low-pass filtered velocity (by id).
     std::vector<dem::Vec2> filtered_velocity;
-    unsigned int           sub_step      = 0;
-    unsigned long          n_windows     = 0;
-    double                 dem_time_step = 0;
-    double                 boundary_work = 0;
-    std::array<double, 4>  face_work{};
-    CouplingTimings        timings;
+    unsigned int           sub_step = 0;
+    /// m from the next window on (set_sub_steps(); 0: no change), and m of
+    /// the window whose loads are pending (set at each window start).
+    unsigned int          next_sub_steps   = 0;
+    unsigned int          loaded_sub_steps = 0;
+    unsigned long         n_windows        = 0;
+    double                dem_time_step    = 0;
+    double                boundary_work    = 0;
+    std::array<double, 4> face_work{};
+    CouplingTimings       timings;
   };
 
   namespace
@@ -200,7 +204,7 @@ namespace coupling
     // start (t = 0) of the segment beginning there (the last node: the end
     // of the last segment), where the shape functions are 1 and 0.
     frame.clear_point_loads();
-    const double inverse_m = 1. / parameters.sub_steps;
+    const double inverse_m = 1. / loaded_sub_steps;
     for (unsigned int f = 0; f < 4; ++f)
       {
         const unsigned int n_segments = polylines[f].n_segments();
@@ -285,19 +289,21 @@ namespace coupling
       filtered_velocity.resize(index.size());
     if (have_previous && tau > 0)
       {
-        const double a = window / (window + tau);
+        // Over the last window, of its own m.
+        const double last = loaded_sub_steps * system.time_step();
+        const double a    = last / (last + tau);
         for (std::size_t i = 0; i < s.size(); ++i)
           {
             const dem::Vec2 mean =
-              (1. / window) * (s.position(i) - window_start_particles[s.id[i]]);
+              (1. / last) * (s.position(i) - window_start_particles[s.id[i]]);
             filtered_velocity[s.id[i]] +=
               a * (mean - filtered_velocity[s.id[i]]);
           }
       }
     // The window's mean force is the mean over the sub-steps' ends,
     // T_{n−1} + k Δt_DEM, k = 1 … m: the face was then on average at the
-    // fraction (m+1)/(2m) of its way through the window.
-    const double lag = 0.5 * (parameters.sub_steps + 1.) / parameters.sub_steps;
+    // fraction (m+1)/(2m) of its way through the window (m of that window).
+    const double lag = 0.5 * (loaded_sub_steps + 1.) / loaded_sub_steps;
     const bool   ballistic =
       tau <= 0 && parameters.grain_motion == GrainMotion::ballistic;
     const double    dem_step = system.time_step();
@@ -465,7 +471,17 @@ namespace coupling
       throw std::logic_error("coupling::FrameCoupler: the system has no "
                              "frame walls at first_wall");
     if (d.sub_step == 0)
-      d.start_window(system);
+      {
+        // The loads pending are the last window's, of its m; a new m
+        // (set_sub_steps()) starts with this window.
+        d.loaded_sub_steps = d.parameters.sub_steps;
+        if (d.next_sub_steps > 0)
+          {
+            d.parameters.sub_steps = d.next_sub_steps;
+            d.next_sub_steps       = 0;
+          }
+        d.start_window(system);
+      }
     const Clock::time_point update_start = Clock::now();
     // The sub-step starts at x_n + (k/m)(x_{n+1} − x_n); the DEM's drift
     // then moves the vertices by Δt_DEM × velocity.
@@ -580,6 +596,25 @@ namespace coupling
   {
     impl->frame.switch_top_to_displacement_control();
     impl->top_displacement = std::move(displacement);
+  }
+
+
+
+  void
+  FrameCoupler::set_sub_steps(const unsigned int sub_steps)
+  {
+    if (sub_steps < 1)
+      throw std::invalid_argument(
+        "coupling::FrameCoupler::set_sub_steps: m must be >= 1");
+    impl->next_sub_steps = sub_steps;
+  }
+
+
+
+  unsigned int
+  FrameCoupler::sub_steps() const
+  {
+    return impl->parameters.sub_steps;
   }
 
 
@@ -743,6 +778,8 @@ namespace coupling
     state.window_end             = d.window_end;
     state.pending_loads          = d.pending_loads;
     state.sub_step               = d.sub_step;
+    state.sub_steps              = d.parameters.sub_steps;
+    state.next_sub_steps         = d.next_sub_steps;
     state.n_windows              = d.n_windows;
     state.dem_time_step          = d.dem_time_step;
     state.boundary_work          = d.boundary_work;
@@ -766,7 +803,9 @@ namespace coupling
           state.vertex_forces[f].size() != d.vertex_forces[f].size())
         throw std::invalid_argument("coupling::FrameCoupler::set_state: the "
                                     "state is of a different frame");
-    if (state.sub_step >= d.parameters.sub_steps)
+    const unsigned int sub_steps =
+      state.sub_steps > 0 ? state.sub_steps : d.parameters.sub_steps;
+    if (state.sub_step >= sub_steps)
       throw std::invalid_argument("coupling::FrameCoupler::set_state: the "
                                   "state has a different number of sub-steps");
     d.frame.set_state(state.frame);
@@ -774,6 +813,8 @@ namespace coupling
     d.window_end             = state.window_end;
     d.pending_loads          = state.pending_loads;
     d.sub_step               = state.sub_step;
+    d.parameters.sub_steps   = sub_steps;
+    d.next_sub_steps         = state.next_sub_steps;
     d.n_windows              = state.n_windows;
     d.dem_time_step          = state.dem_time_step;
     d.boundary_work          = state.boundary_work;

@@ -5,6 +5,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <cases/elastic_boundary.h>
 #include <cases/triaxial.h>
 #include <cases/triaxial_parameters.h>
 #include <coupling/frame_coupler.h>
@@ -171,15 +172,84 @@ TEST(CoupledTriaxial, TakeOverKeepsTheVelocityDamping)
 }
 
 
+// The consolidation against the frame runs its own m (`consolidation sub
+// steps`, default 1) and the cycles `sub steps`: with `sub steps = 4` the
+// consolidated specimen is bitwise that of m = 1 throughout, and the cycles
+// then differ. With `consolidation sub steps = auto` the consolidation runs
+// m = 4 too and ends in another state, which shows the entry takes effect
+// (on the 406-grain default specimen that state is 0.1 % looser:
+// cases/README.md, "Sub-stepping").
+TEST(CoupledTriaxial, ConsolidatesAgainstTheFrameWithItsOwnSubSteps)
+{
+  const auto with_consolidation_m = [](std::string prm, const char *m) {
+    const std::string entry = "subsection elastic frame\n";
+    return prm.insert(prm.find(entry) + entry.size(),
+                      std::string("  set consolidation sub steps = ") + m +
+                        "\n");
+  };
+  const std::string split = coupled_case(random_specimen, 1, "4");
+  const std::string whole = coupled_case(random_specimen, 1, "1");
+  const std::string four  = with_consolidation_m(split, "auto");
+
+  double                 amplitude[2] = {0, 0};
+  double                 height[3]    = {0, 0, 0};
+  std::vector<dem::Vec2> positions[2];
+  const std::string     *prm[3] = {&split, &whole, &four};
+  for (unsigned k = 0; k < 3; ++k)
+    {
+      const Case                      c(*prm[k]);
+      const cases::TriaxialParameters p     = c.parameters();
+      cases::SpecimenState            state = cases::build_specimen(p);
+      cases::settle_and_consolidate(state, p, "");
+      const coupling::FrameCoupler &coupler =
+        dynamic_cast<cases::ElasticBoundary &>(*state.boundary).frame_coupler();
+      EXPECT_EQ(coupler.sub_steps(), k == 2 ? 4u : 1u);
+      height[k] = state.reference_height;
+      if (k == 2)
+        break;
+      const dem::ParticleStore &s = state.system.particles();
+      positions[k].resize(s.size());
+      for (std::size_t i = 0; i < s.size(); ++i)
+        positions[k][s.id[i]] = s.position(i);
+      fs::create_directories(c.dir / "out");
+      amplitude[k] = cases::run_cyclic(state,
+                                       p.cyclic.amplitude,
+                                       p,
+                                       (c.dir / "out").string())
+                       .backbone.stress_amplitude;
+      std::cout << (k == 0 ? "cycles with m = 4" : "cycles with m = 1")
+                << ": stress amplitude " << amplitude[k] << " Pa" << std::endl;
+    }
+  EXPECT_EQ(height[0], height[1]);
+  ASSERT_EQ(positions[0].size(), positions[1].size());
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < positions[0].size(); ++i)
+    moved += positions[0][i].x != positions[1][i].x ||
+             positions[0][i].y != positions[1][i].y;
+  EXPECT_EQ(moved, 0u);
+  EXPECT_NE(height[2], height[0]);
+  std::cout << "consolidated h0: m = 1 " << height[0] << " m, m = 4 "
+            << height[2] << " m" << std::endl;
+  // The cycles ran another m. On a random specimen one run's stress
+  // amplitude is chaotic at the few-per-cent level (here 6 % between the
+  // two from the same state; over 6 pairs of 406-grain runs −0.7 ± 0.8 %,
+  // cases/README.md), so the 2 % of the brief is checked on the lattice
+  // below.
+  EXPECT_GT(amplitude[1], 1e3);
+  EXPECT_NE(amplitude[0], amplitude[1]);
+}
+
+
 // FE sub-stepping: m = 1 and the default m (auto, 4) give
-// loops whose stress amplitudes differ by less than 2 %. A regular lattice
-// specimen, so that the consolidated states of the two runs are the same
-// packing and only the coupling's time discretisation differs. The face
+// loops whose stress amplitudes differ by less than 2 %. Both consolidate
+// against the frame with m = 1 (the default `consolidation sub steps`), so
+// only the cycles' m differs; a regular lattice specimen, whose loops are
+// not chaotic (a random one's are, above). The face
 // elements are 0.7 r long: with elements of r every side grain of the
 // lattice sits level with a support point, where its contact is shared by
 // the two segments there and jumps between them as the membrane vibrates by
 // nanometres; the m = 4 scheme turns that into a 5 % noise in the membrane
-// force (measured: 82.9 against 87.5 kPa). Measured here: 0.005 %.
+// force (measured: 82.9 against 87.5 kPa). Measured here: 0.006 %.
 TEST(CoupledTriaxial, SubSteppingChangesTheStressAmplitudeByLessThanTwoPercent)
 {
   double      amplitude[2] = {0, 0};

@@ -53,9 +53,15 @@ namespace
   /// DESIGN.md §2.8 invariant: after every DEM step the coupler's pending
   /// nodal loads have the sum and moment of the contact forces of the
   /// window's sub-steps so far, and at each window start the FE gets their
-  /// mean.
+  /// mean. With @p new_m, set_sub_steps(new_m) is called at
+  /// @p switch_step, inside a window: that window ends with its own m, the
+  /// next ones have new_m, and each FE load is the mean over its window's
+  /// own number of sub-steps.
   void
-  check_force_balance(const fem::PointInterpolation interpolation)
+  check_force_balance(const fem::PointInterpolation interpolation,
+                      const unsigned int            switch_step      = 0,
+                      const unsigned int            new_m            = 0,
+                      const unsigned long           expected_windows = 6)
   {
     const fem::FrameParameters   f = small_frame();
     coupling::CouplingParameters c = coupling_parameters();
@@ -94,8 +100,16 @@ namespace
     double       max_force_error = 0, max_moment_error = 0;
     double       max_fe_force_error = 0, max_fe_moment_error = 0;
     unsigned int n_fe_checks = 0;
+    unsigned int window_m = 0, last_window_m = 0;
     for (unsigned int step = 0; step < 24; ++step)
       {
+        if (new_m > 0 && step == switch_step)
+          {
+            ASSERT_NE(coupler.sub_step(), 0u) << "switch inside a window";
+            const unsigned int m_before = coupler.sub_steps();
+            coupler.set_sub_steps(new_m);
+            EXPECT_EQ(coupler.sub_steps(), m_before);
+          }
         const bool window_start = coupler.sub_step() == 0;
         if (window_start)
           {
@@ -107,12 +121,20 @@ namespace
             moment_sum = force_scale = moment_scale = 0;
           }
         coupler.before_dem_step(system);
+        if (window_start)
+          {
+            last_window_m = window_m;
+            window_m      = coupler.sub_steps();
+            EXPECT_EQ(window_m,
+                      new_m > 0 && step > switch_step ? new_m : c.sub_steps);
+          }
         if (window_start && step > 0)
           {
-            // The FE got the mean of the last window's loads, Σ/m.
+            // The FE got the mean of the last window's loads, Σ/m, m of
+            // that window.
             const fem::FrameLoadResultant fe =
               coupler.frame().point_load_resultant();
-            const double m = c.sub_steps;
+            const double m = last_window_m;
             max_fe_force_error =
               std::max(max_fe_force_error,
                        std::hypot(fe.force[0] - last_window_force.x / m,
@@ -150,8 +172,8 @@ namespace
           std::max(max_moment_error,
                    std::abs(pending.moment - moment_sum) / moment_scale);
       }
-    EXPECT_EQ(coupler.n_windows(), 6u);
-    EXPECT_EQ(n_fe_checks, 5u);
+    EXPECT_EQ(coupler.n_windows(), expected_windows);
+    EXPECT_EQ(n_fe_checks, expected_windows - 1);
     // Round-off: a few dozen contact forces summed in a different order,
     // relative to Σ|F| (resp. Σ|X||F|), ε ≈ 2e-16 times the term count.
     EXPECT_LT(max_force_error, 1e-12);
@@ -208,6 +230,16 @@ TEST(FrameCoupler, PendingLoadsBalanceContactForcesSegment)
 TEST(FrameCoupler, PendingLoadsBalanceContactForcesShapeFunctions)
 {
   check_force_balance(fem::PointInterpolation::shape_functions);
+}
+
+
+// m = 4 to 2 at step 9, inside the third window (steps 8–11): windows
+// start at steps 0, 4, 8, then 12, 14, … 22, nine in all; the third
+// window's loads are divided by 4, the later ones' by 2.
+TEST(FrameCoupler, SubStepsChangeAtTheNextWindow)
+{
+  ASSERT_EQ(coupling_parameters().sub_steps, 4u);
+  check_force_balance(fem::PointInterpolation::segment, 9, 2, 9);
 }
 
 

@@ -110,6 +110,9 @@ namespace cases
     /// The displacement function is installed in this process (a function
     /// is not part of a checkpoint: it is rebuilt after a restart).
     bool function_installed = false;
+    /// m of the cyclic phase; the consolidation against the frame runs
+    /// its own (TriaxialParameters: consolidation_sub_steps).
+    unsigned int cyclic_sub_steps = 4;
   };
 } // namespace cases
 

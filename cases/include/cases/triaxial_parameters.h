@@ -116,8 +116,12 @@ namespace cases
     bool guided_top = true;
     /// Row height ratio through the platens (fem::FrameParameters).
     double platen_grading = 2;
-    /// DEM steps per FE step m; 0 means the default of the coupler.
+    /// DEM steps per FE step m in the cyclic phase; 0 means the default of
+    /// the coupler.
     unsigned sub_steps = 0;
+    /// m while the specimen consolidates against the frame; 0 means
+    /// sub_steps.
+    unsigned consolidation_sub_steps = 1;
     /// The contact springs predict the grains' ballistic approach
     /// (coupling::GrainMotion::ballistic); false: stationary.
     bool ballistic_grains = true;

@@ -137,6 +137,10 @@ namespace coupling
     std::array<std::vector<dem::Vec2>, 4> pending_loads;
     /// DEM sub-steps done in the current window (0 … m−1).
     unsigned int sub_step = 0;
+    /// m of the current window (0: the parameters' sub_steps), and m from
+    /// the next window on if set_sub_steps() asked for another (0: none).
+    unsigned int sub_steps      = 0;
+    unsigned int next_sub_steps = 0;
     /// Windows solved so far; 0 before the first.
     unsigned long n_windows     = 0;
     double        dem_time_step = 0;
@@ -248,6 +252,20 @@ namespace coupling
     /// Replace the top displacement function (displacement control).
     void
     set_top_displacement_function(std::function<double(double)> displacement);
+
+    /**
+     * m = @p sub_steps DEM steps per FE window from the next window on (at
+     * once between windows); the current window finishes with its own m.
+     * The frame refactorises for the new Δt_FE at its next step. The
+     * protocol consolidates against the frame with m = 1 and cycles with
+     * the default m (cases/README.md, "Sub-stepping").
+     */
+    void
+    set_sub_steps(unsigned int sub_steps);
+
+    /// m of the current window (or of the next, between windows).
+    unsigned int
+    sub_steps() const;
 
     /// @}
     /// @name Measurements
