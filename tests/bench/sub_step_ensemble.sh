@@ -7,7 +7,11 @@
 # state, so each m gives an ensemble. Prints, per run and per m (mean,
 # standard deviation, range), the consolidated height and width and the
 # stress amplitude and damping ratio of the cycles, and the difference of
-# the mean stress amplitudes with its standard error.
+# the mean stress amplitudes with its standard error. `sub steps` is the m
+# of the cycles: where FILE.prm keeps `consolidation sub steps = 1` (the
+# default), run k of either m cycles from the same consolidated state, and
+# the script prints the paired differences too; `consolidation sub steps =
+# auto` runs each m throughout.
 #   tests/bench/sub_step_ensemble.sh [DEMFEM] [FILE.prm] [RUNS] [M]
 # FILE.prm must set `rayleigh stiffness` and have one amplitude (`set
 # amplitude = ...`). Two runs go at a time (one per core).
@@ -74,4 +78,15 @@ if runs > 1:
     print(f"stress amplitude, m = {m_default} against m = 1: "
           f"{100 * (st.mean(am) / st.mean(a1) - 1):+.2f} % "
           f"(standard error {100 * se:.2f} %)")
+# Runs k of the two m's from the same consolidated state: paired.
+same = [k for k in range(runs) if data["1"][k]["h0"] == data[m_default][k]["h0"]
+        and data["1"][k]["L0"] == data[m_default][k]["L0"]]
+if len(same) == runs:
+    d = [100 * (data[m_default][k]["amplitude"] / data["1"][k]["amplitude"] - 1)
+         for k in range(runs)]
+    dD = [100 * (data[m_default][k]["D"] / data["1"][k]["D"] - 1) for k in range(runs)]
+    se = st.stdev(d) / math.sqrt(runs) if runs > 1 else float("nan")
+    print(f"paired (the same consolidated state): stress amplitude "
+          f"{min(d):+.2f} to {max(d):+.2f} %, mean {st.mean(d):+.2f} % "
+          f"(standard error {se:.2f} %); damping ratio {min(dD):+.0f} to {max(dD):+.0f} %")
 PY
