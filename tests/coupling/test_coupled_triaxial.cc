@@ -232,9 +232,9 @@ TEST(CoupledTriaxial, ConsolidatesAgainstTheFrameWithItsOwnSubSteps)
             << height[2] << " m" << std::endl;
   // The cycles ran another m. On a random specimen one run's stress
   // amplitude is chaotic at the few-per-cent level (here 6 % between the
-  // two from the same state; over 6 pairs of 406-grain runs −0.7 ± 0.8 %,
-  // cases/README.md), so the 2 % of the brief is checked on the lattice
-  // below.
+  // two from the same state; over 6 pairs of 406-grain runs at s0 = 20 um
+  // −0.49 %, standard error 0.25 %, cases/README.md), so the 2 % of the
+  // brief is checked on the lattice below.
   EXPECT_GT(amplitude[1], 1e3);
   EXPECT_NE(amplitude[0], amplitude[1]);
 }
@@ -249,7 +249,9 @@ TEST(CoupledTriaxial, ConsolidatesAgainstTheFrameWithItsOwnSubSteps)
 // lattice sits level with a support point, where its contact is shared by
 // the two segments there and jumps between them as the membrane vibrates by
 // nanometres; the m = 4 scheme turns that into a 5 % noise in the membrane
-// force (measured: 82.9 against 87.5 kPa). Measured here: 0.006 %.
+// force (measured: 82.9 against 87.5 kPa). Measured here: 0.006 %. (m = 8
+// in the cycles stops here at t = 0.022 s, a grain 0.103 radii into the
+// right membrane: tests/bench/README.md, "Why 1.3 is out of reach".)
 TEST(CoupledTriaxial, SubSteppingChangesTheStressAmplitudeByLessThanTwoPercent)
 {
   double      amplitude[2] = {0, 0};
