@@ -231,6 +231,13 @@ TEST(Triaxial, BadInputStopsBeforeAnythingRuns)
     {"specimen", "disk material", "7", "no such material", false},
     {"cyclic loading", "amplitude", "0.5", "quarter of the specimen", false},
     {"output", "stop time", "-1", "stop time", false},
+    {"elastic frame", "sub steps", "0", "'elastic frame/sub steps'", false},
+    {"elastic frame",
+     "consolidation sub steps",
+     "0",
+     "'elastic frame/consolidation sub steps'",
+     false},
+    {"elastic frame", "consolidation sub steps", "2.5", "whole number", false},
     // (with an amplitude for the sweep, which needs one first)
     {"output",
      "stop time",
