@@ -399,6 +399,18 @@ namespace cases
       throw dem::Error("entry '" + entry + "' = " + number(value) + ": " +
                        allowed);
     }
+
+    /// A number of DEM steps per FE step (entry @p name of subsection
+    /// elastic frame): a whole number in [1, 100000], or auto (0).
+    unsigned int
+    parse_sub_steps(const ParameterHandler &prm, const std::string &name)
+    {
+      const std::string entry = "elastic frame/" + name;
+      const double m = parse_auto_or_number(prm.get(name), entry, 1, 100000);
+      if (m != std::floor(m))
+        invalid(entry, m, "a whole number >= 1");
+      return static_cast<unsigned int>(m);
+    }
   } // namespace
 
 
@@ -476,34 +488,19 @@ namespace cases
       static_cast<unsigned>(prm.get_integer("platen material"));
     f.membrane_material =
       static_cast<unsigned>(prm.get_integer("membrane material"));
-    f.platen_thickness     = prm.get_double("platen thickness");
-    f.membrane_thickness   = prm.get_double("membrane thickness");
-    f.element_length       = parse_auto_or_number(prm.get("element length"),
+    f.platen_thickness   = prm.get_double("platen thickness");
+    f.membrane_thickness = prm.get_double("membrane thickness");
+    f.element_length     = parse_auto_or_number(prm.get("element length"),
                                             "elastic frame/element length",
                                             1e-12,
                                             1e300);
-    f.degree               = static_cast<unsigned>(prm.get_integer("degree"));
-    f.rayleigh_mass        = prm.get_double("rayleigh mass");
-    f.rayleigh_stiffness   = prm.get_double("rayleigh stiffness");
-    f.platen_grading       = prm.get_double("platen grading");
-    f.guided_top           = prm.get_bool("guided top platen");
-    const double sub_steps = parse_auto_or_number(prm.get("sub steps"),
-                                                  "elastic frame/sub steps",
-                                                  1,
-                                                  100000);
-    if (sub_steps != std::floor(sub_steps))
-      invalid("elastic frame/sub steps", sub_steps, "a whole number >= 1");
-    f.sub_steps = static_cast<unsigned>(sub_steps);
-    const double consolidation_sub_steps =
-      parse_auto_or_number(prm.get("consolidation sub steps"),
-                           "elastic frame/consolidation sub steps",
-                           1,
-                           100000);
-    if (consolidation_sub_steps != std::floor(consolidation_sub_steps))
-      invalid("elastic frame/consolidation sub steps",
-              consolidation_sub_steps,
-              "a whole number >= 1");
-    f.consolidation_sub_steps = static_cast<unsigned>(consolidation_sub_steps);
+    f.degree             = static_cast<unsigned>(prm.get_integer("degree"));
+    f.rayleigh_mass      = prm.get_double("rayleigh mass");
+    f.rayleigh_stiffness = prm.get_double("rayleigh stiffness");
+    f.platen_grading     = prm.get_double("platen grading");
+    f.guided_top         = prm.get_bool("guided top platen");
+    f.sub_steps          = parse_sub_steps(prm, "sub steps");
+    f.consolidation_sub_steps = parse_sub_steps(prm, "consolidation sub steps");
     f.ballistic_grains        = prm.get("grain motion") == "ballistic";
     f.overlap_solves          = prm.get_bool("overlap solves");
     prm.leave_subsection();

@@ -85,8 +85,9 @@ namespace coupling
     void
     start_window(const dem::System &system);
 
+    /// @p last_sub_steps: m of the window that just ended.
     void
-    add_contact_springs(const dem::System &system);
+    add_contact_springs(const dem::System &system, unsigned int last_sub_steps);
 
     const dem::Wall &
     wall(const dem::System &system, const unsigned int face) const
@@ -113,13 +114,11 @@ namespace coupling
     /// Their low-pass filtered velocity (by id).
     std::vector<dem::Vec2> filtered_velocity;
     unsigned int           sub_step = 0;
-    /// m from the next window on (set_sub_steps(); 0: no change), and m of
-    /// the window whose loads are pending (set at each window start).
-    unsigned int          next_sub_steps   = 0;
-    unsigned int          loaded_sub_steps = 0;
-    unsigned long         n_windows        = 0;
-    double                dem_time_step    = 0;
-    double                boundary_work    = 0;
+    /// m from the next window on (set_sub_steps(); 0: no change).
+    unsigned int          next_sub_steps = 0;
+    unsigned long         n_windows      = 0;
+    double                dem_time_step  = 0;
+    double                boundary_work  = 0;
     std::array<double, 4> face_work{};
     CouplingTimings       timings;
   };
@@ -193,6 +192,14 @@ namespace coupling
     else if (dt != dem_time_step)
       throw std::logic_error("coupling::FrameCoupler: the DEM time step "
                              "changed during the run");
+    // The loads pending are the last window's, of its m; a new m
+    // (set_sub_steps()) starts with this window.
+    const unsigned int last_sub_steps = parameters.sub_steps;
+    if (next_sub_steps > 0)
+      {
+        parameters.sub_steps = next_sub_steps;
+        next_sub_steps       = 0;
+      }
     const double window = parameters.sub_steps * dt;
 
     if (frame.top_control() == fem::TopControl::displacement &&
@@ -204,7 +211,7 @@ namespace coupling
     // start (t = 0) of the segment beginning there (the last node: the end
     // of the last segment), where the shape functions are 1 and 0.
     frame.clear_point_loads();
-    const double inverse_m = 1. / loaded_sub_steps;
+    const double inverse_m = 1. / last_sub_steps;
     for (unsigned int f = 0; f < 4; ++f)
       {
         const unsigned int n_segments = polylines[f].n_segments();
@@ -227,7 +234,7 @@ namespace coupling
     frame.clear_point_springs();
     if (parameters.implicit_contacts)
       {
-        add_contact_springs(system);
+        add_contact_springs(system, last_sub_steps);
         // The grains' mean velocity over the next window needs where they
         // start it (only for the velocity prediction).
         if (parameters.grain_velocity_filter_time > 0)
@@ -274,7 +281,8 @@ namespace coupling
   // ballistic grain. The grain's window-mean velocity of the last window
   // made it gain 4.2 %, and without the cap on the unloading, 2.4 %.)
   void
-  FrameCoupler::Impl::add_contact_springs(const dem::System &system)
+  FrameCoupler::Impl::add_contact_springs(const dem::System &system,
+                                          const unsigned int last_sub_steps)
   {
     const dem::ParticleStore         &s         = system.particles();
     const std::vector<std::uint32_t>  index     = s.index_by_id();
@@ -290,7 +298,7 @@ namespace coupling
     if (have_previous && tau > 0)
       {
         // Over the last window, of its own m.
-        const double last = loaded_sub_steps * system.time_step();
+        const double last = last_sub_steps * system.time_step();
         const double a    = last / (last + tau);
         for (std::size_t i = 0; i < s.size(); ++i)
           {
@@ -303,7 +311,7 @@ namespace coupling
     // The window's mean force is the mean over the sub-steps' ends,
     // T_{n−1} + k Δt_DEM, k = 1 … m: the face was then on average at the
     // fraction (m+1)/(2m) of its way through the window (m of that window).
-    const double lag = 0.5 * (loaded_sub_steps + 1.) / loaded_sub_steps;
+    const double lag = 0.5 * (last_sub_steps + 1.) / last_sub_steps;
     const bool   ballistic =
       tau <= 0 && parameters.grain_motion == GrainMotion::ballistic;
     const double    dem_step = system.time_step();
@@ -471,17 +479,7 @@ namespace coupling
       throw std::logic_error("coupling::FrameCoupler: the system has no "
                              "frame walls at first_wall");
     if (d.sub_step == 0)
-      {
-        // The loads pending are the last window's, of its m; a new m
-        // (set_sub_steps()) starts with this window.
-        d.loaded_sub_steps = d.parameters.sub_steps;
-        if (d.next_sub_steps > 0)
-          {
-            d.parameters.sub_steps = d.next_sub_steps;
-            d.next_sub_steps       = 0;
-          }
-        d.start_window(system);
-      }
+      d.start_window(system);
     const Clock::time_point update_start = Clock::now();
     // The sub-step starts at x_n + (k/m)(x_{n+1} − x_n); the DEM's drift
     // then moves the vertices by Δt_DEM × velocity.

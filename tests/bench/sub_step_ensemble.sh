@@ -79,9 +79,8 @@ if runs > 1:
           f"{100 * (st.mean(am) / st.mean(a1) - 1):+.2f} % "
           f"(standard error {100 * se:.2f} %)")
 # Runs k of the two m's from the same consolidated state: paired.
-same = [k for k in range(runs) if data["1"][k]["h0"] == data[m_default][k]["h0"]
-        and data["1"][k]["L0"] == data[m_default][k]["L0"]]
-if len(same) == runs:
+if all(data["1"][k][key] == data[m_default][k][key]
+       for k in range(runs) for key in ("h0", "L0")):
     d = [100 * (data[m_default][k]["amplitude"] / data["1"][k]["amplitude"] - 1)
          for k in range(runs)]
     dD = [100 * (data[m_default][k]["D"] / data["1"][k]["D"] - 1) for k in range(runs)]

@@ -263,7 +263,8 @@ namespace coupling
     void
     set_sub_steps(unsigned int sub_steps);
 
-    /// m of the current window (or of the next, between windows).
+    /// m of the current window (between windows: of the last one; a
+    /// set_sub_steps() shows from the next window's start).
     unsigned int
     sub_steps() const;
 
