@@ -34,6 +34,14 @@ if(TARGET coupling)
   add_subdirectory(coupling)
 endif()
 add_subdirectory(cases)
+
+# Every document a source or doc file cites exists, with the section it
+# cites; the self-test shows that the check fails on made-up bad citations.
+add_test(NAME DocumentCitations COMMAND ${DEMFEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/check_citations.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(DocumentCitations PROPERTIES LABELS case)
+add_test(NAME DocumentCitationsSelfTest COMMAND ${DEMFEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/check_citations.py --self-test)
+set_tests_properties(DocumentCitationsSelfTest PROPERTIES LABELS case)
+
 if(DEMFEM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

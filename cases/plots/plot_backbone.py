@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Backbone curve, modulus reduction and damping of an amplitude sweep
-(DESIGN.md §2.6 item 7).
+(doc/design.md §2.6 item 7).
 
     /usr/bin/python3 plot_backbone.py SWEEP_DIR --output-dir DIR
 

@@ -6,7 +6,7 @@ a clear message, not a traceback; they run with an interpreter that has both
 reader fails with a message naming the file (and line), and the script exits
 with status 1, on missing or malformed input.
 
-Conventions (DESIGN.md §2.6): compression positive, single amplitudes, the
+Conventions (doc/design.md §2.6): compression positive, single amplitudes, the
 Hardin–Drnevich model of model.json:
   sigma_d = eps/(1/E_max + eps/sigma_ult),
   G/G_max = 1/(1 + gamma/gamma_r),  D = D_max (1 - G/G_max).

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Rigid against elastic boundaries: backbones with their fits, G/G_max and
-D of two amplitude sweeps side by side (DESIGN.md §2.7).
+D of two amplitude sweeps side by side (doc/design.md §2.7).
 
     /usr/bin/python3 plot_comparison.py RIGID_SWEEP_DIR ELASTIC_SWEEP_DIR \\
         --output-dir DIR

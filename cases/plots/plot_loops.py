@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Stress–strain loops of one or more runs (DESIGN.md §2.6 items 4–6).
+"""Stress–strain loops of one or more runs (doc/design.md §2.6 items 4–6).
 
     /usr/bin/python3 plot_loops.py RUN_DIR [RUN_DIR ...] --output loops.png
 

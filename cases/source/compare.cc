@@ -1,5 +1,5 @@
 // demfem compare: the same specimen with rigid walls and with the elastic
-// frame (DESIGN.md §2.7), side by side.
+// frame (doc/design.md §2.7), side by side.
 
 #include <cases/atomic_file.h>
 #include <cases/compare.h>

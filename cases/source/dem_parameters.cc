@@ -44,7 +44,7 @@ namespace cases
     prm.declare_entry("normal law",
                       "paper",
                       Selection(selection(dem::law_names(dem::NormalLaws{}))),
-                      "Normal force law (DESIGN.md 2.3): paper = chord "
+                      "Normal force law (doc/design.md 2.3): paper = chord "
                       "half-width + 2D Hertz (the seed paper), hertz_line = "
                       "Johnson's cylinder approach inverted exactly, linear = "
                       "F = k_n delta.");
@@ -58,7 +58,7 @@ namespace cases
                       Selection(
                         selection(dem::law_names(dem::TangentialLaws{}))),
                       "Tangential force: linear_coulomb = spring with history, "
-                      "dashpot and Coulomb cap (DESIGN.md 2.4).");
+                      "dashpot and Coulomb cap (doc/design.md 2.4).");
     prm.declare_entry("linear normal stiffness",
                       "0",
                       Double(0),

@@ -38,7 +38,7 @@ namespace cases
                         "auto",
                         Patterns::Anything(),
                         "Time step in s, or auto = safety x min(Rayleigh, "
-                        "spring limit) (DESIGN.md 2.5). A larger value is "
+                        "spring limit) (doc/design.md 2.5). A larger value is "
                         "refused.");
       prm.declare_entry("time step safety",
                         "0.2",

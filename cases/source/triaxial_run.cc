@@ -101,7 +101,7 @@ namespace cases
       return r;
     }
 
-    /// Everything of a run that its continuation needs (DESIGN.md §3).
+    /// Everything of a run that its continuation needs (doc/design.md §3).
     dem::Checkpoint
     make_checkpoint(const SpecimenState &state, const TriaxialParameters &p)
     {

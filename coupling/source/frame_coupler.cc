@@ -271,7 +271,7 @@ namespace coupling
   // motion: the face's mean displacement in the previous window advanced by
   // one window at its mean velocity v̄, and along n by the grain's predicted
   // approach instead (GrainMotion::ballistic). The frame then feels
-  // F̄ − n [k (n·u − ū) + c (n·v − v̄)] at the window's end (DESIGN.md §2.8):
+  // F̄ − n [k (n·u − ū) + c (n·v − v̄)] at the window's end (doc/design.md §2.8):
   // the previous window's mean force plus its linear change with the gap
   // between face and grain. k is the wall's summed contact stiffness shared
   // equally. (About the previous window's mean displacement itself, ū lags
@@ -388,7 +388,7 @@ namespace coupling
                                    parameters.load_interpolation,
                                    lag);
             // A sticking frictional contact: its tangential spring
-            // k_t = (k_t/k_n) k and dashpot too (DESIGN.md §2.4); a
+            // k_t = (k_t/k_n) k and dashpot too (doc/design.md §2.4); a
             // sliding one pulls with μ F_N whatever the face does.
             const dem::Vec2 tangent{-n.y, n.x};
             const double    f_n = -dem::dot(n, c.force);
@@ -514,7 +514,7 @@ namespace coupling
         std::fill(g.begin(), g.end(), dem::Vec2{});
         for (const dem::WallContact &c : w.contacts)
           {
-            // Consistent nodal loads (DESIGN.md §2.8).
+            // Consistent nodal loads (doc/design.md §2.8).
             const NodeWeights nw =
               node_weights(pl, c.segment, c.t, d.parameters.load_interpolation);
             for (unsigned int b = 0; b < nw.n; ++b)

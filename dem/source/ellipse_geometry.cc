@@ -36,7 +36,7 @@ namespace dem
     }
 
     /**
-     * One body's share of g at the world normal n (DESIGN.md §2.2): the
+     * One body's share of g at the world normal n (doc/design.md §2.2): the
      * centred support w = h(n) − c·n, its φ-derivative w', the radius of
      * curvature R (for a support function w'' = R − w), and the body-frame
      * normal (cos ψ, sin ψ). The values at −n are the same w, w', R.
@@ -63,7 +63,7 @@ namespace dem
       {}
 
       /// w = sqrt(a² cos²ψ + b² sin²ψ), w' = −(a² − b²) cos ψ sin ψ / w,
-      /// R = a²b²/w³ (reference §2).
+      /// R = a²b²/w³ (doc/verification.md §2).
       SupportTerms
       terms(const Vec2 &n) const
       {
@@ -128,7 +128,7 @@ namespace dem
 
     /**
      * g(φ) = w_A + w_B − d·n, g' = w_A' + w_B' − d·t, g'' = R_A + R_B − g
-     * (DESIGN.md §2.2, d = c_B − c_A, t = (−sin φ, cos φ)).
+     * (doc/design.md §2.2, d = c_B − c_A, t = (−sin φ, cos φ)).
      */
     template <class ShapeB>
     struct PairFunction
@@ -213,7 +213,7 @@ namespace dem
     }
 
     /**
-     * Cold start (DESIGN.md §2.2): sample g and g' on a grid of `n_grid`
+     * Cold start (doc/design.md §2.2): sample g and g' on a grid of `n_grid`
      * angles that starts on the centre line (`first`), refine every grid
      * cell where g' changes sign from − to + and keep the lowest minimum.
      */
@@ -265,7 +265,7 @@ namespace dem
     }
 
     /**
-     * Warm start (DESIGN.md §2.2): Newton from the previous normal angle,
+     * Warm start (doc/design.md §2.2): Newton from the previous normal angle,
      * steps limited to one grid cell `h`. If g'' ≤ 0, a step is too long or
      * Newton is slow, walk downhill cell by cell to a sign change of g' and
      * refine there. Returns false if even that fails (then start cold).
@@ -337,7 +337,7 @@ namespace dem
 
     /**
      * The common-normal solve for ellipse A and body B (an ellipse or a
-     * disk), and the contact record it gives (DESIGN.md §2.2).
+     * disk), and the contact record it gives (doc/design.md §2.2).
      */
     /// How a warm start is used: the exact mode of the angle interface, or
     /// the fast mode of the stepper (warm_normal interface).

@@ -78,7 +78,7 @@ namespace dem
     }
 
     /**
-     * b/r of the paper's ellipse (DESIGN.md §2.1): in the frame of the
+     * b/r of the paper's ellipse (doc/design.md §2.1): in the frame of the
      * ellipse (a = 2, r = 1) the disk above it has its centre at (1, 2); the
      * distance of that centre to the ellipse falls strictly as b grows
      * (larger ellipses contain smaller ones), from 1.17 at b = 1 to
@@ -163,7 +163,7 @@ namespace dem
   make_regular_arrangement(const RegularArrangementParameters &p,
                            RegularArrangementSummary          *summary)
   {
-    // DESIGN.md §2.1: the seed's Fig. 1.
+    // doc/design.md §2.1: the seed's Fig. 1.
     const std::string where = "regular arrangement";
     require_positive(p.radius, where, "radius");
     require(std::isfinite(p.origin.x) && std::isfinite(p.origin.y),
@@ -273,7 +273,7 @@ namespace dem
   make_random_packing(const RandomPackingParameters &p,
                       RandomPackingSummary          *summary)
   {
-    // DESIGN.md §2.1: the random polydisperse extension.
+    // doc/design.md §2.1: the random polydisperse extension.
     const std::string where = "random packing";
     require(std::isfinite(p.origin.x) && std::isfinite(p.origin.y),
             where,

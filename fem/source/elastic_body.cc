@@ -796,7 +796,7 @@ namespace fem
   // @sect4{Mass and stiffness matrices}
 
   // K_ij = ∫ λ div φ_i div φ_j + 2μ ε(φ_i) : ε(φ_j),  M_ij = ∫ ρ φ_i · φ_j
-  // (plane strain, DESIGN.md §2.7). Both are assembled once.
+  // (plane strain, doc/design.md §2.7). Both are assembled once.
   template <int dim>
   void
   ElasticBody<dim>::Impl::assemble_system()
@@ -1260,7 +1260,7 @@ namespace fem
 
 
 
-  // @sect4{Implicit point springs (DESIGN.md §2.8)}
+  // @sect4{Implicit point springs (doc/design.md §2.8)}
 
   // S = A⁻¹ on the interface DOFs, one solve per free interface DOF. A is
   // symmetric on the free DOFs, and its prescribed rows are identity rows
@@ -2044,7 +2044,7 @@ namespace fem
 
 
 
-  // @sect4{Polylines and point loads (DESIGN.md §2.8)}
+  // @sect4{Polylines and point loads (doc/design.md §2.8)}
 
   template <int dim>
   unsigned int
@@ -2421,7 +2421,7 @@ namespace fem
 
     d.assemble_load(d.next_load);
 
-    // Newmark constants (β = 1/4, γ = 1/2; DESIGN.md §2.7).
+    // Newmark constants (β = 1/4, γ = 1/2; doc/design.md §2.7).
     const double beta = 0.25, gamma = 0.5;
     const double c0 = 1. / (beta * dt * dt), c1 = gamma / (beta * dt),
                  c2 = 1. / (beta * dt), c3 = 1. / (2. * beta) - 1.,

@@ -1,4 +1,4 @@
-// Benchmark of the elastic frame (DESIGN.md §2.7): the one-off cost of
+// Benchmark of the elastic frame (doc/design.md §2.7): the one-off cost of
 // building it (mesh, DOFs, mass and stiffness matrices, boundary loads),
 // the first step (effective matrix and its factorisation), a Newmark step
 // in displacement control, the assembly of ~200 point loads (and, with
@@ -91,7 +91,7 @@ namespace
   // ~n forces spread over the four faces at fixed pseudo-random places, as
   // the DEM would add them after a sub-step window, and the first
   // @p n_springs of them also as implicit contact springs along the face
-  // normal (the coupling's default, DESIGN.md §2.8).
+  // normal (the coupling's default, doc/design.md §2.8).
   void
   add_grain_loads(fem::ElasticFrame                     &frame,
                   const std::vector<fem::FramePolyline> &polylines,

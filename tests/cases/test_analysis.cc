@@ -1,5 +1,5 @@
-// Loop and backbone analysis (DESIGN.md §2.6 items 5–7,
-// reference/contact-and-verification.md §7) against closed-form answers.
+// Loop and backbone analysis (doc/design.md §2.6 items 5–7,
+// doc/verification.md §7) against closed-form answers.
 #include <cases/analysis.h>
 #include <dem/exceptions.h>
 

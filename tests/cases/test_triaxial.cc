@@ -1,4 +1,4 @@
-// The dynamic triaxial protocol with rigid walls (DESIGN.md §2.6–2.7):
+// The dynamic triaxial protocol with rigid walls (doc/design.md §2.6–2.7):
 // servo control, force balance after consolidation, a linear elastic lattice,
 // and bad input stopping before anything runs.
 

@@ -1,4 +1,4 @@
-// The coupled DEM–FEM dynamics (DESIGN.md §2.7–2.8) against exact
+// The coupled DEM–FEM dynamics (doc/design.md §2.7–2.8) against exact
 // results: a resting grain's weight at the load cell, restitution against a
 // nearly rigid platen, energy conservation of the elastic exchange.
 
@@ -360,7 +360,7 @@ namespace
 } // namespace
 
 
-// Energy with the explicit staggered scheme (DESIGN.md §2.8 as written:
+// Energy with the explicit staggered scheme (doc/design.md §2.8 as written:
 // window-averaged loads, no implicit contact springs) and m = 1: the total
 // energy of grains and frame drifts less than 1 % over 1e5 steps.
 TEST(CoupledDynamics, EnergyConservedByTheExplicitScheme)

@@ -1,4 +1,4 @@
-// The coupled triaxial protocol (DESIGN.md §2.6–2.8): grains in the deal.II
+// The coupled triaxial protocol (doc/design.md §2.6–2.8): grains in the deal.II
 // frame of platens and membranes through settling, consolidation and
 // cycling. Containment over ten cycles, the effect of FE sub-stepping, and
 // the frame's stiffness limits against the rigid walls.
@@ -314,7 +314,7 @@ namespace
 } // namespace
 
 
-// The stiffness limits of the frame (DESIGN.md §2.8), on the lattice
+// The stiffness limits of the frame (doc/design.md §2.8), on the lattice
 // specimen (the same packing in every run). The rigid case's side walls are
 // servo-controlled at σ = p, so their flexible-boundary counterpart is the
 // soft membrane: as E_m → 0 a tied membrane passes the cell pressure to the

@@ -1,4 +1,4 @@
-// The coupling layer (DESIGN.md §2.8): the FE frame's inner faces as DEM
+// The coupling layer (doc/design.md §2.8): the FE frame's inner faces as DEM
 // walls, consistent nodal loads of the grain contact forces, containment.
 
 #include <deal.II/base/mpi.h>
@@ -50,7 +50,7 @@ namespace
     return {(1. - c.t) * a[0] + c.t * b[0], (1. - c.t) * a[1] + c.t * b[1]};
   }
 
-  /// DESIGN.md §2.8 invariant: after every DEM step the coupler's pending
+  /// doc/design.md §2.8 invariant: after every DEM step the coupler's pending
   /// nodal loads have the sum and moment of the contact forces of the
   /// window's sub-steps so far, and at each window start the FE gets their
   /// mean. With @p new_m, set_sub_steps(new_m) is called at

@@ -10,7 +10,7 @@
 
 namespace dem_test
 {
-  /// Glass of reference/contact-and-verification.md §1: E = 48 GPa,
+  /// Glass of doc/verification.md §1: E = 48 GPa,
   /// ν = 0.2, ρ = 2800 kg/m³.
   inline dem::Material
   glass(const double restitution = 1.0, const double friction = 0.0)

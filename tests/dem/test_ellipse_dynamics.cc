@@ -1,4 +1,4 @@
-// Ellipse dynamics through the whole System (DESIGN.md §2.1–2.5): resting
+// Ellipse dynamics through the whole System (doc/design.md §2.1–2.5): resting
 // on the flat side, energy and momentum conservation, the equal-curvature
 // circle of the contact law, circles as ellipses, deep overlaps and the
 // off-centre torque.
@@ -33,7 +33,7 @@ namespace
   constexpr double infinity = std::numeric_limits<double>::infinity();
 
   /// Parameters with the time step set to `fraction` × the stable one of
-  /// the scene (DESIGN.md §2.5).
+  /// the scene (doc/design.md §2.5).
   dem::SystemParameters
   with_step_fraction(dem::SystemParameters             p,
                      const dem::ParticleStore         &s,
@@ -54,7 +54,7 @@ namespace
     return system.particles().index_by_id()[id];
   }
 
-  /// A gas from the random packing (DESIGN.md §2.1) in a square of side
+  /// A gas from the random packing (doc/design.md §2.1) in a square of side
   /// `width` (cells of (1 + gap) × the largest diameter): radii 0.8–1 mm, a
   /// fraction of ellipses of aspect ratio 2, random velocities up to
   /// `speed` and spins up to speed / (2b).
@@ -375,7 +375,7 @@ TEST(EllipseGas, MomentumAndAngularMomentumAreConserved)
 }
 
 // ---------------------------------------------------------------------------
-// The equal-curvature circle (DESIGN.md §2.2–2.3).
+// The equal-curvature circle (doc/design.md §2.2–2.3).
 // ---------------------------------------------------------------------------
 
 // A disk (r = 1 cm) against an ellipse (a = 2 cm, b = 1 cm) at overlap
@@ -600,7 +600,7 @@ TEST(DeepOverlap, ClearErrorNamingTheParticles)
 }
 
 // ---------------------------------------------------------------------------
-// The torque of the off-centre contact (DESIGN.md §2.2).
+// The torque of the off-centre contact (doc/design.md §2.2).
 // ---------------------------------------------------------------------------
 
 // An ellipse (a = 2b = 2 mm, θ = 30°) pressed on a frictional floor while
@@ -755,7 +755,7 @@ TEST(OffCentreTorque, TwoEllipses)
 
 // Most pairs with an ellipse take the vectorised tracking step of the
 // stepper (track_warm_normal: two Newton steps from the last normal, the
-// second to first order, DESIGN.md §2.2); a System built from the same
+// second to first order, doc/design.md §2.2); a System built from the same
 // state starts with no normals, so its first force evaluation solves every
 // pair in full. The paper's lattice with half the site pairs ellipses,
 // settled under gravity for 4000 steps, then run for 500 more with e = 1

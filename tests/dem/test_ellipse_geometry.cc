@@ -1,5 +1,5 @@
-// Verification of the ellipse contact geometry (DESIGN.md §2.2,
-// reference/contact-and-verification.md §2) against an independent
+// Verification of the ellipse contact geometry (doc/design.md §2.2,
+// doc/verification.md §2) against an independent
 // brute-force reference.
 
 #include <dem/contact_geometry.h>
@@ -64,7 +64,7 @@ namespace
     return boundary_offset(body, support_parameter(body, n));
   }
 
-  /// Radius of curvature in the parametric form (reference §2):
+  /// Radius of curvature in the parametric form (doc/verification.md §2):
   /// R(t) = (a² sin²t + b² cos²t)^{3/2} / (ab).
   double
   reference_curvature_radius(const Body &body, const Vec2 &n)
@@ -351,7 +351,7 @@ TEST(EllipseGeometry, SupportFunctionsAgainstBoundary)
 
 
 
-// R = b²/a at the tips and a²/b on the flanks (DESIGN.md §2.2), to round-off.
+// R = b²/a at the tips and a²/b on the flanks (doc/design.md §2.2), to round-off.
 TEST(EllipseGeometry, CurvatureAtTipsAndFlanks)
 {
   for (const double theta : {0.0, 0.3, -2.0, pi / 2})

@@ -1,5 +1,5 @@
 // dem/ is a plain C++17 library: no file under dem/ may include deal.II
-// (DESIGN.md §3). The test reads every file of the module.
+// (doc/design.md §3). The test reads every file of the module.
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Head-on impacts of two disks and of a disk on a rigid wall, for each normal
-// law, against reference/contact-and-verification.md §1 and §4.
+// law, against doc/verification.md §1 and §4.
 
 #include <dem/laws/hertz_line_normal_law.h>
 #include <dem/laws/linear_normal_law.h>

@@ -1,4 +1,4 @@
-// The specimen generators of DESIGN.md §2.1: the paper's regular
+// The specimen generators of doc/design.md §2.1: the paper's regular
 // arrangement (its Fig. 1) and the random polydisperse packing.
 
 #include <dem/contact_geometry.h>
@@ -278,7 +278,7 @@ TEST(PortableRandom, MatchesIndependentImplementation)
 // The paper's arrangement.
 // ---------------------------------------------------------------------------
 
-// b/r: 1.11256 to 6 digits (DESIGN.md §2.1), and to round-off against the
+// b/r: 1.11256 to 6 digits (doc/design.md §2.1), and to round-off against the
 // root of the tangency equations solved with 40 digits (mpmath): the point
 // (2 cos t, b sin t) + r n(t) = (r, 2r), b/r = 1.1125631865630830658.
 // Tolerance 2 ulp. The library's ellipse–disk solver confirms tangency

@@ -1,4 +1,4 @@
-// Tangential spring, dashpot and Coulomb cap (DESIGN.md §2.4) against
+// Tangential spring, dashpot and Coulomb cap (doc/design.md §2.4) against
 // rigid-body mechanics.
 
 #include <dem/system.h>

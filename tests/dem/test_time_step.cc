@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 // Rayleigh time step of a glass disk, R = 0.01 m
-// (reference/contact-and-verification.md §5: 1.2928e-5 s).
+// (doc/verification.md §5: 1.2928e-5 s).
 TEST(TimeStep, RayleighGlass)
 {
   dem::Material glass;

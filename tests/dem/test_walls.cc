@@ -1,4 +1,4 @@
-// Boundary segments (DESIGN.md §2.2, §2.7): polylines, the shared-vertex
+// Boundary segments (doc/design.md §2.2, §2.7): polylines, the shared-vertex
 // rule, prescribed motion and reported forces.
 
 #include <dem/system.h>

@@ -1,4 +1,4 @@
-// The elastic frame's interface (DESIGN.md §2.7–2.8): mesh and ids, inner
+// The elastic frame's interface (doc/design.md §2.7–2.8): mesh and ids, inner
 // face polylines, boundary-condition switching without refactorisation
 // per step, reactions and their sign, energy balance, checkpoints, output.
 

@@ -1,5 +1,5 @@
 // Issue point 2: a point force on an inner face of the frame. Its consistent
-// nodal loads sum to the force and carry its moment (DESIGN.md §2.8), and
+// nodal loads sum to the force and carry its moment (doc/design.md §2.8), and
 // the static reaction of the fixed face balances it.
 
 #include <deal.II/base/mpi.h>

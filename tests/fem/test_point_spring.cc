@@ -1,5 +1,5 @@
 // The implicit point springs of the FE step (ElasticBody::add_point_spring,
-// DESIGN.md §2.8), solved by the Woodbury formula with a dense r × r
+// doc/design.md §2.8), solved by the Woodbury formula with a dense r × r
 // Cholesky factorisation. After the step, every spring's force must follow
 // its law from the state the step produced,
 //   f = −n [k (n·u − u_ref) + c (n·v − v_ref)],

@@ -7,8 +7,8 @@
 #include <vector>
 
 /**
- * Loop and backbone analysis of the cyclic phase (DESIGN.md §2.6 items 5–7,
- * reference/contact-and-verification.md §7, reference/coupling-anchors.md §4).
+ * Loop and backbone analysis of the cyclic phase (doc/design.md §2.6 items 5–7,
+ * doc/verification.md §7, doc/design.md §2.9).
  *
  * Conventions (the files users' scripts read rely on them):
  * - compression positive;
@@ -69,7 +69,7 @@ namespace cases
   };
 
   /**
-   * One stress–strain loop (DESIGN.md §2.6 items 5–6).
+   * One stress–strain loop (doc/design.md §2.6 items 5–6).
    */
   struct LoopResult
   {
@@ -135,7 +135,7 @@ namespace cases
 
   /**
    * One point of the backbone curve: the loop tip (ε_a, σ_a) of a run with
-   * top-displacement amplitude s0 (DESIGN.md §2.6 item 7).
+   * top-displacement amplitude s0 (doc/design.md §2.6 item 7).
    */
   struct BackbonePoint
   {
@@ -197,7 +197,7 @@ namespace cases
   };
 
   /**
-   * Fits y = x/(a + b x) (DESIGN.md §2.6 item 7). Needs at least two points
+   * Fits y = x/(a + b x) (doc/design.md §2.6 item 7). Needs at least two points
    * with distinct x, all x and y positive, and a fit with a > 0 and b > 0
    * (a positive initial modulus and a finite asymptote); throws dem::Error
    * otherwise, naming `what` (e.g. "backbone").
@@ -208,8 +208,8 @@ namespace cases
                 const std::string         &what = "hyperbola");
 
   /**
-   * The Hardin–Drnevich model of a sweep (DESIGN.md §2.6 item 7,
-   * reference/coupling-anchors.md §4):
+   * The Hardin–Drnevich model of a sweep (doc/design.md §2.6 item 7,
+   * doc/design.md §2.9):
    * - axial backbone σ_d = ε_d/(a + b ε_d): E_max = 1/a, σ_ult = 1/b;
    * - shear backbone τ_a = γ_a/(a' + b' γ_a) on the measured γ_a:
    *   G_max = 1/a', τ_max = 1/b', γ_r = τ_max/G_max;

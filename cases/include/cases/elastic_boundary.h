@@ -11,7 +11,7 @@
 namespace cases
 {
   /**
-   * The elastic boundary (DESIGN.md §2.7–2.8): the deal.II frame of platens
+   * The elastic boundary (doc/design.md §2.7–2.8): the deal.II frame of platens
    * and membranes through the coupling layer. The cell pressure acts on the
    * membranes' outer faces; the top platen is load-controlled at p while
    * consolidating and then follows the prescribed displacement; the axial

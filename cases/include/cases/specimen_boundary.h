@@ -15,7 +15,7 @@
 
 namespace cases
 {
-  /// The phases of the dynamic triaxial protocol (DESIGN.md §2.6).
+  /// The phases of the dynamic triaxial protocol (doc/design.md §2.6).
   enum class Phase
   {
     settle,
@@ -157,7 +157,7 @@ namespace cases
   /**
    * Four rigid walls: the bottom is fixed; the sides are servo-controlled to
    * hold p; the top is servo-controlled at p while consolidating and follows
-   * the prescribed displacement in the cyclic phase (DESIGN.md §2.7).
+   * the prescribed displacement in the cyclic phase (doc/design.md §2.7).
    */
   class RigidBoundary : public SpecimenBoundary
   {

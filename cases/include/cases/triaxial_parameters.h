@@ -11,7 +11,7 @@
 
 namespace cases
 {
-  /// The specimen (DESIGN.md §2.1, §2.6 item 1).
+  /// The specimen (doc/design.md §2.1, §2.6 item 1).
   struct SpecimenParameters
   {
     /// `lattice`: the paper's Fig. 1 arrangement; `random`: polydisperse.
@@ -34,7 +34,7 @@ namespace cases
     unsigned ellipse_material = 1;
   };
 
-  /// The boundary model and the walls (DESIGN.md §2.7).
+  /// The boundary model and the walls (doc/design.md §2.7).
   struct BoundaryParameters
   {
     /// `rigid` (servo-controlled walls) or `elastic` (the FE frame).
@@ -71,7 +71,7 @@ namespace cases
     double pressure_ramp = 0.01;
   };
 
-  /// Cyclic loading s(t) = s0 (1 + sin(ωt + φ0)) (DESIGN.md §2.6 item 3).
+  /// Cyclic loading s(t) = s0 (1 + sin(ωt + φ0)) (doc/design.md §2.6 item 3).
   struct CyclicParameters
   {
     /// s0 of `demfem run`, in m.
@@ -96,7 +96,7 @@ namespace cases
     unsigned parallel_runs = 0;
   };
 
-  /// The deal.II frame of the elastic boundary (DESIGN.md §2.7).
+  /// The deal.II frame of the elastic boundary (doc/design.md §2.7).
   struct ElasticFrameParameters
   {
     /// Indices of the platen and membrane materials: their E, ν, ρ make the

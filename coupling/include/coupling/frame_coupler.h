@@ -38,7 +38,7 @@ namespace coupling
     ballistic
   };
 
-  /// How the elastic frame is coupled to the grains (DESIGN.md §2.8).
+  /// How the elastic frame is coupled to the grains (doc/design.md §2.8).
   struct CouplingParameters
   {
     /// m: DEM sub-steps per FE window, Δt_FE = m Δt_DEM (m ≥ 1). 4 is
@@ -54,7 +54,7 @@ namespace coupling
     std::uint32_t platen_material   = 0;
     std::uint32_t membrane_material = 0;
     /// Tangential (friction) force on the platens and on the membranes
-    /// (DESIGN.md §2.4: platens yes, membranes normal only).
+    /// (doc/design.md §2.4: platens yes, membranes normal only).
     bool platen_friction   = true;
     bool membrane_friction = false;
     /**
@@ -157,9 +157,9 @@ namespace coupling
   };
 
   /**
-   * The elastic frame (fem::ElasticFrame, DESIGN.md §2.7) as the boundary of
+   * The elastic frame (fem::ElasticFrame, doc/design.md §2.7) as the boundary of
    * a dem::System, coupled by the staggered scheme with FE sub-cycling of
-   * DESIGN.md §2.8.
+   * doc/design.md §2.8.
    *
    * The four inner faces are four dem::Wall polylines through the faces'
    * support points (segment k of a wall is segment k of the face polyline).
@@ -203,7 +203,7 @@ namespace coupling
     std::vector<dem::Wall>
     walls() const;
 
-    /// @name The coupled step (DESIGN.md §2.8)
+    /// @name The coupled step (doc/design.md §2.8)
     /// @{
 
     /// At a window start: advance the frame; then set the face vertices
@@ -227,7 +227,7 @@ namespace coupling
     n_windows() const;
 
     /// @}
-    /// @name The protocol (DESIGN.md §2.6–2.7)
+    /// @name The protocol (doc/design.md §2.6–2.7)
     /// @{
 
     /// Cell pressure p on the membranes' outer faces.
@@ -320,7 +320,7 @@ namespace coupling
     pending_load_resultant() const;
 
     /// @}
-    /// @name Containment (DESIGN.md §2.8: no grain crosses the FE surface)
+    /// @name Containment (doc/design.md §2.8: no grain crosses the FE surface)
     /// @{
 
     /// Whether @p point lies strictly inside the polygon of the four face

@@ -9,7 +9,7 @@
 namespace dem
 {
   /**
-   * The one record every contact reduces to (DESIGN.md §2.2), whatever the
+   * The one record every contact reduces to (doc/design.md §2.2), whatever the
    * shapes of the two bodies A and B.
    */
   struct ContactGeometry
@@ -27,7 +27,7 @@ namespace dem
   };
 
   /**
-   * Disk–disk contact: analytic (DESIGN.md §2.2). The overlap is
+   * Disk–disk contact: analytic (doc/design.md §2.2). The overlap is
    * r_a + r_b − |x_b − x_a|; coincident centres give the normal +x.
    */
   inline ContactGeometry

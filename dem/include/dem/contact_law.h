@@ -10,7 +10,7 @@ namespace dem
 {
   /**
    * Everything a contact law needs to know about the two materials of a
-   * contact, computed once per pair of materials (DESIGN.md §2.3–2.4).
+   * contact, computed once per pair of materials (doc/design.md §2.3–2.4).
    * Body a is always a particle; body b is a particle or a boundary.
    */
   struct PairProperties
@@ -55,7 +55,7 @@ namespace dem
                        bool                     b_is_rigid,
                        const ContactParameters &parameters);
 
-  /// ζ = −ln e / sqrt(π² + ln² e) (DESIGN.md §2.3).
+  /// ζ = −ln e / sqrt(π² + ln² e) (doc/design.md §2.3).
   inline double
   damping_ratio_from_restitution(const double restitution)
   {

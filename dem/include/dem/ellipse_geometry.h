@@ -9,7 +9,7 @@
 namespace dem
 {
   /**
-   * An elliptical disk (DESIGN.md §2.1): centre, semi-axes a ≥ b > 0 and the
+   * An elliptical disk (doc/design.md §2.1): centre, semi-axes a ≥ b > 0 and the
    * unit vector of the major axis, (cos θ, sin θ). The axis is stored instead
    * of θ so that the contact loop does not recompute cos θ and sin θ for every
    * pair; build it with the constructor from θ. The formulas below hold for
@@ -64,7 +64,7 @@ namespace dem
 
   /**
    * Largest overlap accepted as a contact, as a fraction of the smallest
-   * semi-axis (or disk radius) of the pair (DESIGN.md §2.2); beyond it the
+   * semi-axis (or disk radius) of the pair (doc/design.md §2.2); beyond it the
    * status is GeometryStatus::too_deep.
    */
   constexpr double max_relative_overlap = 0.5;
@@ -72,7 +72,7 @@ namespace dem
   /**
    * Support function h(n) = c·n + sqrt(a² n'_x² + b² n'_y²) of the ellipse,
    * with n' the unit vector `n` in the body frame
-   * (reference/contact-and-verification.md §2).
+   * (doc/verification.md §2).
    */
   double
   support(const Ellipse &ellipse, const Vec2 &n);
@@ -87,7 +87,7 @@ namespace dem
 
   /**
    * Radius of curvature R(φ) = a²b² / (a² cos²φ + b² sin²φ)^{3/2} at the
-   * boundary point whose outward unit normal is `n` (DESIGN.md §2.2): b²/a at
+   * boundary point whose outward unit normal is `n` (doc/design.md §2.2): b²/a at
    * the tips, a²/b on the flanks.
    */
   double
@@ -95,7 +95,7 @@ namespace dem
 
   /**
    * Ellipse–ellipse contact by the common-normal (support-function) method
-   * (DESIGN.md §2.2): δ = min over φ of g(φ) = h_A(n) + h_B(−n) − (c_B −
+   * (doc/design.md §2.2): δ = min over φ of g(φ) = h_A(n) + h_B(−n) − (c_B −
    * c_A)·n, n = (cos φ, sin φ) from A to B. At the minimiser the support
    * points p_A = s_A(n), p_B = s_B(−n) share the normal n; the result is
    * normal n, overlap (p_A − p_B)·n, point ½(p_A + p_B), radius_a = R_A(n),
@@ -161,7 +161,7 @@ namespace dem
                        ContactGeometry &out);
 
   /**
-   * Ellipse against a point (a boundary vertex, DESIGN.md §2.2): the disk of
+   * Ellipse against a point (a boundary vertex, doc/design.md §2.2): the disk of
    * radius 0, i.e. the signed distance of the point inside the ellipse. The
    * normal points from the ellipse to the point, the contact point is the
    * midpoint of the point and the ellipse's support point, radius_b = +inf
@@ -183,8 +183,8 @@ namespace dem
                         ContactGeometry &out);
 
   /**
-   * Ellipse against the line through the boundary segment p0→p1 (DESIGN.md
-   * §2.2; reference/contact-and-verification.md §2.6). With m the line's unit
+   * Ellipse against the line through the boundary segment p0→p1 (doc/design.md
+   * §2.2; doc/verification.md §2.6). With m the line's unit
    * normal towards the ellipse centre and s = s_E(−m): overlap
    * δ = −(s − p0)·m, normal −m (ellipse to wall), contact point the midpoint
    * of s and its projection s + δ m onto the line, radius_a = R_E(−m),
@@ -218,10 +218,10 @@ namespace dem
   };
 
   /**
-   * g, g', g'' of the common-normal method (DESIGN.md §2.2) at the unit
+   * g, g', g'' of the common-normal method (doc/design.md §2.2) at the unit
    * normal n for the bodies A and B, d = c_B − c_A, with each body's terms:
    * ψ the angle of n in its frame, w = sqrt(a² cos²ψ + b² sin²ψ),
-   * w' = −(a² − b²) cos ψ sin ψ / w, R = a²b²/w³ (reference §2).
+   * w' = −(a² − b²) cos ψ sin ψ / w, R = a²b²/w³ (doc/verification.md §2).
    */
   struct CommonNormalTerms
   {
@@ -280,7 +280,7 @@ namespace dem
   };
 
   /**
-   * The stepper's tracking of the common-normal minimum (DESIGN.md §2.2)
+   * The stepper's tracking of the common-normal minimum (doc/design.md §2.2)
    * for the bodies A and B (as in CommonNormalTerms) from the warm unit
    * normal n of the last step: a Newton step on g' from n, of at most 1e-3
    * rad (the normal turned by the Taylor series of cos and sin), then the

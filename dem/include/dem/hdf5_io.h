@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-// HDF5 output of the DEM (DESIGN.md §3 "Outputs"): checkpoints, particle
+// HDF5 output of the DEM (doc/design.md §3 "Outputs"): checkpoints, particle
 // snapshots with their XDMF time series for ParaView, and time histories.
 // Every file is complete or absent: it is built in memory (the HDF5 core
 // driver), written to `<file>.part` and renamed into place; a failed write

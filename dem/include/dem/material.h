@@ -7,7 +7,7 @@
 namespace dem
 {
   /**
-   * The material of a particle or a boundary (DESIGN.md §2.1).
+   * The material of a particle or a boundary (doc/design.md §2.1).
    */
   struct Material
   {

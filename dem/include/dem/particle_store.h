@@ -16,12 +16,12 @@ namespace dem
   };
 
   /**
-   * All particles in struct-of-arrays layout (DESIGN.md §3): one array per
+   * All particles in struct-of-arrays layout (doc/design.md §3): one array per
    * quantity, indexed by the particle's current position in the store. The
    * order changes when the store is sorted spatially; `id` is the persistent
    * identity a particle keeps for its whole life (input order).
    *
-   * Per unit thickness (DESIGN.md §2): mass m = ρ·area in kg/m, moment of
+   * Per unit thickness (doc/design.md §2): mass m = ρ·area in kg/m, moment of
    * inertia in kg·m (disk m r²/2, ellipse m (a²+b²)/4).
    */
   class ParticleStore

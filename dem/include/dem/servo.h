@@ -8,7 +8,7 @@
 
 namespace dem
 {
-  /// Settings of a wall servo (DESIGN.md §2.7).
+  /// Settings of a wall servo (doc/design.md §2.7).
   struct ServoParameters
   {
     /// α in G = α/(K_c Δt); at most 0.8. The window delays the loop by
@@ -21,7 +21,7 @@ namespace dem
   };
 
   /**
-   * Stress control of a rigid wall, as PFC's wall servo (DESIGN.md §2.7):
+   * Stress control of a rigid wall, as PFC's wall servo (doc/design.md §2.7):
    * the wall moves along its outward normal n with
    *   v = clamp(G (F − F_target), ±v_max),  G = α / (K_c Δt),
    * where F = (force of the grains on the wall)·n, averaged over the last

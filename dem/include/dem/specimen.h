@@ -41,7 +41,7 @@ namespace dem
   /// @}
 
   /**
-   * The semi-minor axis b of the paper's ellipse (DESIGN.md §2.1, the seed's
+   * The semi-minor axis b of the paper's ellipse (doc/design.md §2.1, the seed's
    * Fig. 2) for disks of radius r: the ellipse with a = 2r that replaces two
    * horizontally adjacent disks of the square lattice of spacing 2r and is
    * exactly tangent to the disks of the rows above and below, i.e. its
@@ -56,7 +56,7 @@ namespace dem
   paper_ellipse_minor_axis(double radius);
 
   /**
-   * The paper's regular arrangement (DESIGN.md §2.1, the seed's Fig. 1).
+   * The paper's regular arrangement (doc/design.md §2.1, the seed's Fig. 1).
    *
    * `columns` × `rows` lattice sites of spacing 2r with disk centres at
    * origin + ((i + ½) 2r, (j + ½) 2r): the region origin + [0, 2r·columns] ×
@@ -131,7 +131,7 @@ namespace dem
                            RegularArrangementSummary *summary = nullptr);
 
   /**
-   * A random polydisperse loose packing (DESIGN.md §2.1, the research
+   * A random polydisperse loose packing (doc/design.md §2.1, the research
    * extension), meant to be settled under gravity before use.
    *
    * Radii are uniform in [min_radius, max_radius] (by count; the mean radius

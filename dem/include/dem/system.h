@@ -14,7 +14,7 @@
 
 namespace dem
 {
-  /// Limits of the stability guard (DESIGN.md §2.5; README "Stability").
+  /// Limits of the stability guard (doc/design.md §2.5; README "Stability").
   struct StabilityLimits
   {
     /// Largest overlap allowed, as a fraction of the smaller semi-minor
@@ -30,7 +30,7 @@ namespace dem
     Vec2 gravity{0.0, -9.81};
     /// Δt in s; 0 selects safety × the stable time step.
     double time_step = 0.0;
-    /// f in Δt = f · min(Δt_R, 2 sqrt(m* / K_max)) (DESIGN.md §2.5).
+    /// f in Δt = f · min(Δt_R, 2 sqrt(m* / K_max)) (doc/design.md §2.5).
     double time_step_safety = 0.2;
     /// Overlap, as a fraction of the smallest radius, at which K_max of the
     /// spring limit is evaluated.
@@ -122,7 +122,7 @@ namespace dem
 
   /**
    * The DEM: particles, walls, contact laws and the velocity-Verlet stepper
-   * (DESIGN.md §2.2–2.5).
+   * (doc/design.md §2.2–2.5).
    *
    * Contact detection is a Verlet list with skin built from a cell grid
    * (O(N)); it is rebuilt when a particle or wall vertex has moved far
@@ -241,7 +241,7 @@ namespace dem
     Energies
     energies() const;
 
-    /// Σ over contacts of f ⊗ l (Love–Weber, DESIGN.md §2.6 item 4), in
+    /// Σ over contacts of f ⊗ l (Love–Weber, doc/design.md §2.6 item 4), in
     /// N·m per m: xx, xy, yx, yy. Divide by the area for the stress.
     std::array<double, 4>
     contact_stress_sum() const;
@@ -286,7 +286,7 @@ namespace dem
     }
 
     /// Of those, the pairs that took the full common-normal solve in the
-    /// last force evaluation (DESIGN.md §2.2): new contacts and cold starts;
+    /// last force evaluation (doc/design.md §2.2): new contacts and cold starts;
     /// the others were apart or tracked from their last normal.
     std::size_t
     n_full_geometry_solves() const

@@ -4,7 +4,7 @@
 namespace dem
 {
   /**
-   * Rayleigh time step of a particle of radius `radius` (DESIGN.md §2.5,
+   * Rayleigh time step of a particle of radius `radius` (doc/design.md §2.5,
    * paper eq. 7): Δt_R = π R sqrt(ρ/G) / (0.1631 ν + 0.8766).
    */
   double

@@ -9,7 +9,7 @@
 
 namespace dem
 {
-  /// One grain–wall contact, as the coupling needs it (DESIGN.md §2.8).
+  /// One grain–wall contact, as the coupling needs it (doc/design.md §2.8).
   struct WallContact
   {
     /// Segment k of the polyline, from point k to point k+1.
@@ -25,7 +25,7 @@ namespace dem
   };
 
   /**
-   * A boundary seen by the DEM (DESIGN.md §2.7): a polyline of straight
+   * A boundary seen by the DEM (doc/design.md §2.7): a polyline of straight
    * segments with a position and a velocity per vertex. Rigid walls move all
    * vertices with one velocity; the FE frame sets every vertex itself. Each
    * step the DEM moves the vertices by velocity × Δt.

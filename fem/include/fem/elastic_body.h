@@ -22,7 +22,7 @@ namespace fem
 {
   /**
    * The support points of the boundary faces with one boundary id, in order
-   * along a coordinate axis (DESIGN.md §2.7: the faces DEM sees as segments).
+   * along a coordinate axis (doc/design.md §2.7: the faces DEM sees as segments).
    *
    * Face element e carries the points e·p, …, e·p + p (p = degree; elements
    * share their end points). Segment k joins points k and k+1 and lies on
@@ -57,7 +57,7 @@ namespace fem
    * (parallel::shared::Triangulation for more than one; Trilinos matrices
    * and vectors, direct solver Amesos_Klu).
    *
-   * Time integration (DESIGN.md §2.7) in displacement-increment form:
+   * Time integration (doc/design.md §2.7) in displacement-increment form:
    * with c0 = 1/(βΔt²), c1 = γ/(βΔt), A = K + c0 M + c1 C and
    * C = α_M M + α_K K, each step solves
    *   A Δu = f_{n+1} − K u_n + M (v_n/(βΔt) + (1/(2β) − 1) a_n)
@@ -231,7 +231,7 @@ namespace fem
      * and a second solve per step; the springs' r × r system is factorised
      * up to 64 springs and solved by CG, preconditioned by its blocks of one
      * polyline each, above. Every rank makes the same calls.
-     * (DESIGN.md §2.8: the grain contacts' stiffness and damping in the FE
+     * (doc/design.md §2.8: the grain contacts' stiffness and damping in the FE
      * step of the coupling.)
      */
     void

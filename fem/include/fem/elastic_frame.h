@@ -14,7 +14,7 @@
 
 namespace fem
 {
-  /// The inner faces of the frame, the boundary DEM sees (DESIGN.md §2.7).
+  /// The inner faces of the frame, the boundary DEM sees (doc/design.md §2.7).
   enum class FrameFace
   {
     bottom,
@@ -115,7 +115,7 @@ namespace fem
    * The point at fraction t ∈ [0, 1] of segment k lies on face element
    * e = k / p at ξ = ξ_j + t (ξ_{j+1} − ξ_j), j = k mod p. Its consistent
    * nodal loads are N_a(ξ) F on the points e·p + a, with N_a the Lagrange
-   * polynomials over ξ_0..ξ_p (DESIGN.md §2.8).
+   * polynomials over ξ_0..ξ_p (doc/design.md §2.8).
    */
   FaceCoordinate
   face_coordinate(const FramePolyline &polyline,
@@ -141,7 +141,7 @@ namespace fem
   };
 
   /**
-   * The elastic frame around the granular specimen (DESIGN.md §2.7): bottom
+   * The elastic frame around the granular specimen (doc/design.md §2.7): bottom
    * platen fixed at its outer face, top platen loaded by a pressure or
    * driven by a prescribed vertical displacement, membranes under cell
    * pressure, plane-strain elastodynamics (Newmark β = 1/4, γ = 1/2) or
@@ -176,7 +176,7 @@ namespace fem
     FramePolyline
     inner_face_polyline(const FrameFace face) const;
 
-    /// @name Loads from the grains (DESIGN.md §2.8)
+    /// @name Loads from the grains (doc/design.md §2.8)
     /// @{
 
     void
@@ -194,7 +194,7 @@ namespace fem
                      PointInterpolation::shape_functions);
 
     /// The sum of the forces added on a face since clear_point_loads() (the
-    /// grains' force on it, DESIGN.md §2.7). Corner nodes are shared by two
+    /// grains' force on it, doc/design.md §2.7). Corner nodes are shared by two
     /// faces, so this is not a sum over the face's nodal loads.
     std::array<double, 2>
     point_load_sum(const FrameFace face) const;
@@ -211,7 +211,7 @@ namespace fem
      * @p position_weight of the step, v at its end or its mean velocity
      * (see ElasticBody::add_point_spring()). Persists until
      * clear_point_springs(). The coupling puts the grain contacts'
-     * stiffness and damping into the FE step with it (DESIGN.md §2.8).
+     * stiffness and damping into the FE step with it (doc/design.md §2.8).
      */
     void
     add_point_spring(const FrameFace              face,

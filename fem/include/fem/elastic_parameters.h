@@ -6,7 +6,7 @@
 namespace fem
 {
   /**
-   * An isotropic linear elastic material (DESIGN.md §2.7). In 2D the body is
+   * An isotropic linear elastic material (doc/design.md §2.7). In 2D the body is
    * in plane strain: ε_zz = 0, σ_zz = λ (ε_xx + ε_yy).
    */
   struct ElasticMaterial
@@ -15,7 +15,7 @@ namespace fem
     double young_modulus = 200e9;
     /// ν, dimensionless, in (−1, 0.5).
     double poisson_ratio = 0.3;
-    /// ρ in kg/m³ (masses are per unit thickness, DESIGN.md §2).
+    /// ρ in kg/m³ (masses are per unit thickness, doc/design.md §2).
     double density = 7850.;
 
     /// Lamé's λ = E ν / ((1+ν)(1−2ν)).
@@ -50,7 +50,7 @@ namespace fem
 
   /**
    * How a point at fraction t of segment k of a boundary polyline is tied
-   * to the polyline's nodes (point loads and point springs, DESIGN.md §2.8).
+   * to the polyline's nodes (point loads and point springs, doc/design.md §2.8).
    */
   enum class PointInterpolation
   {
@@ -66,14 +66,14 @@ namespace fem
   /// How advance(dt) integrates in time.
   enum class TimeIntegration
   {
-    /// Newmark, β = 1/4, γ = 1/2 (trapezoidal rule, DESIGN.md §2.7).
+    /// Newmark, β = 1/4, γ = 1/2 (trapezoidal rule, doc/design.md §2.7).
     newmark,
     /// K u = f each step; velocity = Δu/Δt, acceleration = 0.
     quasi_static
   };
 
   /**
-   * What the loads of a Newmark step stand for (DESIGN.md §2.7–2.8).
+   * What the loads of a Newmark step stand for (doc/design.md §2.7–2.8).
    */
   enum class LoadTiming
   {

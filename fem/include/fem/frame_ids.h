@@ -4,7 +4,7 @@
 namespace fem
 {
   /**
-   * Material and boundary ids of the elastic frame (DESIGN.md §2.7): two
+   * Material and boundary ids of the elastic frame (doc/design.md §2.7): two
    * platens [−t_m, L+t_m]×[−t_p, 0] and [−t_m, L+t_m]×[h, h+t_p], and two
    * membrane strips [−t_m, 0]×[0, h] and [L, L+t_m]×[0, h] tied to them,
    * framing the specimen [0, L]×[0, h].

@@ -8,7 +8,7 @@
 namespace fem
 {
   /**
-   * Build the frame mesh (DESIGN.md §2.7) into an empty triangulation:
+   * Build the frame mesh (doc/design.md §2.7) into an empty triangulation:
    * GridGenerator::subdivided_hyper_rectangle with step sizes and a material
    * table whose hole (the specimen) is numbers::invalid_material_id. The
    * specimen width, height and the membrane thickness are divided into

@@ -9,7 +9,7 @@ namespace dem
 {
   /**
    * Johnson's approach of two parallel cylinders inverted exactly
-   * (DESIGN.md §2.3, reference/contact-and-verification.md §1):
+   * (doc/design.md §2.3, doc/verification.md §1):
    * with x = F/(π E*), R_g = R1^w1 R2^w2 and c = 4 R_g²/R*,
    * δ = x (ln(c/x) − 1), i.e. F = π E* c exp(W₋₁(−e δ/c) − 1).
    *

@@ -1,7 +1,7 @@
 #ifndef dem_laws_law_registry_h
 #define dem_laws_law_registry_h
 
-// The contact laws known by name (DESIGN.md §2.3–2.4). A law is a struct in
+// The contact laws known by name (doc/design.md §2.3–2.4). A law is a struct in
 // its own header with static functions (see README, "Extending"); adding one
 // means including its header here and adding it to its list. The force loop
 // is instantiated for every combination, so the laws inline into it.

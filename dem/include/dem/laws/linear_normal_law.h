@@ -6,7 +6,7 @@
 namespace dem
 {
   /**
-   * Linear spring F_K = k_n δ (DESIGN.md §2.3), for cross-checks with other
+   * Linear spring F_K = k_n δ (doc/design.md §2.3), for cross-checks with other
    * DEM codes. k_n is `linear normal stiffness`, or π E* / 4 of the pair when
    * that is 0.
    */

@@ -8,7 +8,7 @@
 namespace dem
 {
   /**
-   * The seed paper's normal law (DESIGN.md §2.3, paper eqs. 4–5): the
+   * The seed paper's normal law (doc/design.md §2.3, paper eqs. 4–5): the
    * contact half-width b follows from the overlap through the chord geometry
    * δ = R1 − sqrt(R1² − b²) + R2 − sqrt(R2² − b²), then the 2D Hertz
    * relation F_K = π E* b² / (4 R*). For small δ, F_K ≈ (π E* / 2) δ.
