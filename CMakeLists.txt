@@ -43,18 +43,34 @@ endif()
 # Optimisation for every target (deal.II's own flags follow on the targets
 # that use it, less their -O2: demfem_use_deal_ii).
 set(DEMFEM_WARNINGS -Wall -Wextra -Wpedantic)
-set(DEMFEM_OPTIMISE $<$<CONFIG:Release>:-O3>)
+set(DEMFEM_ARCH_FLAGS "")
 if(DEMFEM_NATIVE)
-  list(APPEND DEMFEM_OPTIMISE $<$<CONFIG:Release>:-march=native>)
+  set(DEMFEM_ARCH_FLAGS -march=native)
 endif()
-add_compile_options(${DEMFEM_OPTIMISE})
-# No implicit fused multiply-adds: the same source gives the same rounding in
-# every translation unit, so a result does not depend on which copy of an
-# inline function the linker keeps (tests and the executable agree bitwise).
-add_compile_options(-ffp-contract=off)
+# The same bits from every build and instruction set (README.md,
+# "Reproducibility"; doc/design.md §3):
+# - no fused multiply-add: the rounding of a*b + c must not depend on whether
+#   the target has FMA or on which copy of an inline function the linker
+#   keeps;
+# - no basic-block SLP vectorisation: GCC 12 fuses the multiplies and the
+#   alternating subtract/add of a 2D rotation into vfmaddsub on FMA targets
+#   despite -ffp-contract=off (the loop vectoriser, which does the work, is
+#   kept; the test NoFusedOperationsNorLibmCalls checks the binary);
+# - Eigen without explicit SIMD: its packet width and FMA intrinsics follow
+#   the instruction set and change the order of its sums.
+set(DEMFEM_EXACT_FLAGS -ffp-contract=off)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND DEMFEM_EXACT_FLAGS -fno-tree-slp-vectorize)
+endif()
 # Math functions do not set errno (nothing reads it after them), so loops
 # that call std::sqrt vectorise.
-add_compile_options(-fno-math-errno)
+set(DEMFEM_MATH_FLAGS -fno-math-errno)
+add_compile_options($<$<CONFIG:Release>:-O3> ${DEMFEM_ARCH_FLAGS}
+  ${DEMFEM_EXACT_FLAGS} ${DEMFEM_MATH_FLAGS})
+add_compile_definitions(EIGEN_DONT_VECTORIZE)
+# The project's own flags, as run.json reports them (cases/CMakeLists.txt).
+string(JOIN " " DEMFEM_BUILD_FLAGS $<$<CONFIG:Release>:-O3> ${DEMFEM_ARCH_FLAGS}
+  ${DEMFEM_EXACT_FLAGS} ${DEMFEM_MATH_FLAGS} -DEIGEN_DONT_VECTORIZE)
 if(DEMFEM_SANITIZE)
   add_compile_options(-g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -1,4 +1,5 @@
 #include <cases/atomic_file.h>
+#include <cases/build_info.h>
 #ifdef DEMFEM_WITH_COUPLING
 #  include <cases/elastic_boundary.h>
 #endif
@@ -7,6 +8,7 @@
 #include <cases/triaxial.h>
 #include <dem/exceptions.h>
 #include <dem/hdf5_io.h>
+#include <dem/portable_math.h>
 #include <dem/specimen.h>
 
 #include <mpi.h>
@@ -481,7 +483,7 @@ namespace cases
     {
       const double omega = p.angular_frequency(), phi0 = p.cyclic.phase;
       return [amplitude, omega, t0, phi0](const double t) {
-        return amplitude * (1.0 + std::sin(omega * (t - t0) + phi0));
+        return amplitude * (1.0 + dem::portable::sin(omega * (t - t0) + phi0));
       };
     }
   } // namespace
@@ -739,7 +741,8 @@ namespace cases
       for (std::size_t k = 0; k < timings.size(); ++k)
         file.stream() << (k ? ", " : "") << '"' << timings[k].first
                       << "\": " << json_number(timings[k].second);
-      file.stream() << "}\n}\n";
+      file.stream() << "},\n  \"build\": "
+                    << build_info_json(build_info(), "  ") << "\n}\n";
       file.commit();
     }
     run_plot("plot_loops.py",

@@ -1,4 +1,5 @@
 #include <dem/ellipse_geometry.h>
+#include <dem/portable_math.h>
 
 #include <algorithm>
 #include <array>
@@ -150,7 +151,7 @@ namespace dem
       Sample
       operator()(const double phi) const
       {
-        return at(phi, {std::cos(phi), std::sin(phi)});
+        return at(phi, {portable::cos(phi), portable::sin(phi)});
       }
 
       const EllipseShape &body_a;
@@ -170,7 +171,8 @@ namespace dem
     step_from(const F &f, const Sample &x, const double step)
     {
       if (!(std::abs(step) <= 1e-3))
-        return f.at(x.phi + step, rotate(x.n, std::cos(step), std::sin(step)));
+        return f.at(x.phi + step,
+                    rotate(x.n, portable::cos(step), portable::sin(step)));
       const double s2 = step * step;
       const double c  = 1.0 - s2 * (0.5 - s2 * (1.0 / 24.0));
       const double s  = step * (1.0 - s2 * (1.0 / 6.0 - s2 * (1.0 / 120.0)));
@@ -224,8 +226,8 @@ namespace dem
       std::array<double, max_grid> g;
       std::array<double, max_grid> dg;
       const double                 h     = two_pi / n_grid;
-      const double                 cos_h = std::cos(h);
-      const double                 sin_h = std::sin(h);
+      const double                 cos_h = portable::cos(h);
+      const double                 sin_h = portable::sin(h);
       g[0]                               = first.g;
       dg[0]                              = first.dg;
       Vec2 n                             = first.n;
@@ -435,8 +437,9 @@ namespace dem
       if (!warm_ok)
         {
           const Sample centre_line =
-            distance > 0.0 ? f.at(std::atan2(d.y, d.x), (1.0 / distance) * d) :
-                             f.at(0.0, {1.0, 0.0});
+            distance > 0.0 ?
+              f.at(portable::atan2(d.y, d.x), (1.0 / distance) * d) :
+              f.at(0.0, {1.0, 0.0});
           if (centre_line.g < 0.0 && !warm)
             {
               // A separating axis: no contact (§2.2 early-out).
@@ -496,7 +499,7 @@ namespace dem
   double
   Ellipse::orientation() const
   {
-    return std::atan2(axis.y, axis.x);
+    return portable::atan2(axis.y, axis.x);
   }
 
 
@@ -616,13 +619,14 @@ namespace dem
     GeometryStatus
     by_angle(const double warm_angle, double &normal_angle, Solve &&solve)
     {
-      const Vec2           warm   = std::isfinite(warm_angle) ?
-                                      Vec2{std::cos(warm_angle), std::sin(warm_angle)} :
-                                      Vec2{0.0, 0.0};
+      const Vec2 warm =
+        std::isfinite(warm_angle) ?
+          Vec2{portable::cos(warm_angle), portable::sin(warm_angle)} :
+          Vec2{0.0, 0.0};
       ContactGeometry     *out    = nullptr;
       bool                 kept   = false;
       const GeometryStatus status = solve(warm, out, kept);
-      normal_angle = kept ? std::atan2(out->normal.y, out->normal.x) : nan;
+      normal_angle = kept ? portable::atan2(out->normal.y, out->normal.x) : nan;
       return status;
     }
 

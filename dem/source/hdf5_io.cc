@@ -1,5 +1,6 @@
 #include <dem/exceptions.h>
 #include <dem/hdf5_io.h>
+#include <dem/portable_math.h>
 
 #include <hdf5.h>
 
@@ -232,11 +233,29 @@ namespace dem
     // ------------------------------------------------------------------
     // Writing datasets and attributes.
 
+    /// Creation properties of groups and datasets without the times HDF5
+    /// records by default, so that the same data give the same bytes
+    /// (checkpoints compared across builds; README.md, "Reproducibility").
+    hid_t
+    untimed(const hid_t property_class)
+    {
+      const hid_t list = H5Pcreate(property_class);
+      if (list >= 0 && H5Pset_obj_track_times(list, false) < 0)
+        {
+          H5Pclose(list);
+          return -1;
+        }
+      return list;
+    }
+
     hid_t
     create_group(const hid_t location, const std::string &name)
     {
-      return H5Gcreate2(
-        location, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      const hid_t properties = untimed(H5P_GROUP_CREATE);
+      const hid_t group      = H5Gcreate2(
+        location, name.c_str(), H5P_DEFAULT, properties, H5P_DEFAULT);
+      H5Pclose(properties);
+      return group;
     }
 
     /// Link creation with UTF-8 names (for the names a protocol chooses).
@@ -265,12 +284,13 @@ namespace dem
                                   nullptr),
                H5Sclose,
                what);
+      Id      properties(untimed(H5P_DATASET_CREATE), H5Pclose, what);
       Id      set(H5Dcreate2(location,
                         name.c_str(),
                         Type<T>::file(),
                         space,
                         links,
-                        H5P_DEFAULT,
+                        properties,
                         H5P_DEFAULT),
              H5Dclose,
              what);
@@ -417,9 +437,10 @@ namespace dem
       const hsize_t     n = values.size();
       Id                space(H5Screate_simple(1, &n, nullptr), H5Sclose, what);
       Id                links(utf8_links(), H5Pclose, what);
+      Id                properties(untimed(H5P_DATASET_CREATE), H5Pclose, what);
       Id                set(
         H5Dcreate2(
-          location, name.c_str(), type, space, links, H5P_DEFAULT, H5P_DEFAULT),
+          location, name.c_str(), type, space, links, properties, H5P_DEFAULT),
         H5Dclose,
         what);
       std::vector<const char *> pointers;
@@ -753,7 +774,7 @@ namespace dem
       Id                access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, what);
       check(H5Pset_fapl_core(access, 1 << 20, false), what);
       check(H5Pset_fclose_degree(access, H5F_CLOSE_STRONG), what);
-      Id create(H5Pcreate(H5P_FILE_CREATE), H5Pclose, what);
+      Id create(untimed(H5P_FILE_CREATE), H5Pclose, what);
       if (user_block > 0)
         check(H5Pset_userblock(create, user_block), what);
       Id file(H5Fcreate(memory_name().c_str(), H5F_ACC_TRUNC, create, access),
@@ -1501,12 +1522,13 @@ namespace dem
           shape[k]            = static_cast<std::uint8_t>(s.shape[i]);
           vertex[k]           = static_cast<std::int32_t>(k);
           // The outline: x = c + a cos(t) e1 + b sin(t) e2, e1 at θ.
-          const double c = std::cos(s.theta[i]), sn = std::sin(s.theta[i]);
+          const double c  = portable::cos(s.theta[i]),
+                       sn = portable::sin(s.theta[i]);
           for (unsigned int v = 0; v < vertices; ++v)
             {
               const double      t = 2.0 * M_PI * v / vertices;
-              const double      u = a[k] * std::cos(t);
-              const double      w = b[k] * std::sin(t);
+              const double      u = a[k] * portable::cos(t);
+              const double      w = b[k] * portable::sin(t);
               const std::size_t q = k * vertices + v;
               outline[3 * q]      = s.x[i] + c * u - sn * w;
               outline[3 * q + 1]  = s.y[i] + sn * u + c * w;

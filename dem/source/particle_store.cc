@@ -1,4 +1,5 @@
 #include <dem/particle_store.h>
+#include <dem/portable_math.h>
 
 #include <cmath>
 
@@ -17,8 +18,8 @@ namespace dem
     x.push_back(position.x);
     y.push_back(position.y);
     theta.push_back(orientation);
-    axis_x.push_back(std::cos(orientation));
-    axis_y.push_back(std::sin(orientation));
+    axis_x.push_back(portable::cos(orientation));
+    axis_y.push_back(portable::sin(orientation));
     vx.push_back(velocity.x);
     vy.push_back(velocity.y);
     omega.push_back(angular_velocity);

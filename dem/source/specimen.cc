@@ -1,4 +1,5 @@
 #include <dem/exceptions.h>
+#include <dem/portable_math.h>
 #include <dem/specimen.h>
 
 #include <algorithm>
@@ -74,7 +75,7 @@ namespace dem
           (f(mid) > 0.0 ? lo : hi) = mid;
         }
       const double t = 0.5 * (lo + hi);
-      return std::hypot(px - a2 * px / (t + a2), py - b2 * py / (t + b2));
+      return portable::hypot(px - a2 * px / (t + a2), py - b2 * py / (t + b2));
     }
 
     /**
@@ -365,8 +366,8 @@ namespace dem
             a              = r * sqrt_k;
             b              = r / sqrt_k;
             theta          = pi * u_angle;
-            const double c = std::cos(theta);
-            const double s = std::sin(theta);
+            const double c = portable::cos(theta);
+            const double s = portable::sin(theta);
             half_x         = std::sqrt(a * a * c * c + b * b * s * s);
             half_y         = std::sqrt(a * a * s * s + b * b * c * c);
           }

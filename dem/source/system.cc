@@ -1,6 +1,7 @@
 #include <dem/ellipse_geometry.h>
 #include <dem/exceptions.h>
 #include <dem/laws/law_registry.h>
+#include <dem/portable_math.h>
 #include <dem/system.h>
 #include <dem/time_step.h>
 
@@ -440,7 +441,7 @@ namespace dem
     // preparation damping multiplies the velocities by exp(−c Δt/2) per
     // half kick.
     const bool   damped            = velocity_damping > 0;
-    const double damping_factor    = std::exp(-0.5 * velocity_damping * h);
+    const double damping_factor    = portable::exp(-0.5 * velocity_damping * h);
     double       max_step_ratio_sq = 0;
     double       max_disp_sq       = 0;
     // (One OpenMP region per step, with two maxima, left as it is: as a
@@ -642,9 +643,9 @@ namespace dem
     };
 
     /**
-     * One pair contact's laws (DESIGN.md §2.3–2.4) from its geometry: normal
-     * n (from i to j), overlap, the contact point's arms r_i and r_j from
-     * the centres, the relative centre velocity v_j − v_i. Branch-free: a
+     * One pair contact's laws (doc/design.md §2.3–2.4) from its geometry:
+     * normal n (from i to j), overlap, the contact point's arms r_i and r_j
+     * from the centres, the relative centre velocity v_j − v_i. Branch-free: a
      * pair that does not touch (`on` false) returns zero and clears its
      * tangential history, so the loops that call it vectorise.
      */

@@ -665,6 +665,11 @@ namespace fem
   {
     AssertThrow(dim == 2, ExcMessage("fem::ElasticBody is plane strain, 2D"));
     AssertThrow(parameters.degree >= 1, ExcMessage("need degree >= 1"));
+    // Eigen blocks its dense products (the Woodbury factorisation) by the
+    // cache sizes it reads off the CPU, and the blocking sets the order of
+    // the sums: fixed sizes give the same bits on every machine (README.md,
+    // "Reproducibility").
+    Eigen::setCpuCacheSizes(32 * 1024, 512 * 1024, 4 * 1024 * 1024);
     AssertThrow(Utilities::MPI::n_mpi_processes(mpi_communicator) == 1 ||
                   dynamic_cast<const parallel::shared::Triangulation<dim> *>(
                     &triangulation) != nullptr,
@@ -2770,9 +2775,12 @@ namespace fem
     double         *xv = x.begin();
     for (unsigned int k = 0; k < d.n_owned; ++k)
       {
-        // A deterministic, rank-independent start vector.
-        const double c = static_cast<double>(d.canonical_of_owned[k]);
-        xv[k]          = 1. + 0.5 * std::sin(12.9898 * c + 78.233);
+        // A deterministic, rank-independent start vector: the fractional
+        // part of c times the golden ratio (no libm: the same bits on every
+        // machine).
+        const double c =
+          0.6180339887498949 * static_cast<double>(d.canonical_of_owned[k]);
+        xv[k] = 1. + 0.5 * (c - std::floor(c));
       }
     typename Impl::MassSolver mass(d);
     double                    omega2 = 0.;

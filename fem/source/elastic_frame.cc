@@ -38,20 +38,33 @@ namespace fem
     const unsigned int n_x = n_elements(L), n_y = n_elements(h),
                        n_m = n_elements(t_m);
     // Platen rows h q^k (k = 0 … n−1) from the inner face out, scaled to
-    // fill t_p; n the fewest rows with h ≤ h_max.
-    const double       q = prm.platen_grading;
-    const unsigned int n_p =
-      q == 1. ?
-        n_elements(t_p) :
-        std::max(1u,
-                 static_cast<unsigned int>(std::ceil(
-                   std::log1p(t_p * (q - 1.) / h_max) / std::log(q) - 1e-9)));
+    // fill t_p; n the fewest rows with h ≤ h_max, i.e. with
+    // h_max (1 + q + … + q^(n−1)) ≥ t_p. Products and sums only (no libm:
+    // the same mesh on every machine, README.md "Reproducibility").
+    const double q   = prm.platen_grading;
+    unsigned int n_p = n_elements(t_p);
+    if (q != 1.)
+      {
+        n_p             = 1;
+        double reach    = h_max;
+        double next_row = h_max;
+        while (reach < t_p * (1. - 1e-9))
+          {
+            next_row *= q;
+            reach += next_row;
+            ++n_p;
+          }
+      }
     std::vector<double> platen_rows(n_p, t_p / n_p);
     if (q != 1.)
       {
-        const double first = t_p * (q - 1.) / (std::pow(q, n_p) - 1.);
+        // q^k by repeated products, and Σ q^k = (q^n − 1)/(q − 1).
+        std::vector<double> power(n_p + 1, 1.);
+        for (unsigned int k = 1; k <= n_p; ++k)
+          power[k] = power[k - 1] * q;
+        const double first = t_p * (q - 1.) / (power[n_p] - 1.);
         for (unsigned int k = 0; k < n_p; ++k)
-          platen_rows[k] = first * std::pow(q, k);
+          platen_rows[k] = first * power[k];
       }
 
     std::vector<std::vector<double>> steps(2);

@@ -67,3 +67,28 @@ if(TARGET coupling)
   set_tests_properties(CompareTableAndRanks PROPERTIES LABELS "case;coupling"
     PROCESSORS 2 ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
 endif()
+
+# Reproducibility (README.md): no fused multiply-add in the project's code,
+# in this build and in the DEM core compiled for AVX-512, and no call of
+# libm's elementary functions.
+set(fused_check_flags -O3 -std=c++17 -fopenmp ${DEMFEM_EXACT_FLAGS} ${DEMFEM_MATH_FLAGS})
+foreach(dir ${PROJECT_SOURCE_DIR}/dem/include ${HDF5_C_INCLUDE_DIRS} ${MPI_CXX_INCLUDE_DIRS})
+  list(APPEND fused_check_flags -I${dir})
+endforeach()
+add_test(NAME NoFusedOperationsNorLibmCalls
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fused_operations_test.sh $<TARGET_FILE:demfem>
+          ${CMAKE_CXX_COMPILER} ${CMAKE_CURRENT_BINARY_DIR}/fused_check ${PROJECT_SOURCE_DIR}
+          -- ${fused_check_flags})
+set_tests_properties(NoFusedOperationsNorLibmCalls PROPERTIES LABELS case)
+
+# The same bits from a build for the generic x86-64 instruction set
+# (-DDEMFEM_NATIVE=OFF, built by the test in its own folder) as from this
+# one: a shipped rigid case and a short elastic case, checkpoint, history
+# and loops. It builds with every core: it runs alone.
+add_test(NAME GenericBuildGivesTheSameBits
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build_identity_test.sh $<TARGET_FILE:demfem>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_BUILD_TYPE} ${CMAKE_CURRENT_BINARY_DIR}/build_identity
+          ${PROJECT_SOURCE_DIR}/cases/rigid-backbone.prm
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm)
+set_tests_properties(GenericBuildGivesTheSameBits PROPERTIES LABELS case
+  RUN_SERIAL TRUE TIMEOUT 1800)

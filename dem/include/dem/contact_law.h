@@ -2,6 +2,7 @@
 #define dem_contact_law_h
 
 #include <dem/material.h>
+#include <dem/portable_math.h>
 
 #include <cmath>
 #include <string>
@@ -59,7 +60,7 @@ namespace dem
   inline double
   damping_ratio_from_restitution(const double restitution)
   {
-    const double log_e = std::log(restitution);
+    const double log_e = portable::log(restitution);
     return -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
   }
 

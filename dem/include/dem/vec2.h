@@ -1,6 +1,8 @@
 #ifndef dem_vec2_h
 #define dem_vec2_h
 
+#include <dem/portable_math.h>
+
 #include <cmath>
 
 namespace dem
@@ -100,14 +102,14 @@ namespace dem
             sin_angle * a.x + cos_angle * a.y};
   }
 
-  /// The unit vector at the given angle from the x axis. One call of
-  /// glibc's sincos, which gives the bits of std::cos and std::sin (the
-  /// compiler does not always merge the two calls itself).
+  /// The unit vector at the given angle from the x axis: one argument
+  /// reduction for both components, bitwise portable::cos and
+  /// portable::sin (the same bits on every machine).
   inline Vec2
   unit_vector(const double angle)
   {
     Vec2 u;
-    ::sincos(angle, &u.y, &u.x);
+    portable::sincos(angle, u.y, u.x);
     return u;
   }
 } // namespace dem

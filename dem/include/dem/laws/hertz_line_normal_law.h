@@ -2,6 +2,7 @@
 #define dem_laws_hertz_line_normal_law_h
 
 #include <dem/contact_law.h>
+#include <dem/portable_math.h>
 
 #include <cmath>
 
@@ -28,13 +29,13 @@ namespace dem
     static double
     log_ratio(const double overlap, const double c)
     {
-      const double l = std::log(c / overlap);
+      const double l = portable::log(c / overlap);
       if (!(l > 2.0))
         return 2.0; // δ ≥ c/e²: beyond the law's range, stiffest point
-      double y = l + std::log(l);
+      double y = l + portable::log(l);
       for (int iteration = 0; iteration < 30; ++iteration)
         {
-          const double h    = y - std::log(y - 1.0) - l;
+          const double h    = y - portable::log(y - 1.0) - l;
           const double step = h * (y - 1.0) / (y - 2.0);
           y -= step;
           if (std::abs(step) <= 1e-15 * y)
@@ -50,8 +51,8 @@ namespace dem
     {
       // pow(∞, 0) = 1: a rigid flat boundary drops out of R_g.
       const double r_g =
-        std::pow(radius_a, pair.weight_a) *
-        (pair.weight_b > 0 ? std::pow(radius_b, pair.weight_b) : 1.0);
+        portable::pow(radius_a, pair.weight_a) *
+        (pair.weight_b > 0 ? portable::pow(radius_b, pair.weight_b) : 1.0);
       return 4.0 * r_g * r_g * (1.0 / radius_a + 1.0 / radius_b);
     }
 
@@ -65,7 +66,7 @@ namespace dem
         return {0, 0};
       const double c = length_scale(radius_a, radius_b, pair);
       const double y = log_ratio(overlap, c);
-      const double x = c * std::exp(-y);
+      const double x = c * portable::exp(-y);
       return {M_PI * pair.effective_modulus * x,
               M_PI * pair.effective_modulus / std::max(y - 2.0, 1e-12)};
     }
@@ -80,7 +81,7 @@ namespace dem
         return 0;
       const double c = length_scale(radius_a, radius_b, pair);
       const double y = log_ratio(overlap, c);
-      const double x = c * std::exp(-y);
+      const double x = c * portable::exp(-y);
       return M_PI * pair.effective_modulus * x * x * (0.5 * y - 0.75);
     }
 
