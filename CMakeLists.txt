@@ -98,6 +98,7 @@ endfunction()
 enable_testing()
 
 add_subdirectory(dem)
+add_subdirectory(io)
 add_subdirectory(fem)
 add_subdirectory(coupling)
 add_subdirectory(cases)

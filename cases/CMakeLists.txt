@@ -10,11 +10,7 @@ add_custom_target(demfem_build_commit
 add_library(cases STATIC ${CASES_SOURCES} ${build_commit_file})
 add_dependencies(cases demfem_build_commit)
 target_include_directories(cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cases dem Eigen3::Eigen)
-if(TARGET coupling)
-  target_link_libraries(cases coupling)
-  target_compile_definitions(cases PUBLIC DEMFEM_WITH_COUPLING)
-endif()
+target_link_libraries(cases dem io coupling Eigen3::Eigen)
 target_compile_definitions(cases PRIVATE
   DEMFEM_PYTHON="${DEMFEM_PYTHON}"
   DEMFEM_PLOT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")

@@ -27,12 +27,9 @@ function(demfem_add_tests label)
 endfunction()
 
 add_subdirectory(dem)
-if(TARGET fem)
-  add_subdirectory(fem)
-endif()
-if(TARGET coupling)
-  add_subdirectory(coupling)
-endif()
+add_subdirectory(io)
+add_subdirectory(fem)
+add_subdirectory(coupling)
 add_subdirectory(cases)
 
 # Every document a source or doc file cites exists, with the section it

@@ -1,6 +1,9 @@
 #include <cases/analysis.h>
-#include <cases/atomic_file.h>
 #include <dem/exceptions.h>
+
+#include <io/atomic_file.h>
+#include <io/fields.h>
+#include <io/json_writer.h>
 
 // GCC 12 with -march=native (AVX-512) reports false -Wmaybe-uninitialized
 // warnings inside Eigen's vectorised kernels.
@@ -446,19 +449,10 @@ namespace cases
   void
   write_loops_csv(const std::string &path, const std::vector<LoopResult> &loops)
   {
-    AtomicFile file(path);
-    auto      &out = file.stream();
-    out << "cycle,strain_amplitude,stress_amplitude,secant_modulus,"
-           "dissipated_energy,damping_ratio,shear_strain_amplitude,"
-           "shear_stress_amplitude,shear_strain_amplitude_assumed,"
-           "shear_modulus,storage_modulus,loss_modulus\n";
-    for (const auto &l : loops)
-      out << l.cycle << ',' << l.strain_amplitude << ',' << l.stress_amplitude
-          << ',' << l.secant_modulus << ',' << l.dissipated_energy << ','
-          << l.damping_ratio << ',' << l.shear_strain_amplitude << ','
-          << l.shear_stress_amplitude << ',' << l.shear_strain_amplitude_assumed
-          << ',' << l.shear_modulus << ',' << l.storage_modulus << ','
-          << l.loss_modulus << '\n';
+    io::AtomicFile file(path);
+    io::write_csv_header<LoopResult>(file.stream());
+    for (const LoopResult &loop : loops)
+      io::write_csv_row(file.stream(), loop);
     file.commit();
   }
 
@@ -468,18 +462,10 @@ namespace cases
   write_backbone_csv(const std::string                &path,
                      const std::vector<BackbonePoint> &points)
   {
-    AtomicFile file(path);
-    auto      &out = file.stream();
-    out << "amplitude,strain_amplitude,stress_amplitude,"
-           "shear_strain_amplitude,shear_stress_amplitude,secant_modulus,"
-           "damping_ratio,shear_strain_amplitude_assumed,shear_modulus,"
-           "n_loops\n";
-    for (const auto &p : points)
-      out << p.amplitude << ',' << p.strain_amplitude << ','
-          << p.stress_amplitude << ',' << p.shear_strain_amplitude << ','
-          << p.shear_stress_amplitude << ',' << p.secant_modulus << ','
-          << p.damping_ratio << ',' << p.shear_strain_amplitude_assumed << ','
-          << p.shear_modulus << ',' << p.n_loops << '\n';
+    io::AtomicFile file(path);
+    io::write_csv_header<BackbonePoint>(file.stream());
+    for (const BackbonePoint &point : points)
+      io::write_csv_row(file.stream(), point);
     file.commit();
   }
 
@@ -507,19 +493,30 @@ namespace cases
         throw dem::Error("model for '" + path + "': " + key +
                          " is not finite (JSON cannot hold it)");
 
-    AtomicFile file(path);
-    auto      &out = file.stream();
-    out << "{\n  \"model\": \"hardin-drnevich\",\n";
+    io::AtomicFile file(path);
+    io::JsonWriter json(file.stream());
+    json.text("model", "hardin-drnevich");
     for (const auto &[key, value] : values)
-      out << "  \"" << key << "\": " << value << ",\n";
-    out << "  \"n_points\": " << model.axial.n_points << ",\n"
-        << "  \"r_squared_definition\": \"coefficient of determination of "
-           "the fitted hyperbola against the measured amplitudes, in stress "
-           "space\",\n"
-        << "  \"units\": {\"E_max\": \"Pa\", \"sigma_ult\": \"Pa\", "
-           "\"G_max\": \"Pa\", \"tau_max\": \"Pa\", \"gamma_r\": \"1\", "
-           "\"D_max\": \"1\", \"a\": \"1/Pa\", \"b\": \"1/Pa\", "
-           "\"a_shear\": \"1/Pa\", \"b_shear\": \"1/Pa\"}\n}\n";
+      json.number(key, value);
+    json.integer("n_points", model.axial.n_points)
+      .text("r_squared_definition",
+            "coefficient of determination of the fitted hyperbola against "
+            "the measured amplitudes, in stress space");
+    json.inline_object("units");
+    for (const auto &[key, unit] :
+         std::vector<std::pair<const char *, const char *>>{{"E_max", "Pa"},
+                                                            {"sigma_ult", "Pa"},
+                                                            {"G_max", "Pa"},
+                                                            {"tau_max", "Pa"},
+                                                            {"gamma_r", "1"},
+                                                            {"D_max", "1"},
+                                                            {"a", "1/Pa"},
+                                                            {"b", "1/Pa"},
+                                                            {"a_shear", "1/Pa"},
+                                                            {"b_shear",
+                                                             "1/Pa"}})
+      json.text(key, unit);
+    json.end();
     file.commit();
   }
 

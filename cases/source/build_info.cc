@@ -8,7 +8,6 @@
 #include <omp.h>
 
 #include <fstream>
-#include <sstream>
 
 namespace cases
 {
@@ -18,29 +17,6 @@ namespace cases
 
   namespace
   {
-    std::string
-    json_string(const std::string &text)
-    {
-      std::string out = "\"";
-      for (const char c : text)
-        {
-          if (c == '"' || c == '\\')
-            out += '\\';
-          if (static_cast<unsigned char>(c) >= 0x20)
-            out += c;
-        }
-      return out + '"';
-    }
-
-    std::string
-    json_strings(const std::vector<std::string> &list)
-    {
-      std::string out = "[";
-      for (std::size_t k = 0; k < list.size(); ++k)
-        out += (k ? ", " : "") + json_string(list[k]);
-      return out + "]";
-    }
-
     /// The extensions the compiler targets, from its predefined macros.
     std::vector<std::string>
     target_extensions()
@@ -181,33 +157,26 @@ namespace cases
   }
 
 
-  std::string
-  build_info_json(const BuildInfo &info, const std::string &indent)
+  void
+  write_build_info(io::JsonWriter &json, const BuildInfo &info)
   {
-    std::ostringstream out;
-    const std::string  in = indent + "  ";
-    out << "{\n"
-        << in << "\"version\": " << json_string(info.version) << ",\n"
-        << in << "\"commit\": " << json_string(info.commit) << ",\n"
-        << in << "\"modified\": " << (info.modified ? "true" : "false") << ",\n"
-        << in << "\"compiler\": " << json_string(info.compiler) << ",\n"
-        << in << "\"build_type\": " << json_string(info.build_type) << ",\n"
-        << in << "\"flags\": " << json_string(info.flags) << ",\n"
-        << in << "\"deal_ii_flags\": " << json_string(info.deal_ii_flags)
-        << ",\n"
-        << in << "\"deal_ii\": " << json_string(info.deal_ii_version) << ",\n"
-        << in << "\"trilinos\": " << json_string(info.trilinos_version) << ",\n"
-        << in << "\"glibc\": " << json_string(info.glibc_version) << ",\n"
-        << in << "\"blas\": " << json_string(info.blas) << ",\n"
-        << in << "\"target\": " << json_string(info.target_level) << ",\n"
-        << in
-        << "\"target_extensions\": " << json_strings(info.target_extensions)
-        << ",\n"
-        << in << "\"cpu_extensions\": " << json_strings(info.cpu_extensions)
-        << ",\n"
-        << in << "\"threads\": " << info.threads << ",\n"
-        << in << "\"mpi_ranks\": " << info.mpi_ranks << "\n"
-        << indent << "}";
-    return out.str();
+    json.begin_object("build")
+      .text("version", info.version)
+      .text("commit", info.commit)
+      .boolean("modified", info.modified)
+      .text("compiler", info.compiler)
+      .text("build_type", info.build_type)
+      .text("flags", info.flags)
+      .text("deal_ii_flags", info.deal_ii_flags)
+      .text("deal_ii", info.deal_ii_version)
+      .text("trilinos", info.trilinos_version)
+      .text("glibc", info.glibc_version)
+      .text("blas", info.blas)
+      .text("target", info.target_level)
+      .texts("target_extensions", info.target_extensions)
+      .texts("cpu_extensions", info.cpu_extensions)
+      .integer("threads", info.threads)
+      .integer("mpi_ranks", info.mpi_ranks)
+      .end_object();
   }
 } // namespace cases

@@ -1,12 +1,12 @@
 // demfem compare: the same specimen with rigid walls and with the elastic
 // frame (doc/design.md §2.7), side by side.
 
-#include <cases/atomic_file.h>
 #include <cases/compare.h>
 #include <cases/run_support.h>
 #include <cases/triaxial.h>
 #include <dem/exceptions.h>
 
+#include <io/atomic_file.h>
 #include <mpi.h>
 
 #include <cmath>
@@ -79,8 +79,8 @@ namespace cases
   write_comparison_csv(const std::string                &path,
                        const std::vector<ComparisonRow> &rows)
   {
-    AtomicFile    file(path);
-    std::ostream &out = file.stream();
+    io::AtomicFile file(path);
+    std::ostream  &out = file.stream();
     out << std::setprecision(17)
         << "quantity,amplitude,rigid,elastic,difference,relative_difference\n";
     for (const ComparisonRow &row : rows)
@@ -106,7 +106,7 @@ namespace cases
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     const std::string dir = p.output_directory;
     if (rank == 0)
-      prepare_output_directory(dir);
+      io::prepare_output_directory(dir);
 
     // The same file twice; only the boundary differs.
     std::vector<BackbonePoint> backbones[2];

@@ -1,9 +1,8 @@
-#ifdef DEMFEM_WITH_COUPLING
-// The elastic boundary exists only when the coupling module is built.
+#include <cases/elastic_boundary.h>
+#include <dem/exceptions.h>
 
-#  include <cases/atomic_file.h>
-#  include <cases/elastic_boundary.h>
-#  include <dem/exceptions.h>
+#include <io/atomic_file.h>
+#include <io/fields.h>
 
 namespace cases
 {
@@ -151,141 +150,37 @@ namespace cases
   }
 
 
-  namespace
-  {
-    std::vector<double>
-    flatten(const std::vector<dem::Vec2> &points)
-    {
-      std::vector<double> out;
-      for (const dem::Vec2 &v : points)
-        {
-          out.push_back(v.x);
-          out.push_back(v.y);
-        }
-      return out;
-    }
-
-    std::vector<dem::Vec2>
-    unflatten(const std::vector<double> &values)
-    {
-      std::vector<dem::Vec2> out(values.size() / 2);
-      for (std::size_t k = 0; k < out.size(); ++k)
-        out[k] = {values[2 * k], values[2 * k + 1]};
-      return out;
-    }
-  } // namespace
-
-
   void
-  ElasticBoundary::save(dem::Checkpoint &checkpoint) const
+  ElasticBoundary::save(io::StateGroup &group) const
   {
-    const coupling::CouplerState c = coupler->get_state();
-    auto                        &r = checkpoint.reals;
-    r["elastic displacement"]      = c.frame.body.displacement;
-    r["elastic velocity"]          = c.frame.body.velocity;
-    r["elastic acceleration"]      = c.frame.body.acceleration;
-    r["elastic load"]              = c.frame.body.load;
-    r["elastic point load"]        = c.frame.body.point_load;
-    r["elastic dirichlet offset"]  = c.frame.body.dirichlet_offset;
-    r["elastic scalars"]           = {c.frame.body.time,
-                                      c.frame.body.external_work,
-                                      c.frame.body.point_load_work,
-                                      c.frame.top_displacement,
-                                      c.frame.top_pressure,
-                                      c.frame.cell_pressure,
-                                      c.dem_time_step,
-                                      c.boundary_work,
-                                      applied_pressure,
-                                      cyclic_start};
-    for (unsigned f = 0; f < 4; ++f)
-      {
-        const std::string face             = std::to_string(f);
-        r["elastic window start " + face]  = flatten(c.window_start[f]);
-        r["elastic window end " + face]    = flatten(c.window_end[f]);
-        r["elastic pending loads " + face] = flatten(c.pending_loads[f]);
-        r["elastic vertex forces " + face] = flatten(c.vertex_forces[f]);
-      }
-    r["elastic frame size"] = {frame_width, frame_height};
-    r["elastic face work"]  = {c.face_work.begin(), c.face_work.end()};
-    r["elastic time step"]  = {c.frame.body.time_step};
-    r["elastic window start particles"]     = flatten(c.window_start_particles);
-    r["elastic filtered velocity"]          = flatten(c.filtered_velocity);
-    checkpoint.integers["elastic counters"] = {static_cast<std::uint64_t>(
-                                                 c.frame.top_control),
-                                               c.sub_step,
-                                               c.n_windows,
-                                               cyclic_started ? 1u : 0u,
-                                               c.sub_steps,
-                                               c.next_sub_steps};
+    coupler->save(group.group("coupler"));
+    ElasticBoundary::for_each_field(
+      *this, [&group](const char *name, const auto &value, const char *) {
+        io::save_field(group, name, value);
+      });
   }
 
 
   void
-  ElasticBoundary::restore(const dem::Checkpoint &checkpoint)
+  ElasticBoundary::restore(const io::StateGroup &group)
   {
-    auto real = [&](const std::string &name) {
-      const auto it = checkpoint.reals.find(name);
-      if (it == checkpoint.reals.end())
-        throw dem::Error("checkpoint: '" + name + "' is missing");
-      return it->second;
-    };
-    coupling::CouplerState c;
-    c.frame.body.displacement     = real("elastic displacement");
-    c.frame.body.velocity         = real("elastic velocity");
-    c.frame.body.acceleration     = real("elastic acceleration");
-    c.frame.body.load             = real("elastic load");
-    c.frame.body.point_load       = real("elastic point load");
-    c.frame.body.dirichlet_offset = real("elastic dirichlet offset");
-    const std::vector<double> v   = real("elastic scalars");
-    const auto counters = checkpoint.integers.find("elastic counters");
-    if (v.size() != 10 || counters == checkpoint.integers.end() ||
-        counters->second.size() != 6)
-      throw dem::Error("checkpoint: the elastic frame state is malformed");
-    c.frame.body.time            = v[0];
-    c.frame.body.external_work   = v[1];
-    c.frame.body.point_load_work = v[2];
-    c.frame.top_displacement     = v[3];
-    c.frame.top_pressure         = v[4];
-    c.frame.cell_pressure        = v[5];
-    c.dem_time_step              = v[6];
-    c.boundary_work              = v[7];
-    applied_pressure             = v[8];
-    cyclic_start                 = v[9];
-    for (unsigned f = 0; f < 4; ++f)
-      {
-        const std::string face = std::to_string(f);
-        c.window_start[f]  = unflatten(real("elastic window start " + face));
-        c.window_end[f]    = unflatten(real("elastic window end " + face));
-        c.pending_loads[f] = unflatten(real("elastic pending loads " + face));
-        c.vertex_forces[f] = unflatten(real("elastic vertex forces " + face));
-      }
-    const std::vector<double> face_work = real("elastic face work");
-    const std::vector<double> time_step = real("elastic time step");
-    if (face_work.size() != 4 || time_step.size() != 1)
-      throw dem::Error("checkpoint: the elastic frame state is malformed");
-    std::copy(face_work.begin(), face_work.end(), c.face_work.begin());
-    c.frame.body.time_step = time_step[0];
-    c.window_start_particles =
-      unflatten(real("elastic window start particles"));
-    c.filtered_velocity = unflatten(real("elastic filtered velocity"));
-    c.frame.top_control = static_cast<fem::TopControl>(counters->second[0]);
-    c.sub_step          = static_cast<unsigned>(counters->second[1]);
-    c.n_windows         = counters->second[2];
-    cyclic_started      = counters->second[3] != 0;
-    c.sub_steps         = static_cast<unsigned>(counters->second[4]);
-    c.next_sub_steps    = static_cast<unsigned>(counters->second[5]);
-    function_installed  = false;
-    coupler->set_state(c);
+    const std::string where = "checkpoint: boundary";
+    coupler->load(group.group("coupler", where), where + "/coupler");
+    ElasticBoundary::for_each_field(
+      *this, [&](const char *name, auto &value, const char *) {
+        io::load_field(group, name, value, where);
+      });
+    function_installed = false;
   }
 
 
   std::array<double, 2>
-  ElasticBoundary::saved_frame_size(const dem::Checkpoint &checkpoint)
+  ElasticBoundary::saved_frame_size(const io::StateGroup &group)
   {
-    const auto it = checkpoint.reals.find("elastic frame size");
-    if (it == checkpoint.reals.end() || it->second.size() != 2)
-      throw dem::Error("checkpoint: the elastic frame size is missing");
-    return {{it->second[0], it->second[1]}};
+    std::array<double, 2> size{};
+    io::load_field(group, "frame_width", size[0], "checkpoint: boundary");
+    io::load_field(group, "frame_height", size[1], "checkpoint: boundary");
+    return size;
   }
 
 
@@ -301,8 +196,8 @@ namespace cases
   bool
   ElasticBoundary::write_outline(const std::string &path) const
   {
-    AtomicFile    file(path);
-    std::ostream &out = file.stream();
+    io::AtomicFile file(path);
+    std::ostream  &out = file.stream();
     out.precision(10);
     out << "cell,part,x,y\n";
     const auto outlines = coupler->frame().deformed_cell_outlines(4);
@@ -316,5 +211,3 @@ namespace cases
     return true;
   }
 } // namespace cases
-
-#endif

@@ -1,6 +1,7 @@
-#include <cases/atomic_file.h>
 #include <cases/particle_file.h>
 #include <dem/exceptions.h>
+
+#include <io/atomic_file.h>
 
 #include <charconv>
 #include <cmath>
@@ -216,7 +217,7 @@ namespace cases
   void
   write_snapshot(const std::string &path, const dem::System &system)
   {
-    AtomicFile                file(path);
+    io::AtomicFile            file(path);
     std::ostream             &out   = file.stream();
     const dem::ParticleStore &s     = system.particles();
     const std::vector<double> force = system.contact_force_magnitudes();
@@ -233,8 +234,8 @@ namespace cases
   void
   write_boundary(const std::string &path, const std::vector<dem::Wall> &walls)
   {
-    AtomicFile    file(path);
-    std::ostream &out = file.stream();
+    io::AtomicFile file(path);
+    std::ostream  &out = file.stream();
     out << "wall,x0,y0,x1,y1\n";
     for (std::size_t w = 0; w < walls.size(); ++w)
       for (std::size_t k = 0; k < walls[w].n_segments(); ++k)

@@ -60,6 +60,16 @@ namespace cases
   }
 
 
+  std::string
+  short_number(const double value, const int digits)
+  {
+    std::ostringstream s;
+    s.precision(digits);
+    s << value;
+    return s.str();
+  }
+
+
   bool
   plots_enabled()
   {

@@ -1,7 +1,6 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
-#include <cases/atomic_file.h>
 #include <cases/dem_parameters.h>
 #include <cases/parameter_file.h>
 #include <cases/particle_file.h>
@@ -9,6 +8,8 @@
 #include <cases/scene.h>
 #include <dem/exceptions.h>
 #include <dem/system.h>
+
+#include <io/atomic_file.h>
 
 #include <iostream>
 
@@ -156,14 +157,14 @@ namespace cases
                                      p.system,
                                      p.particles_file,
                                      p.initial_overlap_tolerance);
-    prepare_output_directory(p.output_directory);
+    io::prepare_output_directory(p.output_directory);
 
     const std::string dir = p.output_directory + "/";
-    AtomicFile        parameters(dir + "parameters.prm");
+    io::AtomicFile    parameters(dir + "parameters.prm");
     parameters.stream() << p.parameters_text;
     parameters.commit();
-    AtomicFile particle_history(dir + "particles.csv");
-    AtomicFile wall_history(dir + "walls.csv");
+    io::AtomicFile particle_history(dir + "particles.csv");
+    io::AtomicFile wall_history(dir + "walls.csv");
     particle_history.stream() << particle_history_header << '\n';
     wall_history.stream() << wall_history_header << '\n';
 

@@ -1,6 +1,8 @@
 #include <cases/specimen_boundary.h>
 #include <dem/exceptions.h>
 
+#include <io/fields.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -139,43 +141,27 @@ namespace cases
 
 
   void
-  RigidBoundary::save(dem::Checkpoint &checkpoint) const
+  RigidBoundary::save(io::StateGroup &group) const
   {
     for (std::size_t k = 0; k < servo.size(); ++k)
-      {
-        const std::string name    = "rigid servo " + std::to_string(k);
-        checkpoint.reals[name]    = servo[k].samples();
-        checkpoint.integers[name] = {servo[k].next_sample(),
-                                     servo[k].filled_samples()};
-      }
-    checkpoint.reals["rigid cyclic top"] = {cyclic_top};
+      io::save_fields(group.group("servo " + std::to_string(k)),
+                      servo[k].state());
+    io::save_field(group, "cyclic_top", cyclic_top);
   }
 
 
   void
-  RigidBoundary::restore(const dem::Checkpoint &checkpoint)
+  RigidBoundary::restore(const io::StateGroup &group)
   {
-    auto find = [&](const auto &map, const std::string &name) {
-      const auto it = map.find(name);
-      if (it == map.end())
-        throw dem::Error("checkpoint: '" + name + "' is missing");
-      return it->second;
-    };
+    const std::string where = "checkpoint: boundary";
     for (std::size_t k = 0; k < servo.size(); ++k)
       {
-        const std::string name = "rigid servo " + std::to_string(k);
-        const std::vector<std::uint64_t> counters =
-          find(checkpoint.integers, name);
-        if (counters.size() != 2)
-          throw dem::Error("checkpoint: '" + name + "' is malformed");
-        servo[k].restore(find(checkpoint.reals, name),
-                         counters[0],
-                         counters[1]);
+        const std::string     name = "servo " + std::to_string(k);
+        dem::WallServo::State state;
+        io::load_fields(group.group(name, where), state, where + "/" + name);
+        servo[k].set_state(state);
       }
-    const std::vector<double> top = find(checkpoint.reals, "rigid cyclic top");
-    if (top.size() != 1)
-      throw dem::Error("checkpoint: 'rigid/cyclic top' is malformed");
-    cyclic_top = top[0];
+    io::load_field(group, "cyclic_top", cyclic_top, where);
   }
 
 

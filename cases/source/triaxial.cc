@@ -1,16 +1,19 @@
-#include <cases/atomic_file.h>
 #include <cases/build_info.h>
-#ifdef DEMFEM_WITH_COUPLING
-#  include <cases/elastic_boundary.h>
-#endif
+#include <cases/elastic_boundary.h>
 #include <cases/particle_file.h>
 #include <cases/run_support.h>
 #include <cases/triaxial.h>
 #include <dem/exceptions.h>
-#include <dem/hdf5_io.h>
 #include <dem/portable_math.h>
 #include <dem/specimen.h>
 
+#include "triaxial_outputs.h"
+#include <io/atomic_file.h>
+#include <io/checkpoint.h>
+#include <io/fields.h>
+#include <io/history_table.h>
+#include <io/json_writer.h>
+#include <io/snapshot_series.h>
 #include <mpi.h>
 #include <omp.h>
 
@@ -28,151 +31,14 @@ namespace cases
 {
   namespace
   {
-    std::mutex output_mutex;
-
-    /// A line on standard output, whole even with parallel runs.
-    void
-    say(const std::string &line)
-    {
-      std::lock_guard<std::mutex> lock(output_mutex);
-      std::cout << line << std::endl;
-    }
-
-    std::string
-    format(const double value)
-    {
-      std::ostringstream s;
-      s.precision(4);
-      s << value;
-      return s.str();
-    }
-
-    std::string
-    json_number(const double value)
-    {
-      std::ostringstream s;
-      s.precision(17);
-      s << value;
-      return std::isfinite(value) ? s.str() : "null";
-    }
-
     /// Grain energy: kinetic + elastic + potential.
     double
     grain_energy(const dem::System &system)
     {
       return system.energies().total();
     }
-
-    void
-    write_parameters(const std::string &directory, const TriaxialParameters &p)
-    {
-      AtomicFile file(directory + "/parameters.prm");
-      file.stream() << p.parameters_text;
-      file.commit();
-    }
-
-    /// NAME.csv (the grains), boundary_NAME.csv (the walls the grains
-    /// touch), frame_NAME.csv (the FE frame's deformed cells, if elastic) and
-    /// NAME.png of them all.
-    void
-    picture(const dem::System      &system,
-            const SpecimenBoundary &boundary,
-            const std::string      &directory,
-            const std::string      &name,
-            const std::string      &title)
-    {
-      const std::string base = directory + "/" + name;
-      write_snapshot(base + ".csv", system);
-      write_boundary(directory + "/boundary_" + name + ".csv", system.walls());
-      std::vector<std::string> arguments = {base + ".csv",
-                                            "--boundary",
-                                            directory + "/boundary_" + name +
-                                              ".csv",
-                                            "--output",
-                                            base + ".png",
-                                            "--title",
-                                            title};
-      const std::string        frame = directory + "/frame_" + name + ".csv";
-      if (boundary.write_outline(frame))
-        arguments.insert(arguments.end(), {"--frame", frame});
-      run_plot("plot_specimen.py", arguments);
-    }
   } // namespace
 
-
-  std::string
-  history_header()
-  {
-    return "time,phase,top_displacement,axial_strain,axial_stress,"
-           "lateral_strain,volumetric_strain,confining_stress,"
-           "deviator_stress,top_axial_stress,bottom_grain_stress,"
-           "shear_strain,shear_stress,love_mean_stress,love_deviator_stress,"
-           "kinetic_energy,elastic_energy,boundary_energy,dissipated_work,"
-           "unbalanced_force_ratio,width,height";
-  }
-
-
-  void
-  write_history(const std::string &path, const std::vector<HistoryRow> &rows)
-  {
-    AtomicFile    file(path);
-    std::ostream &out = file.stream();
-    out << history_header() << '\n';
-    for (const HistoryRow &r : rows)
-      out << r.time << ',' << phase_name(r.phase) << ',' << r.top_displacement
-          << ',' << r.axial_strain << ',' << r.axial_stress << ','
-          << r.lateral_strain << ',' << r.volumetric_strain << ','
-          << r.confining_stress << ',' << r.deviator_stress << ','
-          << r.top_axial_stress << ',' << r.bottom_grain_stress << ','
-          << r.shear_strain << ',' << r.shear_stress << ','
-          << r.love_mean_stress << ',' << r.love_deviator_stress << ','
-          << r.kinetic_energy << ',' << r.elastic_energy << ','
-          << r.boundary_energy << ',' << r.dissipated_work << ','
-          << r.unbalanced_force_ratio << ',' << r.width << ',' << r.height
-          << '\n';
-    file.commit();
-
-    // The same table in HDF5 beside the CSV (history.h5).
-    dem::HistoryTable        table;
-    std::vector<std::string> phases;
-    for (const HistoryRow &r : rows)
-      phases.push_back(phase_name(r.phase));
-    table.add_text_column("phase", phases);
-    const std::vector<std::pair<const char *, double HistoryRow::*>> columns = {
-      {"time", &HistoryRow::time},
-      {"top_displacement", &HistoryRow::top_displacement},
-      {"axial_strain", &HistoryRow::axial_strain},
-      {"axial_stress", &HistoryRow::axial_stress},
-      {"lateral_strain", &HistoryRow::lateral_strain},
-      {"volumetric_strain", &HistoryRow::volumetric_strain},
-      {"confining_stress", &HistoryRow::confining_stress},
-      {"deviator_stress", &HistoryRow::deviator_stress},
-      {"top_axial_stress", &HistoryRow::top_axial_stress},
-      {"bottom_grain_stress", &HistoryRow::bottom_grain_stress},
-      {"shear_strain", &HistoryRow::shear_strain},
-      {"shear_stress", &HistoryRow::shear_stress},
-      {"love_mean_stress", &HistoryRow::love_mean_stress},
-      {"love_deviator_stress", &HistoryRow::love_deviator_stress},
-      {"kinetic_energy", &HistoryRow::kinetic_energy},
-      {"elastic_energy", &HistoryRow::elastic_energy},
-      {"boundary_energy", &HistoryRow::boundary_energy},
-      {"dissipated_work", &HistoryRow::dissipated_work},
-      {"unbalanced_force_ratio", &HistoryRow::unbalanced_force_ratio},
-      {"width", &HistoryRow::width},
-      {"height", &HistoryRow::height}};
-    for (const auto &[name, member] : columns)
-      {
-        std::vector<double> values;
-        for (const HistoryRow &r : rows)
-          values.push_back(r.*member);
-        table.add_column(name, std::move(values));
-      }
-    const std::string h5 =
-      path.size() > 4 && path.substr(path.size() - 4) == ".csv" ?
-        path.substr(0, path.size() - 4) + ".h5" :
-        path + ".h5";
-    dem::write_history_table(h5, table);
-  }
 
 
   SpecimenState::SpecimenState(dem::System                       s,
@@ -294,10 +160,6 @@ namespace cases
   {
     if (p.boundary.boundary == "rigid")
       return;
-#ifndef DEMFEM_WITH_COUPLING
-    throw dem::Error("boundary = elastic is not available in this build (it "
-                     "was configured without the coupling module)");
-#else
     // The frame fits the consolidated specimen: its inner faces lie where
     // the rigid walls are (the grains touch them with the overlaps of p).
     const BoundaryMeasurement m = state.boundary->measure(state.system);
@@ -320,7 +182,6 @@ namespace cases
     system.set_velocity_damping(state.system.get_velocity_damping());
     state.system   = std::move(system);
     state.boundary = std::move(boundary);
-#endif
   }
 
 
@@ -463,12 +324,13 @@ namespace cases
               std::string("consolidation") +
               (ramp ? "" : " against the elastic frame") +
               " did not converge within the time limit of " +
-              format(c.time_limit) + " s: wall stress error " +
-              format(stress_error) + " (tolerance " +
-              format(c.stress_tolerance) + "), unbalanced force ratio " +
-              format(ufr) + " (threshold " + format(c.unbalanced_force_ratio) +
-              "), kinetic/elastic energy " + format(ke) + " (threshold " +
-              format(c.kinetic_energy_ratio) +
+              short_number(c.time_limit) + " s: wall stress error " +
+              short_number(stress_error) + " (tolerance " +
+              short_number(c.stress_tolerance) + "), unbalanced force ratio " +
+              short_number(ufr) + " (threshold " +
+              short_number(c.unbalanced_force_ratio) +
+              "), kinetic/elastic energy " + short_number(ke) + " (threshold " +
+              short_number(c.kinetic_energy_ratio) +
               "). Raise 'consolidation/time limit', relax the thresholds, "
               "or check the servo settings and the particle damping.");
         }
@@ -547,7 +409,7 @@ namespace cases
                 cursor.frame_fitted = true;
                 cursor.phase_start  = system.time();
                 say("run: the elastic frame takes over at t = " +
-                    format(system.time()) + " s");
+                    short_number(system.time()) + " s");
               }
           }
         if (cursor.frame_fitted)
@@ -568,8 +430,8 @@ namespace cases
                     *state.boundary,
                     directory,
                     "specimen_consolidated",
-                    "after consolidation, p = " + format(c.confining_pressure) +
-                      " Pa");
+                    "after consolidation, p = " +
+                      short_number(c.confining_pressure) + " Pa");
             state.boundary->write_fields(directory + "/frame_consolidated",
                                          0,
                                          system.time());
@@ -618,7 +480,7 @@ namespace cases
     // Snapshots for ParaView: particles.xdmf (HDF5) and the FE fields.
     const double snapshot_interval =
       p.snapshots_per_cycle > 0 ? period / p.snapshots_per_cycle : 0.0;
-    dem::SnapshotSeries snapshots(directory, "particles");
+    io::SnapshotSeries snapshots(directory, "particles");
     if (cursor.snapshots > 0)
       snapshots.resume(system.time());
     auto snapshot_due = [&]() {
@@ -635,7 +497,7 @@ namespace cases
                                      system.time());
         ++cursor.snapshots;
       }
-    Progress progress("cyclic s0 = " + format(amplitude), t0, t_end);
+    Progress progress("cyclic s0 = " + short_number(amplitude), t0, t_end);
     while (system.time() < t_end - 0.5 * system.time_step())
       {
         protocol_step(state, targets, p);
@@ -658,7 +520,7 @@ namespace cases
                         *state.boundary,
                         directory,
                         "specimen_peak",
-                        "peak load, s0 = " + format(amplitude) + " m");
+                        "peak load, s0 = " + short_number(amplitude) + " m");
                 state.boundary->write_fields(directory + "/frame_peak",
                                              0,
                                              system.time());
@@ -717,32 +579,26 @@ namespace cases
     write_parameters(directory, p);
     {
       const BackbonePoint &b = result.backbone;
-      AtomicFile           file(directory + "/run.json");
-      file.stream()
-        << "{\n"
-        << "  \"amplitude\": " << json_number(amplitude) << ",\n"
-        << "  \"boundary\": \"" << state.boundary->name() << "\",\n"
-        << "  \"axial_stress\": \"" << p.cyclic.axial_stress << "\",\n"
-        << "  \"strain_amplitude\": " << json_number(b.strain_amplitude)
-        << ",\n"
-        << "  \"stress_amplitude\": " << json_number(b.stress_amplitude)
-        << ",\n"
-        << "  \"secant_modulus\": " << json_number(b.secant_modulus) << ",\n"
-        << "  \"damping_ratio\": " << json_number(b.damping_ratio) << ",\n"
-        << "  \"consolidated_width\": " << json_number(state.reference_width)
-        << ",\n"
-        << "  \"consolidated_height\": " << json_number(state.reference_height)
-        << ",\n"
-        << "  \"particles\": " << system.particles().size() << ",\n"
-        << "  \"time_step\": " << json_number(system.time_step()) << ",\n"
-        << "  \"wall_seconds\": " << json_number(result.wall_seconds)
-        << ",\n  \"boundary_seconds\": {";
-      const auto timings = state.boundary->timings();
-      for (std::size_t k = 0; k < timings.size(); ++k)
-        file.stream() << (k ? ", " : "") << '"' << timings[k].first
-                      << "\": " << json_number(timings[k].second);
-      file.stream() << "},\n  \"build\": "
-                    << build_info_json(build_info(), "  ") << "\n}\n";
+      io::AtomicFile       file(directory + "/run.json");
+      io::JsonWriter       json(file.stream());
+      json.number("amplitude", amplitude)
+        .text("boundary", state.boundary->name())
+        .text("axial_stress", p.cyclic.axial_stress)
+        .number("strain_amplitude", b.strain_amplitude)
+        .number("stress_amplitude", b.stress_amplitude)
+        .number("secant_modulus", b.secant_modulus)
+        .number("damping_ratio", b.damping_ratio)
+        .number("consolidated_width", state.reference_width)
+        .number("consolidated_height", state.reference_height)
+        .integer("particles", system.particles().size())
+        .number("time_step", system.time_step())
+        .number("wall_seconds", result.wall_seconds);
+      json.inline_object("boundary_seconds");
+      for (const auto &[part, seconds] : state.boundary->timings())
+        json.number(part, seconds);
+      json.end_object();
+      write_build_info(json, build_info());
+      json.end();
       file.commit();
     }
     run_plot("plot_loops.py",
@@ -751,180 +607,4 @@ namespace cases
   }
 
 
-  std::string
-  amplitude_directory(const std::string &sweep, const std::size_t k)
-  {
-    std::ostringstream name;
-    name << sweep << "/amplitude_" << std::setw(2) << std::setfill('0')
-         << k + 1;
-    return name.str();
-  }
-
-
-  std::vector<BackbonePoint>
-  run_sweep(const TriaxialParameters &p)
-  {
-    int rank = 0, size = 1;
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &size);
-    const std::string dir   = p.output_directory;
-    SpecimenState     state = build_specimen(p);
-    if (rank == 0)
-      {
-        prepare_output_directory(dir);
-        prepare_output_directory(dir + "/consolidation");
-        say("sweep: " + std::to_string(state.system.particles().size()) +
-            " particles, " + std::to_string(p.cyclic.amplitudes.size()) +
-            " amplitudes, " + std::to_string(size) + " rank(s), time step " +
-            format(state.system.time_step()) + " s");
-      }
-    MPI_Barrier(MPI_COMM_WORLD);
-    // Every rank consolidates the same specimen (deterministic, so the
-    // states are identical); rank 0 writes its outputs.
-    settle_and_consolidate(state,
-                           p,
-                           rank == 0 ? dir + "/consolidation" : std::string());
-    if (rank == 0)
-      {
-        write_history(dir + "/consolidation/history.csv", state.history);
-        say("sweep: consolidated at t = " + format(state.system.time()) +
-            " s, h0 = " + format(state.reference_height) + " m");
-      }
-
-    // This rank's amplitudes, run by a pool of threads.
-    const std::vector<double> &amplitudes = p.cyclic.amplitudes;
-    std::vector<std::size_t>   mine;
-    for (std::size_t k = 0; k < amplitudes.size(); ++k)
-      if (static_cast<int>(k % size) == rank)
-        mine.push_back(k);
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    // The elastic frame's FE objects (Trilinos, deal.II) are not safe to
-    // run side by side in threads: an elastic sweep runs its amplitudes one
-    // after the other in each rank (mpirun spreads them over ranks).
-    const unsigned requested =
-      p.boundary.boundary == "elastic" ?
-        1u :
-        (p.cyclic.parallel_runs > 0 ? p.cyclic.parallel_runs : cores);
-    const unsigned n_threads = std::max<unsigned>(
-      1, std::min<unsigned>(requested, static_cast<unsigned>(mine.size())));
-    std::vector<CyclicResult>       results(amplitudes.size());
-    std::vector<std::exception_ptr> errors(amplitudes.size());
-    std::size_t                     next = 0;
-    std::mutex                      queue;
-    auto                            worker = [&]() {
-      // Parallel runs share the cores: one OpenMP thread each.
-      if (n_threads > 1)
-        omp_set_num_threads(1);
-      while (true)
-        {
-          std::size_t k;
-          {
-            std::lock_guard<std::mutex> lock(queue);
-            if (next == mine.size())
-              return;
-            k = mine[next++];
-          }
-          try
-            {
-              const std::string run_dir = amplitude_directory(dir, k);
-              prepare_output_directory(run_dir);
-              results[k] = run_cyclic(state, amplitudes[k], p, run_dir);
-              say("sweep: s0 = " + format(amplitudes[k]) +
-                  " m: strain amplitude " +
-                  format(results[k].backbone.strain_amplitude) +
-                  ", stress amplitude " +
-                  format(results[k].backbone.stress_amplitude) +
-                  " Pa, D = " + format(results[k].backbone.damping_ratio) +
-                  " (" + format(results[k].wall_seconds) + " s)");
-            }
-          catch (...)
-            {
-              errors[k] = std::current_exception();
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < n_threads; ++t)
-      pool.emplace_back(worker);
-    worker();
-    for (std::thread &t : pool)
-      t.join();
-    for (const std::exception_ptr &e : errors)
-      if (e)
-        std::rethrow_exception(e);
-
-    // Gather the backbone on every rank (each value comes from one rank).
-    constexpr int       n_values = 10;
-    std::vector<double> values(n_values * amplitudes.size(), 0.0);
-    for (const std::size_t k : mine)
-      {
-        const BackbonePoint &b     = results[k].backbone;
-        const double         row[] = {b.amplitude,
-                                      b.strain_amplitude,
-                                      b.stress_amplitude,
-                                      b.shear_strain_amplitude,
-                                      b.shear_stress_amplitude,
-                                      b.secant_modulus,
-                                      b.damping_ratio,
-                                      b.shear_strain_amplitude_assumed,
-                                      b.shear_modulus,
-                                      static_cast<double>(b.n_loops)};
-        std::copy(row, row + n_values, values.begin() + n_values * k);
-      }
-    MPI_Allreduce(MPI_IN_PLACE,
-                  values.data(),
-                  static_cast<int>(values.size()),
-                  MPI_DOUBLE,
-                  MPI_SUM,
-                  MPI_COMM_WORLD);
-    std::vector<BackbonePoint> backbone(amplitudes.size());
-    for (std::size_t k = 0; k < amplitudes.size(); ++k)
-      {
-        const double  *v                 = values.data() + n_values * k;
-        BackbonePoint &b                 = backbone[k];
-        b.amplitude                      = v[0];
-        b.strain_amplitude               = v[1];
-        b.stress_amplitude               = v[2];
-        b.shear_strain_amplitude         = v[3];
-        b.shear_stress_amplitude         = v[4];
-        b.secant_modulus                 = v[5];
-        b.damping_ratio                  = v[6];
-        b.shear_strain_amplitude_assumed = v[7];
-        b.shear_modulus                  = v[8];
-        b.n_loops                        = static_cast<unsigned int>(v[9]);
-      }
-
-    if (rank == 0)
-      {
-        write_parameters(dir, p);
-        write_backbone_csv(dir + "/backbone.csv", backbone);
-        try
-          {
-            const HardinDrnevichModel model = fit_hardin_drnevich(backbone);
-            write_model_json(dir + "/model.json", model);
-            say("sweep: Hardin-Drnevich fit: E_max = " +
-                format(model.initial_modulus) +
-                " Pa, sigma_ult = " + format(model.ultimate_stress) +
-                " Pa, G_max = " + format(model.initial_shear_modulus) +
-                " Pa, gamma_r = " + format(model.reference_shear_strain) +
-                ", D_max = " + format(model.max_damping_ratio) +
-                ", R^2 = " + format(model.axial.r_squared));
-            run_plot("plot_backbone.py", {dir, "--output-dir", dir});
-          }
-        catch (const dem::Error &e)
-          {
-            say(std::string("sweep: no model fitted: ") + e.what());
-          }
-        std::vector<std::string> runs;
-        for (std::size_t k = 0; k < amplitudes.size(); ++k)
-          runs.push_back(amplitude_directory(dir, k));
-        runs.push_back("--output");
-        runs.push_back(dir + "/loops.png");
-        run_plot("plot_loops.py", runs);
-        say("sweep: results in " + dir +
-            " (backbone.csv, model.json, backbone.png, modulus_reduction.png, "
-            "damping.png, loops.png)");
-      }
-    return backbone;
-  }
 } // namespace cases

@@ -1,14 +1,16 @@
 // `demfem run` and `demfem restart`: one amplitude of the triaxial protocol
 // with checkpoints, and its continuation from one.
 
-#include <cases/atomic_file.h>
-#ifdef DEMFEM_WITH_COUPLING
-#  include <cases/elastic_boundary.h>
-#endif
+#include <cases/elastic_boundary.h>
 #include <cases/run_support.h>
 #include <cases/triaxial.h>
 #include <dem/exceptions.h>
-#include <dem/hdf5_io.h>
+
+#include <io/atomic_file.h>
+#include <io/checkpoint.h>
+#include <io/fields.h>
+#include <io/history_table.h>
+#include <io/snapshot_series.h>
 
 #include <atomic>
 #include <chrono>
@@ -23,6 +25,9 @@ namespace cases
 {
   namespace
   {
+    /// The run's part of a checkpoint, and its version.
+    constexpr const char *checkpoint_format = "demfem triaxial run 2";
+
     /// Set by SIGINT/SIGTERM; the run writes a checkpoint and stops.
     std::atomic<int> stop_signal{0};
 
@@ -32,108 +37,22 @@ namespace cases
       stop_signal = signal;
     }
 
-    std::string
-    format(const double value)
-    {
-      std::ostringstream s;
-      s.precision(6);
-      s << value;
-      return s.str();
-    }
-
-    constexpr std::size_t row_size = 22;
-
-    void
-    push_row(std::vector<double> &out, const HistoryRow &r)
-    {
-      out.insert(out.end(),
-                 {r.time,
-                  static_cast<double>(r.phase),
-                  r.top_displacement,
-                  r.axial_strain,
-                  r.axial_stress,
-                  r.lateral_strain,
-                  r.volumetric_strain,
-                  r.confining_stress,
-                  r.deviator_stress,
-                  r.top_axial_stress,
-                  r.bottom_grain_stress,
-                  r.shear_strain,
-                  r.shear_stress,
-                  r.love_mean_stress,
-                  r.love_deviator_stress,
-                  r.kinetic_energy,
-                  r.elastic_energy,
-                  r.boundary_energy,
-                  r.dissipated_work,
-                  r.unbalanced_force_ratio,
-                  r.width,
-                  r.height});
-    }
-
-    HistoryRow
-    row_at(const std::vector<double> &v, const std::size_t k)
-    {
-      const double *x = v.data() + row_size * k;
-      HistoryRow    r;
-      r.time                   = x[0];
-      r.phase                  = static_cast<Phase>(static_cast<int>(x[1]));
-      r.top_displacement       = x[2];
-      r.axial_strain           = x[3];
-      r.axial_stress           = x[4];
-      r.lateral_strain         = x[5];
-      r.volumetric_strain      = x[6];
-      r.confining_stress       = x[7];
-      r.deviator_stress        = x[8];
-      r.top_axial_stress       = x[9];
-      r.bottom_grain_stress    = x[10];
-      r.shear_strain           = x[11];
-      r.shear_stress           = x[12];
-      r.love_mean_stress       = x[13];
-      r.love_deviator_stress   = x[14];
-      r.kinetic_energy         = x[15];
-      r.elastic_energy         = x[16];
-      r.boundary_energy        = x[17];
-      r.dissipated_work        = x[18];
-      r.unbalanced_force_ratio = x[19];
-      r.width                  = x[20];
-      r.height                 = x[21];
-      return r;
-    }
 
     /// Everything of a run that its continuation needs (doc/design.md §3).
-    dem::Checkpoint
+    io::Checkpoint
     make_checkpoint(const SpecimenState &state, const TriaxialParameters &p)
     {
-      dem::Checkpoint c;
-      c.state                 = state.system.save_state();
-      c.strings["format"]     = "demfem triaxial run 1";
-      c.strings["parameters"] = p.parameters_text;
-      c.strings["boundary"]   = state.boundary->name();
-      const RunCursor &k      = state.cursor;
-      c.reals["run"]          = {state.reference_width,
-                                 state.reference_height,
-                                 state.reference_top,
-                                 state.input_work,
-                                 state.initial_energy,
-                                 state.consolidation_time,
-                                 k.phase_start,
-                                 k.next_sample,
-                                 k.amplitude,
-                                 state.system.get_velocity_damping(),
-                                 static_cast<double>(k.snapshots)};
-      c.integers["run"]       = {static_cast<std::uint64_t>(k.phase),
-                                 k.cycling,
-                                 k.taken_over,
-                                 k.peak_taken,
-                                 k.done,
-                                 k.frame_fitted};
-      std::vector<double> rows;
-      rows.reserve(row_size * state.history.size());
-      for (const HistoryRow &r : state.history)
-        push_row(rows, r);
-      c.reals["history"] = rows;
-      state.boundary->save(c);
+      io::Checkpoint c;
+      c.state                   = state.system.save_state();
+      io::StateGroup &run       = c.layers.group("run");
+      run.strings["format"]     = checkpoint_format;
+      run.strings["parameters"] = p.parameters_text;
+      run.strings["boundary"]   = state.boundary->name();
+      io::save_field(run,
+                     "velocity_damping",
+                     state.system.get_velocity_damping());
+      io::save_fields(run, state);
+      state.boundary->save(c.layers.group("boundary"));
       return c;
     }
 
@@ -179,16 +98,17 @@ namespace cases
         const int  signal = stop_signal.load();
         const bool stop   = stop_pending && t >= parameters.stop_time;
         if (due || signal != 0 || stop)
-          dem::write_checkpoint(file, make_checkpoint(state, parameters));
+          io::write_checkpoint(file, make_checkpoint(state, parameters));
         if (signal != 0)
           throw Interrupted(
             std::string(signal == SIGINT ? "SIGINT" : "SIGTERM") +
-            " at t = " + format(t) + " s; a checkpoint is in " + file +
+            " at t = " + short_number(t, 6) + " s; a checkpoint is in " + file +
             "; continue with: demfem restart " + file);
         if (stop)
           throw Stopped(
-            "run: stopped at t = " + format(t) + " s (output/stop time = " +
-            format(parameters.stop_time) + " s); a checkpoint is in " + file +
+            "run: stopped at t = " + short_number(t, 6) +
+            " s (output/stop time = " + short_number(parameters.stop_time, 6) +
+            " s); a checkpoint is in " + file +
             "; continue with: demfem restart " + file);
       }
 
@@ -218,10 +138,10 @@ namespace cases
               throw;
             }
           std::cout << "run: consolidated at t = "
-                    << format(state.system.time())
-                    << " s, L0 = " << format(state.reference_width)
-                    << " m, h0 = " << format(state.reference_height) << " m"
-                    << std::endl;
+                    << short_number(state.system.time(), 6)
+                    << " s, L0 = " << short_number(state.reference_width, 6)
+                    << " m, h0 = " << short_number(state.reference_height, 6)
+                    << " m" << std::endl;
         }
       const double amplitude =
         state.cursor.cycling ? state.cursor.amplitude : p.cyclic.amplitude;
@@ -229,13 +149,15 @@ namespace cases
       // The run is complete: its checkpoints have served.
       const std::string checkpoint = dir + "/checkpoint.h5";
       std::remove(checkpoint.c_str());
-      std::remove(dem::previous_checkpoint_path(checkpoint).c_str());
-      std::cout << "run: s0 = " << format(r.amplitude)
+      std::remove(io::previous_checkpoint_path(checkpoint).c_str());
+      std::cout << "run: s0 = " << short_number(r.amplitude, 6)
                 << " m: strain amplitude "
-                << format(r.backbone.strain_amplitude) << ", stress amplitude "
-                << format(r.backbone.stress_amplitude) << " Pa, damping ratio "
-                << format(r.backbone.damping_ratio) << "; results in " << dir
-                << std::endl;
+                << short_number(r.backbone.strain_amplitude, 6)
+                << ", stress amplitude "
+                << short_number(r.backbone.stress_amplitude, 6)
+                << " Pa, damping ratio "
+                << short_number(r.backbone.damping_ratio, 6) << "; results in "
+                << dir << std::endl;
     }
   } // namespace
 
@@ -252,12 +174,12 @@ namespace cases
   run_triaxial(const TriaxialParameters &p)
   {
     SpecimenState state = build_specimen(p);
-    prepare_output_directory(p.output_directory);
+    io::prepare_output_directory(p.output_directory);
     std::cout << "run: " << state.system.particles().size()
-              << " particles, time step " << format(state.system.time_step())
-              << " s (stable "
-              << format(state.system.time_step_limits().stable()) << " s), "
-              << p.boundary.boundary << " boundary" << std::endl;
+              << " particles, time step "
+              << short_number(state.system.time_step(), 6) << " s (stable "
+              << short_number(state.system.time_step_limits().stable(), 6)
+              << " s), " << p.boundary.boundary << " boundary" << std::endl;
     state.after_step = Checkpointer(p,
                                     p.output_directory + "/checkpoint.h5",
                                     state.system.time());
@@ -268,20 +190,25 @@ namespace cases
   void
   restart_triaxial(const std::string &checkpoint_path)
   {
-    const dem::Checkpoint c = dem::read_latest_checkpoint(checkpoint_path);
-    const auto            format_entry = c.strings.find("format");
-    if (format_entry == c.strings.end() ||
-        format_entry->second != "demfem triaxial run 1")
-      throw dem::Error(
-        checkpoint_path + ": not a checkpoint of demfem run (format '" +
-        (format_entry == c.strings.end() ? std::string() :
-                                           format_entry->second) +
-        "')");
+    const io::Checkpoint c = io::read_latest_checkpoint(checkpoint_path);
+    const auto           run_entry = c.layers.groups.find("run");
+    const std::string    found     = run_entry == c.layers.groups.end() ||
+                                  !run_entry->second.strings.count("format") ?
+                                       std::string() :
+                                       run_entry->second.strings.at("format");
+    if (found != checkpoint_format)
+      throw dem::Error(checkpoint_path +
+                       ": not a checkpoint of this version of demfem run "
+                       "(format '" +
+                       found + "', expected '" + checkpoint_format +
+                       "'; checkpoints of earlier versions do not load)");
+    const std::string     where = checkpoint_path;
+    const io::StateGroup &run   = run_entry->second;
     // The parameters the run used, read back through the normal reader.
     const std::string prm_file = checkpoint_path + ".parameters.prm";
     {
       std::ofstream out(prm_file);
-      out << c.strings.at("parameters");
+      out << run.string("parameters", where);
       if (!out)
         throw dem::Error("cannot write '" + prm_file + "'");
     }
@@ -297,30 +224,18 @@ namespace cases
       }
     std::remove(prm_file.c_str());
 
-    const std::vector<double>        &run     = c.reals.at("run");
-    const std::vector<std::uint64_t> &counter = c.integers.at("run");
-    if (run.size() != 11 || counter.size() != 6)
-      throw dem::Error(checkpoint_path + ": the run record is malformed");
     RunCursor cursor;
-    cursor.phase        = static_cast<Phase>(counter[0]);
-    cursor.cycling      = counter[1] != 0;
-    cursor.taken_over   = counter[2] != 0;
-    cursor.peak_taken   = counter[3] != 0;
-    cursor.done         = counter[4] != 0;
-    cursor.frame_fitted = counter[5] != 0;
-    cursor.phase_start  = run[6];
-    cursor.next_sample  = run[7];
-    cursor.amplitude    = run[8];
-    cursor.snapshots    = static_cast<std::uint64_t>(run[10]);
+    io::load_field(run, "cursor", cursor, where + ": run");
 
     // The specimen as the run built it, then in the state saved.
     SpecimenState state             = build_specimen(p);
     bool          boundary_restored = false;
-#ifdef DEMFEM_WITH_COUPLING
     if (cursor.frame_fitted)
       {
+        const io::StateGroup &saved =
+          c.layers.group("boundary", where + ": checkpoint");
         const std::array<double, 2> frame =
-          ElasticBoundary::saved_frame_size(c);
+          ElasticBoundary::saved_frame_size(saved);
         auto boundary =
           std::make_unique<ElasticBoundary>(p, frame[0], frame[1]);
         // The frame in its saved, deformed state first: the grains press
@@ -328,7 +243,7 @@ namespace cases
         // overlaps are the run's own (restore_state below puts the walls
         // exactly where they were), so the initial-overlap check of a new
         // specimen does not apply.
-        boundary->restore(c);
+        boundary->restore(saved);
         dem::SystemParameters restored     = p.system;
         restored.initial_overlap_tolerance = 0.5;
         dem::System system(c.state.particles,
@@ -339,28 +254,19 @@ namespace cases
         state.boundary    = std::move(boundary);
         boundary_restored = true;
       }
-#endif
 
     state.system.restore_state(c.state);
-    state.system.set_velocity_damping(run[9]);
+    double velocity_damping = 0;
+    io::load_field(run, "velocity_damping", velocity_damping, where + ": run");
+    state.system.set_velocity_damping(velocity_damping);
     if (!boundary_restored)
-      state.boundary->restore(c);
-    state.cursor                    = cursor;
-    state.reference_width           = run[0];
-    state.reference_height          = run[1];
-    state.reference_top             = run[2];
-    state.input_work                = run[3];
-    state.initial_energy            = run[4];
-    state.consolidation_time        = run[5];
-    const std::vector<double> &rows = c.reals.at("history");
-    if (rows.size() % row_size != 0)
-      throw dem::Error(checkpoint_path + ": the history is malformed");
-    for (std::size_t k = 0; k < rows.size() / row_size; ++k)
-      state.history.push_back(row_at(rows, k));
+      state.boundary->restore(
+        c.layers.group("boundary", where + ": checkpoint"));
+    io::load_fields(run, state, where + ": run");
 
-    prepare_output_directory(p.output_directory);
-    std::cout << "restart: t = " << format(state.system.time()) << " s, phase "
-              << phase_name(cursor.phase)
+    io::prepare_output_directory(p.output_directory);
+    std::cout << "restart: t = " << short_number(state.system.time(), 6)
+              << " s, phase " << phase_name(cursor.phase)
               << (cursor.phase == Phase::consolidate && cursor.frame_fitted ?
                     " (against the elastic frame)" :
                     "")

@@ -1,6 +1,9 @@
 #include <coupling/frame_coupler.h>
 #include <dem/contact_law.h>
 
+#include "frame_coupler_impl.h"
+#include <io/fields.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,119 +12,8 @@
 
 namespace coupling
 {
-  namespace
-  {
-    /// The nodes of a face polyline a point is tied to and their weights
-    /// (fem::PointInterpolation).
-    struct NodeWeights
-    {
-      unsigned int                n = 0;
-      std::array<unsigned int, 8> node{};
-      std::array<double, 8>       weight{};
-    };
-    dem::Vec2
-    to_vec(const std::array<double, 2> &a)
-    {
-      return {a[0], a[1]};
-    }
-
-    /// Lagrange basis polynomial a over the nodes ξ_0..ξ_p, at ξ (the face
-    /// shape functions of fem::face_coordinate()).
-    double
-    lagrange(const std::vector<double> &nodes,
-             const unsigned int         a,
-             const double               xi)
-    {
-      double value = 1.;
-      for (unsigned int b = 0; b < nodes.size(); ++b)
-        if (b != a)
-          value *= (xi - nodes[b]) / (nodes[a] - nodes[b]);
-      return value;
-    }
-
-    NodeWeights
-    node_weights(const fem::FramePolyline     &polyline,
-                 const unsigned int            segment,
-                 const double                  t,
-                 const fem::PointInterpolation interpolation)
-    {
-      NodeWeights w;
-      if (interpolation == fem::PointInterpolation::segment)
-        {
-          w.n         = 2;
-          w.node[0]   = segment;
-          w.node[1]   = segment + 1;
-          w.weight[0] = 1. - t;
-          w.weight[1] = t;
-          return w;
-        }
-      const unsigned int        p  = polyline.degree;
-      const fem::FaceCoordinate fc = fem::face_coordinate(polyline, segment, t);
-      if (p + 1 > w.node.size())
-        throw std::invalid_argument("coupling: face degree too high");
-      w.n = p + 1;
-      for (unsigned int a = 0; a <= p; ++a)
-        {
-          w.node[a]   = fc.element * p + a;
-          w.weight[a] = lagrange(polyline.element_coordinates, a, fc.xi);
-        }
-      return w;
-    }
-  } // namespace
 
 
-
-  class FrameCoupler::Impl
-  {
-  public:
-    Impl(const fem::FrameParameters &frame_parameters,
-         const CouplingParameters   &parameters,
-         MPI_Comm                    mpi_communicator);
-
-    /// The face polylines' positions now.
-    std::vector<dem::Vec2>
-    positions(const unsigned int face) const;
-
-    void
-    start_window(const dem::System &system);
-
-    /// @p last_sub_steps: m of the window that just ended.
-    void
-    add_contact_springs(const dem::System &system, unsigned int last_sub_steps);
-
-    const dem::Wall &
-    wall(const dem::System &system, const unsigned int face) const
-    {
-      return system.walls().at(parameters.first_wall + face);
-    }
-
-    fem::FrameParameters          frame_parameters;
-    CouplingParameters            parameters;
-    MPI_Comm                      mpi_communicator;
-    fem::ElasticFrame             frame;
-    std::function<double(double)> top_displacement;
-
-    /// Per face: degree, ξ_j and reference positions of the support points.
-    std::array<fem::FramePolyline, 4> polylines;
-
-    std::array<std::vector<dem::Vec2>, 4> window_start, window_end;
-    std::array<std::vector<dem::Vec2>, 4> window_velocity;
-    std::array<std::vector<dem::Vec2>, 4> pending_loads;
-    std::array<std::vector<dem::Vec2>, 4> vertex_forces, new_vertex_forces;
-    /// Particle positions (by id) at the start of the previous window, for
-    /// the grains' mean velocity over it.
-    std::vector<dem::Vec2> window_start_particles;
-    /// Their low-pass filtered velocity (by id).
-    std::vector<dem::Vec2> filtered_velocity;
-    unsigned int           sub_step = 0;
-    /// m from the next window on (set_sub_steps(); 0: no change).
-    unsigned int          next_sub_steps = 0;
-    unsigned long         n_windows      = 0;
-    double                dem_time_step  = 0;
-    double                boundary_work  = 0;
-    std::array<double, 4> face_work{};
-    CouplingTimings       timings;
-  };
 
   namespace
   {
@@ -262,151 +154,6 @@ namespace coupling
             (1. / window) * (window_end[f][a] - window_start[f][a]);
       }
     timings.segment_update += seconds(solve_end, Clock::now());
-  }
-
-
-
-  // The contacts of the last sub-step, each as a spring k and dashpot
-  // c = 2ζ sqrt(k m) along its normal n (into the grain), about a reference
-  // motion: the face's mean displacement in the previous window advanced by
-  // one window at its mean velocity v̄, and along n by the grain's predicted
-  // approach instead (GrainMotion::ballistic). The frame then feels
-  // F̄ − n [k (n·u − ū) + c (n·v − v̄)] at the window's end (doc/design.md §2.8):
-  // the previous window's mean force plus its linear change with the gap
-  // between face and grain. k is the wall's summed contact stiffness shared
-  // equally. (About the previous window's mean displacement itself, ū lags
-  // by a window, and k (n·u − ū) ≈ k T n·v acts as a dashpot kT: the
-  // bouncing-gas test lost 6.1 % of its energy with it, 2.3 % with the
-  // face's extrapolation alone (GrainMotion::stationary), 0.28 % with the
-  // ballistic grain. The grain's window-mean velocity of the last window
-  // made it gain 4.2 %, and without the cap on the unloading, 2.4 %.)
-  void
-  FrameCoupler::Impl::add_contact_springs(const dem::System &system,
-                                          const unsigned int last_sub_steps)
-  {
-    const dem::ParticleStore         &s         = system.particles();
-    const std::vector<std::uint32_t>  index     = s.index_by_id();
-    const std::vector<dem::Material> &materials = system.materials();
-    const double window = parameters.sub_steps * system.time_step();
-    // The grains' velocity, low-pass filtered over the windows (the mean
-    // velocity of each window into a first-order filter): the motion of
-    // the specimen, without the grains' own rattling.
-    const bool   have_previous = window_start_particles.size() == index.size();
-    const double tau           = parameters.grain_velocity_filter_time;
-    if (tau > 0)
-      filtered_velocity.resize(index.size());
-    if (have_previous && tau > 0)
-      {
-        // Over the last window, of its own m.
-        const double last = last_sub_steps * system.time_step();
-        const double a    = last / (last + tau);
-        for (std::size_t i = 0; i < s.size(); ++i)
-          {
-            const dem::Vec2 mean =
-              (1. / last) * (s.position(i) - window_start_particles[s.id[i]]);
-            filtered_velocity[s.id[i]] +=
-              a * (mean - filtered_velocity[s.id[i]]);
-          }
-      }
-    // The window's mean force is the mean over the sub-steps' ends,
-    // T_{n−1} + k Δt_DEM, k = 1 … m: the face was then on average at the
-    // fraction (m+1)/(2m) of its way through the window (m of that window).
-    const double lag = 0.5 * (last_sub_steps + 1.) / last_sub_steps;
-    const bool   ballistic =
-      tau <= 0 && parameters.grain_motion == GrainMotion::ballistic;
-    const double    dem_step = system.time_step();
-    const dem::Vec2 gravity  = system.parameters().gravity;
-    for (unsigned int f = 0; f < 4; ++f)
-      {
-        const dem::Wall &w = wall(system, f);
-        if (w.contacts.empty() || !(w.contact_stiffness > 0.))
-          continue;
-        const double              k  = w.contact_stiffness / w.contacts.size();
-        const fem::FramePolyline &pl = polylines[f];
-        for (const dem::WallContact &c : w.contacts)
-          {
-            const std::size_t         i = index[c.particle_id];
-            const dem::PairProperties pair =
-              dem::make_pair_properties(materials[s.material[i]],
-                                        materials[w.material],
-                                        w.rigid,
-                                        system.parameters().contact);
-            const double damping =
-              2. * pair.damping_ratio * std::sqrt(k * s.mass[i]);
-            // The segment's normal on the grain's side (the grain pushes
-            // the face along −n).
-            const dem::Vec2 e = w.points[c.segment + 1] - w.points[c.segment];
-            dem::Vec2       n = (1. / dem::norm(e)) * dem::Vec2{-e.y, e.x};
-            if (dem::dot(n, c.force) > 0.)
-              n = -n;
-            // Mean displacement and velocity of the previous window at
-            // the contact point, with the face shape functions.
-            const NodeWeights nw =
-              node_weights(pl, c.segment, c.t, parameters.load_interpolation);
-            dem::Vec2 u, v;
-            for (unsigned int b = 0; b < nw.n; ++b)
-              {
-                const unsigned int node = nw.node[b];
-                const double       N    = nw.weight[b];
-                u += N * (window_start[f][node] +
-                          lag * (window_end[f][node] - window_start[f][node]) -
-                          to_vec(pl.reference_positions[node]));
-                v += N * window_velocity[f][node];
-              }
-            // The reference moves on by a window: at the face's mean
-            // velocity (GrainMotion::stationary), at the grain's filtered
-            // velocity, or along n as the grain does ballistically.
-            dem::Vec2 reference_motion =
-              window * (tau > 0 ? filtered_velocity[s.id[i]] : v);
-            if (ballistic)
-              {
-                // The grain's motion along n (away from the face) from its
-                // mean position over the last window's sub-step ends to
-                // that over this window's, at constant acceleration a:
-                // T (v + a Δt_DEM / 2) (exact for m = 1, velocity Verlet).
-                // It counts up to f_n / k: the force may fall by at most
-                // f_n, beyond that the grain has left the face.
-                const dem::Vec2 acceleration =
-                  s.inv_mass[i] * dem::Vec2{s.fx[i], s.fy[i]} + gravity;
-                const double f_n = -dem::dot(n, c.force);
-                const double departure =
-                  std::min(window * dem::dot(n,
-                                             s.velocity(i) +
-                                               0.5 * dem_step * acceleration),
-                           f_n / k);
-                reference_motion +=
-                  (departure - dem::dot(n, reference_motion)) * n;
-              }
-            frame.add_point_spring(frame_faces[f],
-                                   c.segment,
-                                   c.t,
-                                   {{n.x, n.y}},
-                                   k,
-                                   damping,
-                                   dem::dot(n, u + reference_motion),
-                                   dem::dot(n, v),
-                                   parameters.load_interpolation,
-                                   lag);
-            // A sticking frictional contact: its tangential spring
-            // k_t = (k_t/k_n) k and dashpot too (doc/design.md §2.4); a
-            // sliding one pulls with μ F_N whatever the face does.
-            const dem::Vec2 tangent{-n.y, n.x};
-            const double    f_n = -dem::dot(n, c.force);
-            const double    f_t = dem::dot(tangent, c.force);
-            if (w.tangential && pair.friction > 0 &&
-                std::abs(f_t) < (1. - 1e-9) * pair.friction * f_n)
-              frame.add_point_spring(frame_faces[f],
-                                     c.segment,
-                                     c.t,
-                                     {{tangent.x, tangent.y}},
-                                     pair.tangential_ratio * k,
-                                     pair.sqrt_tangential_ratio * damping,
-                                     dem::dot(tangent, u + reference_motion),
-                                     dem::dot(tangent, v),
-                                     parameters.load_interpolation,
-                                     lag);
-          }
-      }
   }
 
 
@@ -739,33 +486,6 @@ namespace coupling
 
 
 
-  bool
-  FrameCoupler::is_inside(const dem::System &system,
-                          const dem::Vec2    point) const
-  {
-    return point_in_polygon(inner_boundary_polygon(system.walls(),
-                                                   impl->parameters.first_wall),
-                            point);
-  }
-
-
-
-  std::vector<std::uint32_t>
-  FrameCoupler::particles_outside(const dem::System &system) const
-  {
-    const std::vector<dem::Vec2> polygon =
-      inner_boundary_polygon(system.walls(), impl->parameters.first_wall);
-    const dem::ParticleStore  &s = system.particles();
-    std::vector<std::uint32_t> outside;
-    for (std::size_t i = 0; i < s.size(); ++i)
-      if (!point_in_polygon(polygon, s.position(i)))
-        outside.push_back(s.id[i]);
-    std::sort(outside.begin(), outside.end());
-    return outside;
-  }
-
-
-
   CouplerState
   FrameCoupler::get_state() const
   {
@@ -831,43 +551,18 @@ namespace coupling
 
 
 
-  bool
-  point_in_polygon(const std::vector<dem::Vec2> &v, const dem::Vec2 p)
+  void
+  FrameCoupler::save(io::StateGroup &group) const
   {
-    // Even–odd rule: count the edges a ray towards +x crosses.
-    bool              inside = false;
-    const std::size_t n      = v.size();
-    for (std::size_t i = 0, j = n - 1; i < n; j = i++)
-      if ((v[i].y > p.y) != (v[j].y > p.y))
-        {
-          const double x =
-            v[j].x + (p.y - v[j].y) * (v[i].x - v[j].x) / (v[i].y - v[j].y);
-          if (p.x < x)
-            inside = !inside;
-        }
-    return inside;
+    io::save_fields(group, get_state());
   }
 
 
-
-  std::vector<dem::Vec2>
-  inner_boundary_polygon(const std::vector<dem::Wall> &walls,
-                         const std::uint32_t           first_wall)
+  void
+  FrameCoupler::load(const io::StateGroup &group, const std::string &where)
   {
-    if (walls.size() < first_wall + 4)
-      throw std::invalid_argument("coupling::inner_boundary_polygon: need "
-                                  "four walls from first_wall on");
-    const auto &bottom = walls[first_wall].points;
-    const auto &top    = walls[first_wall + 1].points;
-    const auto &left   = walls[first_wall + 2].points;
-    const auto &right  = walls[first_wall + 3].points;
-    // Counter-clockwise; the corners are shared by two faces: each face
-    // contributes all its points but its last.
-    std::vector<dem::Vec2> polygon;
-    polygon.insert(polygon.end(), bottom.begin(), bottom.end() - 1);
-    polygon.insert(polygon.end(), right.begin(), right.end() - 1);
-    polygon.insert(polygon.end(), top.rbegin(), top.rend() - 1);
-    polygon.insert(polygon.end(), left.rbegin(), left.rend() - 1);
-    return polygon;
+    CouplerState state;
+    io::load_fields(group, state, where);
+    set_state(state);
   }
 } // namespace coupling

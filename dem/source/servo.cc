@@ -59,15 +59,14 @@ namespace dem
 
 
   void
-  WallServo::restore(const std::vector<double> &samples,
-                     const std::size_t          next_sample,
-                     const std::size_t          filled_samples)
+  WallServo::set_state(const State &state)
   {
-    if (samples.size() != history.size() || next_sample >= history.size() ||
-        filled_samples > history.size())
+    if (state.samples.size() != history.size() ||
+        state.next_sample >= history.size() ||
+        state.filled_samples > history.size())
       throw Error("the saved servo state does not match its window");
-    history = samples;
-    next    = next_sample;
-    filled  = filled_samples;
+    history = state.samples;
+    next    = state.next_sample;
+    filled  = state.filled_samples;
   }
 } // namespace dem

@@ -146,6 +146,20 @@ namespace fem
 
 
 
+  double
+  face_shape_function(const std::vector<double> &nodes,
+                      const unsigned int         a,
+                      const double               xi)
+  {
+    double value = 1.;
+    for (unsigned int b = 0; b < nodes.size(); ++b)
+      if (b != a)
+        value *= (xi - nodes[b]) / (nodes[a] - nodes[b]);
+    return value;
+  }
+
+
+
   // @sect3{The frame}
 
   class ElasticFrame::Impl

@@ -1,6 +1,6 @@
 demfem_add_tests(case USES_DEAL_II cases)
 
-# The parameter reference of README.md matches the executable.
+# The parameter reference of doc/parameters.md matches the executable.
 add_test(NAME ReadmeParameterReference
   COMMAND ${DEMFEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/update-readme-parameters
           --check ${PROJECT_BINARY_DIR})
@@ -45,34 +45,32 @@ set_tests_properties(RestartAfterStopInEveryStageRigid PROPERTIES LABELS case)
 
 # The same for the coupled model (DEM grains in the deal.II frame); the kills
 # come 3 s or more after the first checkpoint, mostly in the cyclic phase.
-if(TARGET coupling)
-  add_test(NAME RestartAfterKillElastic
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:demfem>
-            ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm
-            ${CMAKE_CURRENT_BINARY_DIR}/restart_elastic 2 3)
-  set_tests_properties(RestartAfterKillElastic PROPERTIES LABELS "case;coupling")
-  # Stops in the middle of every stage, the frame's consolidation included.
-  add_test(NAME RestartAfterStopInEveryStageElastic
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_restart_test.sh $<TARGET_FILE:demfem>
-            ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm
-            ${CMAKE_CURRENT_BINARY_DIR}/stop_restart_elastic)
-  set_tests_properties(RestartAfterStopInEveryStageElastic PROPERTIES
-    LABELS "case;coupling")
-  # demfem compare: comparison.csv against the two sweeps' own files, the
-  # sweeps' n_loops, 2 MPI ranks bitwise equal to serial, the plots.
-  add_test(NAME CompareTableAndRanks
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.sh $<TARGET_FILE:demfem>
-            ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/data/small-compare.prm
-            ${CMAKE_CURRENT_BINARY_DIR}/compare ${DEMFEM_PYTHON})
-  set_tests_properties(CompareTableAndRanks PROPERTIES LABELS "case;coupling"
-    PROCESSORS 2 ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
-endif()
+add_test(NAME RestartAfterKillElastic
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:demfem>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/restart_elastic 2 3)
+set_tests_properties(RestartAfterKillElastic PROPERTIES LABELS "case;coupling")
+# Stops in the middle of every stage, the frame's consolidation included.
+add_test(NAME RestartAfterStopInEveryStageElastic
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_restart_test.sh $<TARGET_FILE:demfem>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/stop_restart_elastic)
+set_tests_properties(RestartAfterStopInEveryStageElastic PROPERTIES
+  LABELS "case;coupling")
+# demfem compare: comparison.csv against the two sweeps' own files, the
+# sweeps' n_loops, 2 MPI ranks bitwise equal to serial, the plots.
+add_test(NAME CompareTableAndRanks
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.sh $<TARGET_FILE:demfem>
+          ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/data/small-compare.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/compare ${DEMFEM_PYTHON})
+set_tests_properties(CompareTableAndRanks PROPERTIES LABELS "case;coupling"
+  PROCESSORS 2 ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
 
 # Reproducibility (README.md): no fused multiply-add in the project's code,
 # in this build and in the DEM core compiled for AVX-512, and no call of
 # libm's elementary functions.
 set(fused_check_flags -O3 -std=c++17 -fopenmp ${DEMFEM_EXACT_FLAGS} ${DEMFEM_MATH_FLAGS})
-foreach(dir ${PROJECT_SOURCE_DIR}/dem/include ${HDF5_C_INCLUDE_DIRS} ${MPI_CXX_INCLUDE_DIRS})
+foreach(dir ${PROJECT_SOURCE_DIR}/dem/include)
   list(APPEND fused_check_flags -I${dir})
 endforeach()
 add_test(NAME NoFusedOperationsNorLibmCalls

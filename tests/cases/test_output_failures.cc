@@ -5,15 +5,17 @@
 // checkpoints); no partial file is left, and a checkpoint already on disk
 // stays valid with the same contents.
 
-#include <cases/atomic_file.h>
 #include <cases/particle_file.h>
 #include <cases/triaxial.h>
 #include <dem/exceptions.h>
-#include <dem/hdf5_io.h>
 #include <dem/system.h>
 
 #include <gtest/gtest.h>
 
+#include <io/atomic_file.h>
+#include <io/checkpoint.h>
+#include <io/history_table.h>
+#include <io/snapshot_series.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -148,23 +150,21 @@ namespace
     return dem::System(s, {m}, walls, dem::SystemParameters());
   }
 
-  dem::Checkpoint
+  io::Checkpoint
   checkpoint_of(const dem::System &system, const std::string &phase)
   {
-    dem::Checkpoint c;
-    c.state                 = system.save_state();
-    c.strings["phase"]      = phase;
-    c.reals["servo"]        = {1, 2, 3};
-    c.integers["rng state"] = {12345};
+    io::Checkpoint c;
+    c.state                                          = system.save_state();
+    c.layers.group("run").strings["phase"]           = phase;
+    c.layers.group("boundary").reals["servo"]        = {1, 2, 3};
+    c.layers.group("boundary").integers["rng state"] = {12345};
     return c;
   }
 
   void
-  expect_same_checkpoint(const dem::Checkpoint &a, const dem::Checkpoint &b)
+  expect_same_checkpoint(const io::Checkpoint &a, const io::Checkpoint &b)
   {
-    EXPECT_EQ(a.strings, b.strings);
-    EXPECT_EQ(a.reals, b.reals);
-    EXPECT_EQ(a.integers, b.integers);
+    EXPECT_TRUE(a.layers == b.layers);
     EXPECT_EQ(a.state.step_count, b.state.step_count);
     EXPECT_EQ(a.state.particles.x, b.state.particles.x);
     EXPECT_EQ(a.state.particles.vy, b.state.particles.vy);
@@ -256,7 +256,7 @@ TEST(DiskFull, AtomicFileCommitFails)
   const std::string  path = dir / "big.csv";
   {
     const FileSizeLimit limit(64 * 1024);
-    cases::AtomicFile   file(path);
+    io::AtomicFile      file(path);
     for (int k = 0; k < 100000; ++k)
       file.stream() << k << ",0.123456789012345,abc\n";
     expect_error([&] { file.commit(); }, path, "disk full");
@@ -292,9 +292,9 @@ TEST(DiskFull, CsvWritersFail)
 
 TEST(DiskFull, Hdf5SnapshotFailsAndTheSeriesStaysIntact)
 {
-  TemporaryDirectory  dir;
-  dem::System         system = make_system();
-  dem::SnapshotSeries series(dir.path.string(), "particles");
+  TemporaryDirectory dir;
+  dem::System        system = make_system();
+  io::SnapshotSeries series(dir.path.string(), "particles");
   series.write(system);
   const std::vector<char> xdmf  = bytes_of(series.xdmf_path());
   const std::vector<char> first = bytes_of(series.snapshot_path(0));
@@ -320,12 +320,12 @@ TEST(DiskFull, Hdf5SnapshotFailsAndTheSeriesStaysIntact)
 TEST(DiskFull, Hdf5HistoryFails)
 {
   TemporaryDirectory dir;
-  dem::HistoryTable  table;
+  io::HistoryTable   table;
   table.add_column("time", std::vector<double>(10000, 1.0));
   table.add_text_column("phase", std::vector<std::string>(10000, "cycle"));
   {
     const FileSizeLimit limit(4096);
-    expect_error([&] { dem::write_history_table(dir / "history.h5", table); },
+    expect_error([&] { io::write_history_table(dir / "history.h5", table); },
                  dir / "history.h5",
                  "disk full");
   }
@@ -335,29 +335,30 @@ TEST(DiskFull, Hdf5HistoryFails)
 
 TEST(DiskFull, CheckpointOnDiskStaysValid)
 {
-  TemporaryDirectory    dir;
-  dem::System           system = make_system();
-  const std::string     path   = dir / "checkpoint.h5";
-  const dem::Checkpoint old    = checkpoint_of(system, "consolidate");
-  dem::write_checkpoint(path, old);
+  TemporaryDirectory   dir;
+  dem::System          system = make_system();
+  const std::string    path   = dir / "checkpoint.h5";
+  const io::Checkpoint old    = checkpoint_of(system, "consolidate");
+  io::write_checkpoint(path, old);
   const std::vector<char> bytes = bytes_of(path);
 
   system.advance(20);
-  dem::Checkpoint next     = checkpoint_of(system, "cycle");
-  next.strings["fe state"] = std::string(1 << 20, 'x'); // larger than before
+  io::Checkpoint next = checkpoint_of(system, "cycle");
+  next.layers.group("boundary").strings["fe state"] =
+    std::string(1 << 20, 'x'); // larger than before
   {
     const FileSizeLimit limit(bytes.size() + 1000);
-    expect_error([&] { dem::write_checkpoint(path, next); }, path, "disk full");
+    expect_error([&] { io::write_checkpoint(path, next); }, path, "disk full");
   }
   EXPECT_EQ(bytes_of(path), bytes);
-  expect_same_checkpoint(dem::read_checkpoint(path), old);
+  expect_same_checkpoint(io::read_checkpoint(path), old);
   EXPECT_EQ(dir.files(), (std::vector<std::string>{"checkpoint.h5"}));
 
   // With space, the new one goes in and the old one becomes the previous.
-  dem::write_checkpoint(path, next);
-  expect_same_checkpoint(dem::read_checkpoint(path), next);
+  io::write_checkpoint(path, next);
+  expect_same_checkpoint(io::read_checkpoint(path), next);
   expect_same_checkpoint(
-    dem::read_checkpoint(dem::previous_checkpoint_path(path)), old);
+    io::read_checkpoint(io::previous_checkpoint_path(path)), old);
 }
 
 
@@ -367,19 +368,19 @@ TEST(UnwritableDirectory, MissingOrNotADirectory)
   std::ofstream(dir / "file") << "a regular file";
   const std::string bad    = dir / "file/out";
   const dem::System system = make_system();
-  expect_error([&] { cases::AtomicFile file(bad + "/x.csv"); },
+  expect_error([&] { io::AtomicFile file(bad + "/x.csv"); },
                bad + "/x.csv",
                "cannot open");
-  expect_error([&] { cases::prepare_output_directory(bad); }, bad, "cannot be");
-  expect_error([&] { dem::SnapshotSeries(bad, "particles"); },
+  expect_error([&] { io::prepare_output_directory(bad); }, bad, "cannot be");
+  expect_error([&] { io::SnapshotSeries(bad, "particles"); },
                bad,
                "does not exist");
   expect_error(
-    [&] { dem::write_checkpoint(bad + "/c.h5", checkpoint_of(system, "a")); },
+    [&] { io::write_checkpoint(bad + "/c.h5", checkpoint_of(system, "a")); },
     bad + "/c.h5",
     "cannot create");
   expect_error(
-    [&] { dem::write_history_table(bad + "/h.h5", dem::HistoryTable()); },
+    [&] { io::write_history_table(bad + "/h.h5", io::HistoryTable()); },
     bad + "/h.h5",
     "cannot create");
 }
@@ -387,22 +388,22 @@ TEST(UnwritableDirectory, MissingOrNotADirectory)
 
 TEST(UnwritableDirectory, EveryWriterFailsAndTheCheckpointStays)
 {
-  TemporaryDirectory    dir;
-  dem::System           system = make_system();
-  const std::string     path   = dir / "checkpoint.h5";
-  const dem::Checkpoint old    = checkpoint_of(system, "consolidate");
-  dem::write_checkpoint(path, old);
+  TemporaryDirectory   dir;
+  dem::System          system = make_system();
+  const std::string    path   = dir / "checkpoint.h5";
+  const io::Checkpoint old    = checkpoint_of(system, "consolidate");
+  io::write_checkpoint(path, old);
   const std::vector<char> bytes = bytes_of(path);
-  dem::SnapshotSeries     series(dir.path.string(), "particles");
+  io::SnapshotSeries      series(dir.path.string(), "particles");
   system.advance(20);
-  const dem::Checkpoint next = checkpoint_of(system, "cycle");
+  const io::Checkpoint next = checkpoint_of(system, "cycle");
 
   const std::string failures = without_write_permission(dir.path, [&] {
     std::string f;
-    f += check_error([&] { cases::AtomicFile file(dir / "a.csv"); },
+    f += check_error([&] { io::AtomicFile file(dir / "a.csv"); },
                      dir / "a.csv",
                      "Permission denied");
-    f += check_error([&] { cases::prepare_output_directory(dir.path); },
+    f += check_error([&] { io::prepare_output_directory(dir.path); },
                      dir.path.string(),
                      "not writable");
     f += check_error([&] { cases::write_snapshot(dir / "s.csv", system); },
@@ -412,16 +413,16 @@ TEST(UnwritableDirectory, EveryWriterFailsAndTheCheckpointStays)
                      series.snapshot_path(0),
                      "Permission denied");
     f += check_error(
-      [&] { dem::write_history_table(dir / "h.h5", dem::HistoryTable()); },
+      [&] { io::write_history_table(dir / "h.h5", io::HistoryTable()); },
       dir / "h.h5",
       "Permission denied");
-    f += check_error([&] { dem::write_checkpoint(path, next); },
+    f += check_error([&] { io::write_checkpoint(path, next); },
                      path,
                      "Permission denied");
     return f;
   });
   EXPECT_EQ(failures, "");
   EXPECT_EQ(bytes_of(path), bytes);
-  expect_same_checkpoint(dem::read_checkpoint(path), old);
+  expect_same_checkpoint(io::read_checkpoint(path), old);
   EXPECT_EQ(dir.files(), (std::vector<std::string>{"checkpoint.h5"}));
 }

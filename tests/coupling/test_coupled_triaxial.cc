@@ -95,20 +95,6 @@ subsection specimen
 end
 )";
 
-  /// Persistent ids of the grains whose centre is not strictly inside the
-  /// polygon of the four face walls.
-  std::vector<std::uint32_t>
-  grains_outside(const dem::System &system)
-  {
-    const std::vector<dem::Vec2> polygon =
-      coupling::inner_boundary_polygon(system.walls());
-    const dem::ParticleStore  &s = system.particles();
-    std::vector<std::uint32_t> outside;
-    for (std::size_t i = 0; i < s.size(); ++i)
-      if (!coupling::point_in_polygon(polygon, s.position(i)))
-        outside.push_back(s.id[i]);
-    return outside;
-  }
 } // namespace
 
 
@@ -122,7 +108,7 @@ TEST(CoupledTriaxial, NoGrainLeavesTheFrameOverTenCycles)
   cases::SpecimenState            state = cases::build_specimen(p);
   cases::settle_and_consolidate(state, p, "");
   ASSERT_EQ(state.boundary->name(), "elastic");
-  ASSERT_TRUE(grains_outside(state.system).empty());
+  ASSERT_TRUE(coupling::particles_outside(state.system).empty());
 
   // The check catches a centre just beyond the deformed left membrane and
   // accepts one just inside it.
@@ -140,7 +126,7 @@ TEST(CoupledTriaxial, NoGrainLeavesTheFrameOverTenCycles)
   std::uint64_t steps = 0, violations = 0;
   state.after_step = [&](const cases::SpecimenState &s) {
     ++steps;
-    if (!grains_outside(s.system).empty())
+    if (!coupling::particles_outside(s.system).empty())
       ++violations;
   };
   const cases::CyclicResult r =

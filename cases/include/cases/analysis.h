@@ -108,6 +108,29 @@ namespace cases
     double storage_modulus = 0.0;
     /// See storage_modulus (Pa).
     double loss_modulus = 0.0;
+
+    /// The field table (name, member, unit; io/fields.h): the columns of
+    /// loops.csv, in this order (n_samples and stored_energy are not
+    /// among them).
+    template <typename Self, typename Visit>
+    static void
+    for_each_field(Self &self, Visit &&visit)
+    {
+      visit("cycle", self.cycle, "");
+      visit("strain_amplitude", self.strain_amplitude, "1");
+      visit("stress_amplitude", self.stress_amplitude, "Pa");
+      visit("secant_modulus", self.secant_modulus, "Pa");
+      visit("dissipated_energy", self.dissipated_energy, "J/m3");
+      visit("damping_ratio", self.damping_ratio, "1");
+      visit("shear_strain_amplitude", self.shear_strain_amplitude, "1");
+      visit("shear_stress_amplitude", self.shear_stress_amplitude, "Pa");
+      visit("shear_strain_amplitude_assumed",
+            self.shear_strain_amplitude_assumed,
+            "1");
+      visit("shear_modulus", self.shear_modulus, "Pa");
+      visit("storage_modulus", self.storage_modulus, "Pa");
+      visit("loss_modulus", self.loss_modulus, "Pa");
+    }
   };
 
   /**
@@ -160,6 +183,26 @@ namespace cases
     double shear_modulus = 0.0;
     /// How many loops were averaged.
     unsigned int n_loops = 0;
+
+    /// The field table (name, member, unit; io/fields.h): the columns of
+    /// backbone.csv, in this order, and what a sweep's ranks exchange.
+    template <typename Self, typename Visit>
+    static void
+    for_each_field(Self &self, Visit &&visit)
+    {
+      visit("amplitude", self.amplitude, "m");
+      visit("strain_amplitude", self.strain_amplitude, "1");
+      visit("stress_amplitude", self.stress_amplitude, "Pa");
+      visit("shear_strain_amplitude", self.shear_strain_amplitude, "1");
+      visit("shear_stress_amplitude", self.shear_stress_amplitude, "Pa");
+      visit("secant_modulus", self.secant_modulus, "Pa");
+      visit("damping_ratio", self.damping_ratio, "1");
+      visit("shear_strain_amplitude_assumed",
+            self.shear_strain_amplitude_assumed,
+            "1");
+      visit("shear_modulus", self.shear_modulus, "Pa");
+      visit("n_loops", self.n_loops, "");
+    }
   };
 
   /**

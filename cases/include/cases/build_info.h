@@ -1,6 +1,8 @@
 #ifndef cases_build_info_h
 #define cases_build_info_h
 
+#include <io/json_writer.h>
+
 #include <string>
 #include <vector>
 
@@ -40,10 +42,9 @@ namespace cases
   BuildInfo
   build_info();
 
-  /// The build as a JSON object, its lines indented by @p indent (the
-  /// opening brace is not).
-  std::string
-  build_info_json(const BuildInfo &info, const std::string &indent);
+  /// The build as the object "build" of a JSON file (run.json).
+  void
+  write_build_info(io::JsonWriter &json, const BuildInfo &info);
 } // namespace cases
 
 #endif

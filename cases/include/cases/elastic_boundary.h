@@ -63,10 +63,10 @@ namespace cases
     stored_energy() const override;
 
     void
-    save(dem::Checkpoint &checkpoint) const override;
+    save(io::StateGroup &group) const override;
 
     void
-    restore(const dem::Checkpoint &checkpoint) override;
+    restore(const io::StateGroup &group) override;
 
     std::vector<std::pair<std::string, double>>
     timings() const override
@@ -95,11 +95,24 @@ namespace cases
     }
 
     /// The undeformed frame's inner width and height (the FE reference
-    /// configuration), as a checkpoint stores them.
+    /// configuration), as save() stores them in the boundary's group.
     static std::array<double, 2>
-    saved_frame_size(const dem::Checkpoint &checkpoint);
+    saved_frame_size(const io::StateGroup &group);
 
   private:
+    /// What a checkpoint keeps of the boundary besides the coupler (its own
+    /// group, "coupler"), by name (io/fields.h).
+    template <typename Self, typename Visit>
+    static void
+    for_each_field(Self &self, Visit &&visit)
+    {
+      visit("frame_width", self.frame_width, "m");
+      visit("frame_height", self.frame_height, "m");
+      visit("applied_pressure", self.applied_pressure, "Pa");
+      visit("cyclic_started", self.cyclic_started, "");
+      visit("cyclic_start", self.cyclic_start, "m");
+    }
+
     std::unique_ptr<coupling::FrameCoupler> coupler;
     /// L and h of the undeformed frame.
     double frame_width = 0, frame_height = 0;

@@ -41,6 +41,10 @@ namespace cases
   run_plot(const std::string              &script,
            const std::vector<std::string> &arguments);
 
+  /// The value with the given number of significant digits, for messages.
+  std::string
+  short_number(double value, int digits = 4);
+
   /// Whether plots are made (false if DEMFEM_NO_PLOTS is set, e.g. in tests).
   bool
   plots_enabled();

@@ -1,10 +1,11 @@
 #ifndef cases_specimen_boundary_h
 #define cases_specimen_boundary_h
 
-#include <dem/hdf5_io.h>
 #include <dem/servo.h>
 #include <dem/system.h>
 #include <dem/wall.h>
+
+#include <io/state_group.h>
 
 #include <functional>
 #include <limits>
@@ -26,6 +27,13 @@ namespace cases
   /// `settle`, `consolidate` or `cyclic` (the history.csv column).
   const char *
   phase_name(Phase phase);
+
+  /// The text of a phase in tables (io/fields.h: write_csv_row).
+  inline const char *
+  field_text(const Phase phase)
+  {
+    return phase_name(phase);
+  }
 
   /// What the boundary must do during the coming step.
   struct LoadTargets
@@ -114,13 +122,13 @@ namespace cases
       return 0;
     }
 
-    /// Stores the boundary's own state in a checkpoint ...
+    /// Saves the boundary's own state into its group of a checkpoint ...
     virtual void
-    save(dem::Checkpoint &checkpoint) const = 0;
+    save(io::StateGroup &group) const = 0;
 
     /// ... and takes it back (the walls themselves are in the DEM state).
     virtual void
-    restore(const dem::Checkpoint &checkpoint) = 0;
+    restore(const io::StateGroup &group) = 0;
 
     /// Wall-clock seconds the boundary spent in its own work since it was
     /// made or copied, by part (run.json: boundary_seconds); none for rigid
@@ -203,10 +211,10 @@ namespace cases
     power(const dem::System &system) const override;
 
     void
-    save(dem::Checkpoint &checkpoint) const override;
+    save(io::StateGroup &group) const override;
 
     void
-    restore(const dem::Checkpoint &checkpoint) override;
+    restore(const io::StateGroup &group) override;
 
     /// The servos of the top, left and right walls (checkpoints).
     std::vector<dem::WallServo> &

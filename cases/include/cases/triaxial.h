@@ -53,13 +53,39 @@ namespace cases
     double unbalanced_force_ratio = 0;
     double width                  = 0;
     double height                 = 0;
-  };
 
-  /// The header of history.csv: it starts with the interface columns
-  /// `time,phase,top_displacement,axial_strain,axial_stress,lateral_strain,
-  /// volumetric_strain,confining_stress`.
-  std::string
-  history_header();
+    /// The field table (name, member, unit; io/fields.h): the columns of
+    /// history.csv and history.h5 and the history of a checkpoint, in this
+    /// order. The first eight, time … confining_stress, are the interface
+    /// that users' scripts read: new columns go at the end.
+    template <typename Self, typename Visit>
+    static void
+    for_each_field(Self &self, Visit &&visit)
+    {
+      visit("time", self.time, "s");
+      visit("phase", self.phase, "");
+      visit("top_displacement", self.top_displacement, "m");
+      visit("axial_strain", self.axial_strain, "1");
+      visit("axial_stress", self.axial_stress, "Pa");
+      visit("lateral_strain", self.lateral_strain, "1");
+      visit("volumetric_strain", self.volumetric_strain, "1");
+      visit("confining_stress", self.confining_stress, "Pa");
+      visit("deviator_stress", self.deviator_stress, "Pa");
+      visit("top_axial_stress", self.top_axial_stress, "Pa");
+      visit("bottom_grain_stress", self.bottom_grain_stress, "Pa");
+      visit("shear_strain", self.shear_strain, "1");
+      visit("shear_stress", self.shear_stress, "Pa");
+      visit("love_mean_stress", self.love_mean_stress, "Pa");
+      visit("love_deviator_stress", self.love_deviator_stress, "Pa");
+      visit("kinetic_energy", self.kinetic_energy, "J/m");
+      visit("elastic_energy", self.elastic_energy, "J/m");
+      visit("boundary_energy", self.boundary_energy, "J/m");
+      visit("dissipated_work", self.dissipated_work, "J/m");
+      visit("unbalanced_force_ratio", self.unbalanced_force_ratio, "1");
+      visit("width", self.width, "m");
+      visit("height", self.height, "m");
+    }
+  };
 
   void
   write_history(const std::string &path, const std::vector<HistoryRow> &rows);
@@ -94,6 +120,23 @@ namespace cases
     /// The phase is finished (consolidation reached equilibrium, the
     /// cycles are done).
     bool done = false;
+
+    /// The field table (name, member, unit; io/fields.h).
+    template <typename Self, typename Visit>
+    static void
+    for_each_field(Self &self, Visit &&visit)
+    {
+      visit("phase", self.phase, "");
+      visit("cycling", self.cycling, "");
+      visit("taken_over", self.taken_over, "");
+      visit("frame_fitted", self.frame_fitted, "");
+      visit("peak_taken", self.peak_taken, "");
+      visit("phase_start", self.phase_start, "s");
+      visit("next_sample", self.next_sample, "s");
+      visit("amplitude", self.amplitude, "m");
+      visit("snapshots", self.snapshots, "");
+      visit("done", self.done, "");
+    }
   };
 
   struct SpecimenState
@@ -118,6 +161,22 @@ namespace cases
     double initial_energy = 0;
     /// Consolidation end (the start of the cyclic phase).
     double consolidation_time = 0;
+
+    /// What a checkpoint keeps of the run besides the DEM state and the
+    /// boundary (io/fields.h).
+    template <typename Self, typename Visit>
+    static void
+    for_each_field(Self &self, Visit &&visit)
+    {
+      visit("cursor", self.cursor, "");
+      visit("history", self.history, "");
+      visit("reference_width", self.reference_width, "m");
+      visit("reference_height", self.reference_height, "m");
+      visit("reference_top", self.reference_top, "m");
+      visit("input_work", self.input_work, "J/m");
+      visit("initial_energy", self.initial_energy, "J/m");
+      visit("consolidation_time", self.consolidation_time, "s");
+    }
   };
 
   /// The specimen and its boundary as the parameters describe them.

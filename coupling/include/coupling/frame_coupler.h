@@ -6,6 +6,7 @@
 #include <dem/wall.h>
 #include <fem/elastic_frame.h>
 
+#include <io/state_group.h>
 #include <mpi.h>
 
 #include <array>
@@ -43,7 +44,7 @@ namespace coupling
   {
     /// m: DEM sub-steps per FE window, Δt_FE = m Δt_DEM (m ≥ 1). 4 is
     /// stable on the cases tried; 8 and 16 were not on some (windows of
-    /// 16 µs and more; cases/README.md, tests/bench/README.md).
+    /// 16 µs and more; cases/README.md, tests/bench/notes/sub-stepping.md).
     unsigned int sub_steps = 4;
     /// Index of the bottom face's wall in the dem::System's wall list; the
     /// four faces are consecutive walls in frame_faces order.
@@ -154,11 +155,33 @@ namespace coupling
     /// particle positions at the start of the last window and the filtered
     /// velocities (both by persistent id; empty before the first window).
     std::vector<dem::Vec2> window_start_particles, filtered_velocity;
+
+    /// The field table (name, member, unit; io/fields.h): what a
+    /// checkpoint keeps of the coupler.
+    template <typename Self, typename Visit>
+    static void
+    for_each_field(Self &self, Visit &&visit)
+    {
+      visit("frame", self.frame, "");
+      visit("window_start", self.window_start, "m");
+      visit("window_end", self.window_end, "m");
+      visit("pending_loads", self.pending_loads, "N/m");
+      visit("sub_step", self.sub_step, "");
+      visit("sub_steps", self.sub_steps, "");
+      visit("next_sub_steps", self.next_sub_steps, "");
+      visit("n_windows", self.n_windows, "");
+      visit("dem_time_step", self.dem_time_step, "s");
+      visit("boundary_work", self.boundary_work, "J/m");
+      visit("face_work", self.face_work, "J/m");
+      visit("vertex_forces", self.vertex_forces, "N/m");
+      visit("window_start_particles", self.window_start_particles, "m");
+      visit("filtered_velocity", self.filtered_velocity, "m/s");
+    }
   };
 
   /**
-   * The elastic frame (fem::ElasticFrame, doc/design.md §2.7) as the boundary of
-   * a dem::System, coupled by the staggered scheme with FE sub-cycling of
+   * The elastic frame (fem::ElasticFrame, doc/design.md §2.7) as the boundary
+   * of a dem::System, coupled by the staggered scheme with FE sub-cycling of
    * doc/design.md §2.8.
    *
    * The four inner faces are four dem::Wall polylines through the faces'
@@ -348,6 +371,16 @@ namespace coupling
     void
     set_state(const CouplerState &state);
 
+    /// The state into a checkpoint's group, by the field table of
+    /// CouplerState (the FE body inside it, in its own group).
+    void
+    save(io::StateGroup &group) const;
+
+    /// The state from a group save() wrote; dem::Error naming `where` and
+    /// the missing or malformed field otherwise.
+    void
+    load(const io::StateGroup &group, const std::string &where);
+
     /// @}
 
   private:
@@ -366,6 +399,11 @@ namespace coupling
   std::vector<dem::Vec2>
   inner_boundary_polygon(const std::vector<dem::Wall> &walls,
                          std::uint32_t                 first_wall = 0);
+
+  /// Persistent ids, in increasing order, of the particles whose centre is
+  /// not strictly inside inner_boundary_polygon(walls, @p first_wall).
+  std::vector<std::uint32_t>
+  particles_outside(const dem::System &system, std::uint32_t first_wall = 0);
 } // namespace coupling
 
 #endif

@@ -53,29 +53,34 @@ namespace dem
       return normal;
     }
 
-    /// State for checkpoints.
-    std::vector<double>
-    samples() const
+    /// What a checkpoint keeps of a servo: the force samples of its window,
+    /// the slot of the next one and how many are filled.
+    struct State
     {
-      return history;
+      std::vector<double> samples;
+      std::size_t         next_sample    = 0;
+      std::size_t         filled_samples = 0;
+
+      /// The field table (name, member, unit; io/fields.h).
+      template <typename Self, typename Visit>
+      static void
+      for_each_field(Self &self, Visit &&visit)
+      {
+        visit("samples", self.samples, "N/m");
+        visit("next_sample", self.next_sample, "");
+        visit("filled_samples", self.filled_samples, "");
+      }
+    };
+
+    State
+    state() const
+    {
+      return {history, next, filled};
     }
 
-    std::size_t
-    next_sample() const
-    {
-      return next;
-    }
-
-    std::size_t
-    filled_samples() const
-    {
-      return filled;
-    }
-
+    /// A state of a servo with the same window; dem::Error otherwise.
     void
-    restore(const std::vector<double> &samples,
-            std::size_t                next_sample,
-            std::size_t                filled_samples);
+    set_state(const State &state);
 
   private:
     Vec2                normal{0, 1};

@@ -286,8 +286,8 @@ namespace dem
     }
 
     /// Of those, the pairs that took the full common-normal solve in the
-    /// last force evaluation (doc/design.md §2.2): new contacts and cold starts;
-    /// the others were apart or tracked from their last normal.
+    /// last force evaluation (doc/design.md §2.2): new contacts and cold
+    /// starts; the others were apart or tracked from their last normal.
     std::size_t
     n_full_geometry_solves() const
     {
@@ -329,17 +329,60 @@ namespace dem
     }
 
   private:
-    using ForceFunction  = void (System::*)(double);
-    using EnergyFunction = double (System::*)() const;
-    using NormalFunction = NormalResponse (*)(double,
+    using ForceFunction     = void (System::*)(double);
+    using WallForceFunction = double (System::*)(double);
+    using EnergyFunction    = double (System::*)() const;
+    using NormalFunction    = NormalResponse (*)(double,
                                               double,
                                               double,
                                               const PairProperties &);
-    using CheckFunction  = const char *(*)(const PairProperties &, bool);
+    using CheckFunction     = const char *(*)(const PairProperties &, bool);
 
+    // --- Construction, laws, step, diagnostics (system.cc)
+
+    /// Binds the laws of params.contact: the function pointers below.
+    void
+    select_laws();
+
+    void
+    compute_time_step_limits();
+
+    void
+    check_overlaps() const;
+
+    [[noreturn]] void
+    fail_step(const std::string &what, std::size_t particle) const;
+
+    [[noreturn]] void
+    fail_too_deep(std::size_t pair, bool wall) const;
+
+    // --- Neighbour list (neighbor_list.cc)
+
+    void
+    rebuild_neighbors();
+
+    void
+    build_pair_index();
+
+    void
+    sort_spatially(const std::vector<std::uint32_t> &cell_of_particle,
+                   std::size_t                       n_cells);
+
+    bool
+    needs_rebuild() const;
+
+    // --- Particle-pair forces (pair_forces.cc)
+
+    /// All contact forces: the particle pairs, their gather per particle,
+    /// then the particle–wall contacts (wall_force_function).
     template <typename Normal, typename Damping, typename Tangential>
     void
     compute_forces(double dt_spring);
+
+    /// compute_forces for the laws that `contact` names (every registered
+    /// combination is instantiated in pair_forces.cc).
+    static ForceFunction
+    force_function_of(const ContactParameters &contact);
 
     /// The arrays the pair loops read and write, as plain pointers.
     struct PairArrays;
@@ -379,35 +422,6 @@ namespace dem
     double
     shape_pair_loop(double dt_spring);
 
-    template <typename Normal, typename Damping, typename Tangential>
-    double
-    elastic_energy() const;
-
-    void
-    select_laws();
-
-    void
-    compute_time_step_limits();
-
-    void
-    rebuild_neighbors();
-
-    void
-    build_pair_index();
-
-    void
-    sort_spatially(const std::vector<std::uint32_t> &cell_of_particle,
-                   std::size_t                       n_cells);
-
-    bool
-    needs_rebuild() const;
-
-    void
-    check_overlaps() const;
-
-    [[noreturn]] void
-    fail_step(const std::string &what, std::size_t particle) const;
-
     /// Geometry of candidate pair p, warm-started from `normal` (the last
     /// normal from i to j, zero for none), which it updates; false if not in
     /// touch or if the pair is too deep (then `too_deep` is set).
@@ -420,6 +434,19 @@ namespace dem
     /// The same without changing the stored warm start (for diagnostics).
     bool
     pair_geometry(std::size_t p, ContactGeometry &g) const;
+
+    // --- Particle–wall contacts (wall_contacts.cc)
+
+    /// The particle–wall contacts: the laws per candidate, then the sums on
+    /// particles and walls in candidate order. Returns the largest overlap
+    /// over the semi-minor axis.
+    template <typename Normal, typename Damping, typename Tangential>
+    double
+    wall_contact_forces(double dt_spring);
+
+    /// wall_contact_forces for the laws that `contact` names.
+    static WallForceFunction
+    wall_force_function_of(const ContactParameters &contact);
 
     /**
      * Geometry of a particle against one segment of a wall with the
@@ -445,8 +472,15 @@ namespace dem
                   double          &t,
                   double          &share) const;
 
-    [[noreturn]] void
-    fail_too_deep(std::size_t pair, bool wall) const;
+    // --- Energies (system_state.cc)
+
+    template <typename Normal, typename Damping, typename Tangential>
+    double
+    elastic_energy() const;
+
+    /// elastic_energy for the laws that `contact` names.
+    static EnergyFunction
+    energy_function_of(const ContactParameters &contact);
 
     const PairProperties &
     pair_properties(const std::size_t i, const std::size_t j) const
@@ -475,10 +509,11 @@ namespace dem
     std::uint64_t         step_count_      = 0;
     std::uint64_t         n_rebuilds_      = 0;
 
-    ForceFunction  force_function  = nullptr;
-    EnergyFunction energy_function = nullptr;
-    NormalFunction normal_function = nullptr;
-    CheckFunction  check_function  = nullptr;
+    ForceFunction     force_function      = nullptr;
+    WallForceFunction wall_force_function = nullptr;
+    EnergyFunction    energy_function     = nullptr;
+    NormalFunction    normal_function     = nullptr;
+    CheckFunction     check_function      = nullptr;
 
     /// Per pair of particle materials, row-major.
     std::vector<PairProperties> pair_table;
@@ -505,6 +540,8 @@ namespace dem
     // is the second member: j_pairs[j_pair_start[k] ...].
     std::vector<std::uint32_t> pair_start, shape_pair_start, j_pair_start,
       j_pairs;
+    // The ellipses' store indices (their axes follow θ in every step).
+    std::vector<std::uint32_t> ellipse_index;
 
     // Candidate particle–segment pairs.
     std::vector<std::uint32_t> wall_pair_particle, wall_pair_wall,

@@ -28,6 +28,24 @@ namespace fem
     double              point_load_work = 0.;
     /// Δt of the last step (step means of LoadTiming::step_mean).
     double time_step = 0.;
+
+    /// The field table (name, member, unit): a checkpoint saves the body by
+    /// it (io/fields.h).
+    template <typename Self, typename Visit>
+    static void
+    for_each_field(Self &self, Visit &&visit)
+    {
+      visit("time", self.time, "s");
+      visit("displacement", self.displacement, "m");
+      visit("velocity", self.velocity, "m/s");
+      visit("acceleration", self.acceleration, "m/s2");
+      visit("load", self.load, "N/m");
+      visit("point_load", self.point_load, "N/m");
+      visit("dirichlet_offset", self.dirichlet_offset, "m");
+      visit("external_work", self.external_work, "J/m");
+      visit("point_load_work", self.point_load_work, "J/m");
+      visit("time_step", self.time_step, "s");
+    }
   };
 } // namespace fem
 

@@ -22,7 +22,8 @@ namespace fem
 {
   /**
    * The support points of the boundary faces with one boundary id, in order
-   * along a coordinate axis (doc/design.md §2.7: the faces DEM sees as segments).
+   * along a coordinate axis (doc/design.md §2.7: the faces DEM sees as
+   * segments).
    *
    * Face element e carries the points e·p, …, e·p + p (p = degree; elements
    * share their end points). Segment k joins points k and k+1 and lies on

@@ -122,6 +122,13 @@ namespace fem
                   const unsigned int   segment,
                   const double         t);
 
+  /// The face shape function N_a(ξ): the Lagrange polynomial a over the
+  /// nodes ξ_0..ξ_p (FramePolyline::element_coordinates).
+  double
+  face_shape_function(const std::vector<double> &nodes,
+                      unsigned int               a,
+                      double                     xi);
+
   /// A force (N/m) and its moment about the origin (N·m/m).
   struct FrameLoadResultant
   {
@@ -138,6 +145,18 @@ namespace fem
     double     top_displacement = 0.;
     double     top_pressure     = 0.;
     double     cell_pressure    = 0.;
+
+    /// The field table (name, member, unit; io/fields.h).
+    template <typename Self, typename Visit>
+    static void
+    for_each_field(Self &self, Visit &&visit)
+    {
+      visit("body", self.body, "");
+      visit("top_control", self.top_control, "");
+      visit("top_displacement", self.top_displacement, "m");
+      visit("top_pressure", self.top_pressure, "Pa");
+      visit("cell_pressure", self.cell_pressure, "Pa");
+    }
   };
 
   /**

@@ -6,8 +6,8 @@
 namespace fem
 {
   /**
-   * An isotropic linear elastic material (doc/design.md §2.7). In 2D the body is
-   * in plane strain: ε_zz = 0, σ_zz = λ (ε_xx + ε_yy).
+   * An isotropic linear elastic material (doc/design.md §2.7). In 2D the body
+   * is in plane strain: ε_zz = 0, σ_zz = λ (ε_xx + ε_yy).
    */
   struct ElasticMaterial
   {
@@ -50,7 +50,8 @@ namespace fem
 
   /**
    * How a point at fraction t of segment k of a boundary polyline is tied
-   * to the polyline's nodes (point loads and point springs, doc/design.md §2.8).
+   * to the polyline's nodes (point loads and point springs, doc/design.md
+   * §2.8).
    */
   enum class PointInterpolation
   {

@@ -8,11 +8,11 @@
 namespace dem
 {
   /**
-   * Tangential spring with history, dashpot and Coulomb cap (doc/design.md §2.4,
-   * Cundall & Strack): ξ += v_t Δt, F_t = −k_t ξ − η_t v_t with
-   * k_t = α K and η_t = 2 ζ sqrt(k_t m*) = sqrt(α) C_N; if |F_t| > μ F_N the
-   * force is capped and ξ reset so that the spring alone gives the capped
-   * force less the dashpot, ξ = −(F_t + η_t v_t)/k_t.
+   * Tangential spring with history, dashpot and Coulomb cap (doc/design.md
+   * §2.4, Cundall & Strack): ξ += v_t Δt, F_t = −k_t ξ − η_t v_t with k_t = α K
+   * and η_t = 2 ζ sqrt(k_t m*) = sqrt(α) C_N; if |F_t| > μ F_N the force is
+   * capped and ξ reset so that the spring alone gives the capped force less the
+   * dashpot, ξ = −(F_t + η_t v_t)/k_t.
    */
   struct LinearCoulombTangential
   {

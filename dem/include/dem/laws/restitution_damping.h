@@ -8,8 +8,8 @@
 namespace dem
 {
   /**
-   * Viscous normal damping from the restitution coefficient (doc/design.md §2.3):
-   * F_C = −C_N v_n with C_N = 2 ζ sqrt(K m*), K the current tangent
+   * Viscous normal damping from the restitution coefficient (doc/design.md
+   * §2.3): F_C = −C_N v_n with C_N = 2 ζ sqrt(K m*), K the current tangent
    * stiffness and ζ = −ln e / sqrt(π² + ln² e).
    */
   struct RestitutionDamping

@@ -3,12 +3,14 @@
 // series, and time histories.
 
 #include <dem/exceptions.h>
-#include <dem/hdf5_io.h>
 #include <dem/system.h>
 
 #include <gtest/gtest.h>
 
-#include "dem_test_helpers.h"
+#include "../dem/dem_test_helpers.h"
+#include <io/checkpoint.h>
+#include <io/history_table.h>
+#include <io/snapshot_series.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -203,7 +205,7 @@ namespace
   {
     try
       {
-        dem::read_checkpoint(path);
+        io::read_checkpoint(path);
       }
     catch (const dem::Error &e)
       {
@@ -212,15 +214,17 @@ namespace
     return "";
   }
 
-  dem::Checkpoint
+  io::Checkpoint
   checkpoint_of(const dem::System &system)
   {
-    dem::Checkpoint c;
-    c.state                     = system.save_state();
-    c.strings["phase"]          = "consolidate";
-    c.strings["parameter file"] = "subsection a\n  set b = 1\nend\n";
-    c.reals["servo history"]    = {1.5, -2.25, 1e-300};
-    c.integers["rng"]           = {42, 7};
+    io::Checkpoint c;
+    c.state                       = system.save_state();
+    io::StateGroup &run           = c.layers.group("run");
+    run.strings["phase"]          = "consolidate";
+    run.strings["parameter file"] = "subsection a\n  set b = 1\nend\n";
+    io::StateGroup &servo         = c.layers.group("boundary").group("servo");
+    servo.reals["servo history"]  = {1.5, -2.25, 1e-300};
+    servo.integers["rng"]         = {42, 7};
     return c;
   }
 } // namespace
@@ -234,7 +238,7 @@ TEST(Checkpoint, RoundTripKeepsEveryFieldBitForBit)
   ASSERT_GT(system.n_contacts(), 10u) << "the test needs contacts";
 
   TemporaryDirectory dir;
-  dem::Checkpoint    c = checkpoint_of(system);
+  io::Checkpoint     c = checkpoint_of(system);
   // Values that a text format would lose.
   const double nan_payload = [] {
     std::uint64_t bits = 0x7ff8000000c0ffeeull;
@@ -242,30 +246,38 @@ TEST(Checkpoint, RoundTripKeepsEveryFieldBitForBit)
     std::memcpy(&value, &bits, sizeof(value));
     return value;
   }();
-  c.reals["special"]  = {-0.0,
+  io::StateGroup &g   = c.layers.group("values");
+  g.reals["special"]  = {-0.0,
                          std::numeric_limits<double>::infinity(),
                          -std::numeric_limits<double>::infinity(),
                          nan_payload,
                          std::numeric_limits<double>::denorm_min(),
                          std::numeric_limits<double>::max(),
                          0.1};
-  c.reals["empty"]    = {};
-  c.integers["large"] = {std::numeric_limits<std::uint64_t>::max(), 0};
-  c.strings["binary"] = std::string("a\0b\xff\x01", 5);
-  c.strings["empty"]  = "";
-  c.strings["name with spaces, ü"] = "x";
+  g.reals["empty"]    = {};
+  g.integers["large"] = {std::numeric_limits<std::uint64_t>::max(), 0};
+  g.strings["binary"] = std::string("a\0b\xff\x01", 5);
+  g.strings["empty text"] = "";
+  g.strings["name with spaces, ü"] = "x";
+  g.group("empty group");
 
   const std::string path = dir / "state.h5";
-  dem::write_checkpoint(path, c);
-  const dem::Checkpoint r = dem::read_checkpoint(path);
+  io::write_checkpoint(path, c);
+  const io::Checkpoint r = io::read_checkpoint(path);
   expect_same_state(c.state, r.state);
-  ASSERT_EQ(r.reals.size(), c.reals.size());
-  for (const auto &[name, values] : c.reals)
-    EXPECT_TRUE(same_bits(values, r.reals.at(name))) << name;
-  EXPECT_EQ(r.integers, c.integers);
-  EXPECT_EQ(r.strings, c.strings);
+  // The groups and their datasets by name; the doubles bit for bit (NaN's
+  // payload included, which == would not compare).
+  const io::StateGroup &rg = r.layers.group("values", "test");
+  ASSERT_EQ(rg.reals.size(), g.reals.size());
+  for (const auto &[name, values] : g.reals)
+    EXPECT_TRUE(same_bits(values, rg.reals.at(name))) << name;
+  EXPECT_EQ(rg.integers, g.integers);
+  EXPECT_EQ(rg.strings, g.strings);
+  EXPECT_EQ(rg.groups.size(), 1u);
+  EXPECT_TRUE(r.layers.group("run", "test") == c.layers.group("run"));
+  EXPECT_TRUE(r.layers.group("boundary", "test") == c.layers.group("boundary"));
   EXPECT_FALSE(fs::exists(path + ".part"));
-  EXPECT_FALSE(fs::exists(dem::previous_checkpoint_path(path)));
+  EXPECT_FALSE(fs::exists(io::previous_checkpoint_path(path)));
 }
 
 
@@ -278,14 +290,15 @@ TEST(Checkpoint, RestartContinuesBitwiseIdentically)
 
   TemporaryDirectory dir;
   const std::string  path = dir / "restart.h5";
-  dem::write_checkpoint(path, checkpoint_of(original));
+  io::write_checkpoint(path, checkpoint_of(original));
 
   // A new run: the same inputs, then the state from the file.
-  dem::System           restarted = scene.make();
-  const dem::Checkpoint c         = dem::read_checkpoint(path);
-  dem::check_state_fits(restarted, c.state, path);
+  dem::System          restarted = scene.make();
+  const io::Checkpoint c         = io::read_checkpoint(path);
+  io::check_state_fits(restarted, c.state, path);
   restarted.restore_state(c.state);
-  EXPECT_EQ(c.strings.at("phase"), "consolidate");
+  EXPECT_EQ(c.layers.group("run", "test").string("phase", "test"),
+            "consolidate");
 
   original.advance(2000);
   restarted.advance(2000);
@@ -303,16 +316,19 @@ TEST(Checkpoint, KeepsThePreviousOne)
   TemporaryDirectory dir;
   const std::string  path = dir / "run.h5";
 
-  dem::Checkpoint first = checkpoint_of(system);
-  dem::write_checkpoint(path, first);
+  io::Checkpoint first = checkpoint_of(system);
+  io::write_checkpoint(path, first);
   system.advance(200);
-  dem::Checkpoint second  = checkpoint_of(system);
-  second.strings["phase"] = "cycle";
-  dem::write_checkpoint(path, second);
+  io::Checkpoint second                       = checkpoint_of(system);
+  second.layers.group("run").strings["phase"] = "cycle";
+  io::write_checkpoint(path, second);
 
-  EXPECT_EQ(dem::read_checkpoint(path).strings.at("phase"), "cycle");
-  const std::string previous = dem::previous_checkpoint_path(path);
-  EXPECT_EQ(dem::read_checkpoint(previous).state.step_count, 0u);
+  EXPECT_EQ(io::read_checkpoint(path)
+              .layers.group("run", "test")
+              .string("phase", "test"),
+            "cycle");
+  const std::string previous = io::previous_checkpoint_path(path);
+  EXPECT_EQ(io::read_checkpoint(previous).state.step_count, 0u);
 
   // A damaged latest checkpoint: the previous one is read instead, and a
   // write over the damaged file keeps the good previous one.
@@ -320,18 +336,18 @@ TEST(Checkpoint, KeepsThePreviousOne)
   bytes.resize(bytes.size() / 2);
   put_bytes(path, bytes);
   std::string used;
-  EXPECT_EQ(dem::read_latest_checkpoint(path, &used).state.step_count, 0u);
+  EXPECT_EQ(io::read_latest_checkpoint(path, &used).state.step_count, 0u);
   EXPECT_EQ(used, previous);
-  dem::write_checkpoint(path, second);
-  EXPECT_EQ(dem::read_checkpoint(previous).state.step_count, 0u);
-  EXPECT_EQ(dem::read_latest_checkpoint(path, &used).state.step_count, 200u);
+  io::write_checkpoint(path, second);
+  EXPECT_EQ(io::read_checkpoint(previous).state.step_count, 0u);
+  EXPECT_EQ(io::read_latest_checkpoint(path, &used).state.step_count, 200u);
   EXPECT_EQ(used, path);
 
   fs::remove(path);
   fs::remove(previous);
   try
     {
-      dem::read_latest_checkpoint(path);
+      io::read_latest_checkpoint(path);
       FAIL() << "no checkpoint, no error";
     }
   catch (const dem::Error &e)
@@ -348,7 +364,7 @@ TEST(Checkpoint, TruncatedFilesAreRefused)
   dem::System        system = scene.make();
   TemporaryDirectory dir;
   const std::string  good = dir / "good.h5";
-  dem::write_checkpoint(good, checkpoint_of(system));
+  io::write_checkpoint(good, checkpoint_of(system));
   const std::vector<char> bytes = bytes_of(good);
   ASSERT_GT(bytes.size(), 4096u);
 
@@ -379,7 +395,7 @@ TEST(Checkpoint, CorruptFilesAreRefused)
   dem::System        system = scene.make();
   TemporaryDirectory dir;
   const std::string  good = dir / "good.h5";
-  dem::write_checkpoint(good, checkpoint_of(system));
+  io::write_checkpoint(good, checkpoint_of(system));
   const std::vector<char> bytes = bytes_of(good);
 
   const std::string                          bad = dir / "bad.h5";
@@ -424,15 +440,15 @@ TEST(Checkpoint, ForeignFilesAreRefused)
   EXPECT_NE(read_error(empty).find("empty"), std::string::npos);
 
   // HDF5 files of another kind.
-  dem::SnapshotSeries series(dir.path.string(), "snap");
+  io::SnapshotSeries series(dir.path.string(), "snap");
   series.write(system);
   const std::string snapshot = series.snapshot_path(0);
   EXPECT_NE(read_error(snapshot).find("an HDF5 file without the checkpoint"),
             std::string::npos)
     << read_error(snapshot);
-  dem::HistoryTable table;
+  io::HistoryTable table;
   table.add_column("time", {0, 1});
-  dem::write_history_table(dir / "history.h5", table);
+  io::write_history_table(dir / "history.h5", table);
   EXPECT_NE(read_error(dir / "history.h5").find("not a demfem checkpoint"),
             std::string::npos);
 
@@ -441,7 +457,7 @@ TEST(Checkpoint, ForeignFilesAreRefused)
   EXPECT_NE(read_error(dir.path.string()).find("not a regular file"),
             std::string::npos);
 
-  dem::write_checkpoint(dir / "good.h5", checkpoint_of(system));
+  io::write_checkpoint(dir / "good.h5", checkpoint_of(system));
   // A good header and checksum around content that is not a checkpoint:
   // another kind of HDF5 file, or no HDF5 at all.
   auto wrapped = [&](const std::vector<char> &body) {
@@ -451,7 +467,7 @@ TEST(Checkpoint, ForeignFilesAreRefused)
     char header[512] = {};
     std::snprintf(header,
                   sizeof(header),
-                  "demfem checkpoint 1\nbytes %zu\nfnv1a64 %016llx\n",
+                  "demfem checkpoint 2\nbytes %zu\nfnv1a64 %016llx\n",
                   body.size() + 512,
                   static_cast<unsigned long long>(hash));
     std::vector<char> file(header, header + 512);
@@ -490,16 +506,29 @@ TEST(Checkpoint, BadNamesAndStatesAreRefusedBeforeWriting)
   const std::string  path   = dir / "c.h5";
   for (const std::string name : {"", ".", "a/b"})
     {
-      dem::Checkpoint c = checkpoint_of(system);
-      c.reals[name]     = {1};
-      EXPECT_THROW(dem::write_checkpoint(path, c), dem::Error) << name;
+      io::Checkpoint c                  = checkpoint_of(system);
+      c.layers.group("run").reals[name] = {1};
+      EXPECT_THROW(io::write_checkpoint(path, c), dem::Error) << name;
+      io::Checkpoint d = checkpoint_of(system);
+      d.layers.group("run").group(name);
+      EXPECT_THROW(io::write_checkpoint(path, d), dem::Error) << name;
     }
-  dem::Checkpoint c = checkpoint_of(system);
+  {
+    // A name twice in one group (a dataset and a group), and the DEM
+    // state's name at the root.
+    io::Checkpoint c                     = checkpoint_of(system);
+    c.layers.group("run").reals["phase"] = {1};
+    EXPECT_THROW(io::write_checkpoint(path, c), dem::Error);
+    io::Checkpoint d = checkpoint_of(system);
+    d.layers.group("dem");
+    EXPECT_THROW(io::write_checkpoint(path, d), dem::Error);
+  }
+  io::Checkpoint c = checkpoint_of(system);
   c.state.pair_i.push_back(0); // pair arrays of unequal length
-  EXPECT_THROW(dem::write_checkpoint(path, c), dem::Error);
+  EXPECT_THROW(io::write_checkpoint(path, c), dem::Error);
   c                       = checkpoint_of(system);
   c.state.particles.id[0] = 1000;
-  EXPECT_THROW(dem::write_checkpoint(path, c), dem::Error);
+  EXPECT_THROW(io::write_checkpoint(path, c), dem::Error);
   EXPECT_FALSE(fs::exists(path));
   EXPECT_FALSE(fs::exists(path + ".part"));
 }
@@ -510,7 +539,7 @@ TEST(Checkpoint, StateMustFitTheScene)
   const Scene            scene;
   dem::System            system = scene.make();
   const dem::SystemState state  = system.save_state();
-  EXPECT_NO_THROW(dem::check_state_fits(system, state, "here"));
+  EXPECT_NO_THROW(io::check_state_fits(system, state, "here"));
 
   Scene fewer;
   fewer.particles = dem::ParticleStore();
@@ -518,7 +547,7 @@ TEST(Checkpoint, StateMustFitTheScene)
   dem::System other = fewer.make();
   try
     {
-      dem::check_state_fits(other, state, "file.h5");
+      io::check_state_fits(other, state, "file.h5");
       FAIL();
     }
   catch (const dem::Error &e)
@@ -532,11 +561,11 @@ TEST(Checkpoint, StateMustFitTheScene)
 
   Scene no_walls = scene;
   no_walls.walls.pop_back();
-  EXPECT_THROW(dem::check_state_fits(no_walls.make(), state, "x"), dem::Error);
+  EXPECT_THROW(io::check_state_fits(no_walls.make(), state, "x"), dem::Error);
 
   dem::SystemState bad_material      = state;
   bad_material.particles.material[3] = 7;
-  EXPECT_THROW(dem::check_state_fits(system, bad_material, "x"), dem::Error);
+  EXPECT_THROW(io::check_state_fits(system, bad_material, "x"), dem::Error);
 }
 
 
@@ -545,7 +574,7 @@ TEST(Snapshots, FilesAndXdmfSeries)
   const Scene         scene;
   dem::System         system = scene.make();
   TemporaryDirectory  dir;
-  dem::SnapshotSeries series(dir.path.string(), "particles", 24);
+  io::SnapshotSeries  series(dir.path.string(), "particles", 24);
   std::vector<double> times;
   for (int k = 0; k < 3; ++k)
     {
@@ -557,17 +586,17 @@ TEST(Snapshots, FilesAndXdmfSeries)
   const std::size_t n = system.particles().size();
 
   // The outline of every particle lies on its boundary, in id order.
-  const std::string    file = series.snapshot_path(2);
-  const dem::Hdf5Array centres =
-    dem::read_hdf5_array(file, "/particles/position");
-  const dem::Hdf5Array points = dem::read_hdf5_array(file, "/outline/points");
-  const dem::Hdf5Array theta  = dem::read_hdf5_array(file, "/particles/theta");
-  const dem::Hdf5Array a  = dem::read_hdf5_array(file, "/particles/semi_major");
-  const dem::Hdf5Array b  = dem::read_hdf5_array(file, "/particles/semi_minor");
-  const dem::Hdf5Array id = dem::read_hdf5_array(file, "/particles/id");
-  const dem::Hdf5Array shape = dem::read_hdf5_array(file, "/particles/shape");
-  const dem::Hdf5Array cells =
-    dem::read_hdf5_array(file, "/outline/connectivity");
+  const std::string   file = series.snapshot_path(2);
+  const io::Hdf5Array centres =
+    io::read_hdf5_array(file, "/particles/position");
+  const io::Hdf5Array points = io::read_hdf5_array(file, "/outline/points");
+  const io::Hdf5Array theta  = io::read_hdf5_array(file, "/particles/theta");
+  const io::Hdf5Array a  = io::read_hdf5_array(file, "/particles/semi_major");
+  const io::Hdf5Array b  = io::read_hdf5_array(file, "/particles/semi_minor");
+  const io::Hdf5Array id = io::read_hdf5_array(file, "/particles/id");
+  const io::Hdf5Array shape = io::read_hdf5_array(file, "/particles/shape");
+  const io::Hdf5Array cells =
+    io::read_hdf5_array(file, "/outline/connectivity");
   EXPECT_EQ(centres.dimensions, (std::vector<std::size_t>{n, 3}));
   EXPECT_EQ(points.dimensions, (std::vector<std::size_t>{24 * n, 3}));
   EXPECT_EQ(cells.dimensions, (std::vector<std::size_t>{n, 24}));
@@ -611,7 +640,7 @@ TEST(Snapshots, FilesAndXdmfSeries)
     EXPECT_NE(entry.path().extension(), ".part") << entry.path();
 
   // A restart from t = times[1]: the third snapshot goes, numbering goes on.
-  dem::SnapshotSeries resumed(dir.path.string(), "particles", 24);
+  io::SnapshotSeries resumed(dir.path.string(), "particles", 24);
   resumed.resume(times[1]);
   EXPECT_EQ(resumed.size(), 2u);
   EXPECT_FALSE(fs::exists(series.snapshot_path(2)));
@@ -623,10 +652,10 @@ TEST(Snapshots, FilesAndXdmfSeries)
 TEST(Snapshots, BadNamesAndDirectories)
 {
   TemporaryDirectory dir;
-  EXPECT_THROW(dem::SnapshotSeries(dir.path.string(), "a/b"), dem::Error);
-  EXPECT_THROW(dem::SnapshotSeries(dir.path.string(), ""), dem::Error);
-  EXPECT_THROW(dem::SnapshotSeries(dir.path.string(), "x", 2), dem::Error);
-  EXPECT_THROW(dem::SnapshotSeries(dir / "missing", "x"), dem::Error);
+  EXPECT_THROW(io::SnapshotSeries(dir.path.string(), "a/b"), dem::Error);
+  EXPECT_THROW(io::SnapshotSeries(dir.path.string(), ""), dem::Error);
+  EXPECT_THROW(io::SnapshotSeries(dir.path.string(), "x", 2), dem::Error);
+  EXPECT_THROW(io::SnapshotSeries(dir / "missing", "x"), dem::Error);
 }
 
 
@@ -641,18 +670,18 @@ TEST(Snapshots, ParallelWritersDoNotInterfere)
     threads.emplace_back([&, t]() {
       try
         {
-          dem::System         system = scene.make();
-          dem::SnapshotSeries series(dir.path.string(),
-                                     "run" + std::to_string(t));
+          dem::System        system = scene.make();
+          io::SnapshotSeries series(dir.path.string(),
+                                    "run" + std::to_string(t));
           for (int k = 0; k < 5; ++k)
             {
               series.write(system);
               system.advance(10);
             }
-          dem::HistoryTable table;
+          io::HistoryTable table;
           table.add_column("time", {0.0, 1.0 * t});
-          dem::write_history_table(dir / ("h" + std::to_string(t) + ".h5"),
-                                   table);
+          io::write_history_table(dir / ("h" + std::to_string(t) + ".h5"),
+                                  table);
         }
       catch (...)
         {
@@ -664,7 +693,7 @@ TEST(Snapshots, ParallelWritersDoNotInterfere)
   for (int t = 0; t < 4; ++t)
     {
       EXPECT_EQ(failures[t], 0);
-      EXPECT_EQ(dem::read_history_table(dir / ("h" + std::to_string(t) + ".h5"))
+      EXPECT_EQ(io::read_history_table(dir / ("h" + std::to_string(t) + ".h5"))
                   .column("time")[1],
                 t);
     }
@@ -674,37 +703,37 @@ TEST(Snapshots, ParallelWritersDoNotInterfere)
 TEST(History, RoundTripAndErrors)
 {
   TemporaryDirectory dir;
-  dem::HistoryTable  table;
+  io::HistoryTable   table;
   table.add_column("time", {0.0, 0.5, 1.0});
   table.add_column("axial strain", {1e-5, -0.0, 3.0});
   table.add_text_column("phase", {"settle", "consolidate", "cycle"});
   const std::string path = dir / "history.h5";
-  dem::write_history_table(path, table);
-  const dem::HistoryTable r = dem::read_history_table(path);
+  io::write_history_table(path, table);
+  const io::HistoryTable r = io::read_history_table(path);
   EXPECT_EQ(r.names, table.names);
   EXPECT_EQ(r.text_names, table.text_names);
   EXPECT_EQ(r.column("axial strain"), table.column("axial strain"));
   EXPECT_TRUE(std::signbit(r.column("axial strain")[1]));
   EXPECT_EQ(r.text_columns, table.text_columns);
-  EXPECT_EQ(dem::read_hdf5_array(path, "/time").values, table.columns[0]);
+  EXPECT_EQ(io::read_hdf5_array(path, "/time").values, table.columns[0]);
   EXPECT_THROW(r.column("nope"), dem::Error);
 
-  dem::HistoryTable empty;
+  io::HistoryTable empty;
   empty.add_column("time", {});
   empty.add_text_column("phase", {});
-  dem::write_history_table(dir / "empty.h5", empty);
-  EXPECT_EQ(dem::read_history_table(dir / "empty.h5").text_columns[0].size(),
+  io::write_history_table(dir / "empty.h5", empty);
+  EXPECT_EQ(io::read_history_table(dir / "empty.h5").text_columns[0].size(),
             0u);
 
-  dem::HistoryTable ragged = table;
+  io::HistoryTable ragged = table;
   ragged.columns[1].pop_back();
-  EXPECT_THROW(dem::write_history_table(dir / "r.h5", ragged), dem::Error);
-  dem::HistoryTable twice = table;
+  EXPECT_THROW(io::write_history_table(dir / "r.h5", ragged), dem::Error);
+  io::HistoryTable twice = table;
   twice.add_column("time", {1, 2, 3});
-  EXPECT_THROW(dem::write_history_table(dir / "t.h5", twice), dem::Error);
+  EXPECT_THROW(io::write_history_table(dir / "t.h5", twice), dem::Error);
   EXPECT_FALSE(fs::exists(dir / "r.h5"));
 
   std::ofstream(dir / "text.h5") << "not hdf5";
-  EXPECT_THROW(dem::read_history_table(dir / "text.h5"), dem::Error);
-  EXPECT_THROW(dem::read_hdf5_array(path, "/missing"), dem::Error);
+  EXPECT_THROW(io::read_history_table(dir / "text.h5"), dem::Error);
+  EXPECT_THROW(io::read_hdf5_array(path, "/missing"), dem::Error);
 }

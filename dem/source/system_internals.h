@@ -1,0 +1,188 @@
+// Private to the DEM core's System (dem/source/system.cc, neighbor_list.cc,
+// pair_forces.cc, wall_contacts.cc, system_state.cc): the loop helpers, the
+// thresholds that decide when a loop runs on threads, and the binding of the
+// registered contact laws. Not installed, not part of the interface.
+#ifndef dem_source_system_internals_h
+#define dem_source_system_internals_h
+
+#include <dem/contact_law.h>
+#include <dem/ellipse_geometry.h>
+#include <dem/laws/law_registry.h>
+#include <dem/particle_store.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+#include <string>
+
+namespace dem
+{
+  namespace system_internals
+  {
+    // Entering an OpenMP region costs about a microsecond even on one
+    // thread (libgomp sets up a team for it): a step of 75 particles ran
+    // about 45 % faster without them (bench_dem, lattice50). So the loops
+    // of a step enter a region only above parallel_threshold, through these
+    // helpers. Each thread takes its own copy of the body, and the serial
+    // branch one of its own: loads through a shared closure keep a loop
+    // scalar.
+
+    /// body(k) for k in [0, n), in an OpenMP loop when `parallel`.
+    template <typename Body>
+    inline void
+    for_each_index(const std::size_t n, const bool parallel, Body body)
+    {
+      if (parallel)
+        {
+#pragma omp parallel for schedule(static) firstprivate(body)
+          for (std::size_t k = 0; k < n; ++k)
+            body(k);
+        }
+      else
+        {
+          const Body own = body;
+          for (std::size_t k = 0; k < n; ++k)
+            own(k);
+        }
+    }
+
+    /// The largest of 0 and body(k) over k in [0, n), in an OpenMP loop
+    /// when `parallel`.
+    template <typename Body>
+    inline double
+    max_over(const std::size_t n, const bool parallel, Body body)
+    {
+      double largest = 0;
+      if (parallel)
+        {
+#pragma omp parallel for schedule(static) firstprivate(body) \
+  reduction(max                                              \
+            : largest)
+          for (std::size_t k = 0; k < n; ++k)
+            largest = std::max(largest, body(k));
+        }
+      else
+        {
+          const Body own = body;
+          for (std::size_t k = 0; k < n; ++k)
+            largest = std::max(largest, own(k));
+        }
+      return largest;
+    }
+
+    /// max_over, vectorised.
+    template <typename Body>
+    [[gnu::always_inline]] inline double
+    simd_max_over(const std::size_t n, const bool parallel, Body body)
+    {
+      double largest = 0;
+      if (parallel)
+        {
+#pragma omp parallel for simd schedule(static) firstprivate(body) \
+  reduction(max                                                   \
+            : largest)
+          for (std::size_t k = 0; k < n; ++k)
+            largest = std::max(largest, body(k));
+        }
+      else
+        {
+          const Body own = body;
+#pragma omp simd              reduction(max : largest)
+          for (std::size_t k = 0; k < n; ++k)
+            largest = std::max(largest, own(k));
+        }
+      return largest;
+                 }
+
+
+                 /// body(k) for k in [0, n), vectorised, in an OpenMP loop when
+                 /// `parallel`.
+                 template <typename Body>
+                 [[gnu::always_inline]] inline void
+                 simd_for_each_index(const std::size_t n, const bool parallel, Body body)
+                 {
+                   if (parallel)
+        {
+#pragma omp parallel for simd schedule(static) firstprivate(body)
+          for (std::size_t k = 0; k < n; ++k)
+            body(k);
+        }
+      else
+        {
+                       const Body own = body;
+#pragma omp simd
+          for (std::size_t k = 0; k < n; ++k)
+            own(k);
+        }
+    }
+
+    /// The particle arrays the integration reads and writes, as plain
+    /// pointers (a loop through the vectors' members reloads them on every
+    /// particle and does not vectorise).
+    struct ParticleArrays
+    {
+      double       *x, *y, *theta, *vx, *vy, *omega;
+      double       *axis_x, *axis_y;
+      const double *fx, *fy, *torque, *inv_mass, *inv_inertia, *semi_minor;
+    };
+
+    inline ParticleArrays
+    particle_arrays(ParticleStore &s)
+    {
+      return {s.x.data(),
+              s.y.data(),
+              s.theta.data(),
+              s.vx.data(),
+              s.vy.data(),
+              s.omega.data(),
+              s.axis_x.data(),
+              s.axis_y.data(),
+              s.fx.data(),
+              s.fy.data(),
+              s.torque.data(),
+              s.inv_mass.data(),
+              s.inv_inertia.data(),
+              s.semi_minor.data()};
+    }
+
+    inline constexpr double infinity = std::numeric_limits<double>::infinity();
+    /// Loops shorter than this run on one thread (fork/join costs more).
+    inline constexpr std::size_t parallel_threshold = 4096;
+    /// Particle–wall candidates (heavier than a particle's update) that
+    /// make the wall contact loop worth threads.
+    inline constexpr std::size_t wall_parallel_threshold = 1024;
+
+    /**
+     * Calls f(Normal *, Damping *, Tangential *) (null pointers) with the
+     * registered laws that `contact` names. Every registered combination is
+     * instantiated where this is called: each file that defines templates
+     * over the laws binds them through it (System::select_laws()).
+     */
+    template <typename F>
+    inline void
+    bind_laws(const ContactParameters &contact, F &&f)
+    {
+      find_law(contact.normal_law, NormalLaws{}, [&](auto *normal) {
+        find_law(contact.damping_law, DampingLaws{}, [&](auto *damping) {
+          find_law(contact.tangential_law,
+                   TangentialLaws{},
+                   [&](auto *tangential) { f(normal, damping, tangential); });
+        });
+      });
+    }
+
+    /// Particle i of the store as an Ellipse (a disk: a = b = r).
+    inline Ellipse
+    ellipse_of(const ParticleStore &s, const std::size_t i)
+    {
+      Ellipse e;
+      e.center = s.position(i);
+      e.a      = s.semi_major[i];
+      e.b      = s.semi_minor[i];
+      e.axis   = {s.axis_x[i], s.axis_y[i]};
+      return e;
+    }
+  } // namespace system_internals
+} // namespace dem
+
+#endif

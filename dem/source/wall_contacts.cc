@@ -1,0 +1,310 @@
+// The particle–wall contacts of the System (doc/design.md §2.2, §2.7): the
+// geometry of a particle against a polyline segment with the vertex rule and
+// the shares at slightly bent vertices, and the contact loop that applies
+// the laws per candidate and then sums onto particles and walls in candidate
+// order.
+#include <dem/ellipse_geometry.h>
+#include <dem/system.h>
+
+#include "system_internals.h"
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+
+namespace dem
+{
+  using namespace system_internals;
+
+  bool
+  System::wall_geometry(const std::size_t i,
+                        const Wall       &wall,
+                        const std::size_t k,
+                        ContactGeometry  &g,
+                        double           &t,
+                        Vec2             &normal,
+                        bool             &too_deep,
+                        double           &share) const
+  {
+    share = 1.0;
+    // §2.2: closest point on the segment (ellipse: its support point in the
+    // direction of the wall); a vertex shared by two segments belongs to the
+    // segment that starts there, and only if the particle does not project
+    // into the previous segment's interior: one contact per vertex, none
+    // beside an interior contact.
+    const Vec2 c    = store.position(i);
+    const Vec2 a    = wall.segment_start(k);
+    const Vec2 b    = wall.segment_end(k);
+    const bool disk = store.shape[i] == Shape::disk;
+    Ellipse    e;
+    if (!disk)
+      e = ellipse_of(store, i);
+    // Parameter along segment q of the particle's projection: the centre for
+    // a disk, the support point for an ellipse.
+    GeometryStatus line_status = GeometryStatus::ok;
+    auto           parameter =
+      [&](const Vec2 &p0, const Vec2 &p1, ContactGeometry &line) {
+        if (disk)
+          return dot(c - p0, p1 - p0) / norm_squared(p1 - p0);
+        double s;
+        line_status = ellipse_segment_contact(e, p0, p1, line, s);
+        return s;
+      };
+    ContactGeometry line;
+    t = parameter(a, b, line);
+    if (line_status == GeometryStatus::too_deep && t > 0 && t < 1)
+      {
+        too_deep = true;
+        return false;
+      }
+    Vec2 vertex;
+    if (t > 0 && t < 1)
+      {
+        // A vertex where the polyline bends by less than 10° towards the
+        // particle: the particle may project into the interior of both
+        // segments there, and both would press it with nearly the same
+        // overlap. The two share the contact: this segment's share is the
+        // particle's distance past the vertex along it over the sum of that
+        // and the distance before the vertex along the neighbour, 1/2 on
+        // the bisector and 0 where the projection onto this segment reaches
+        // the vertex. A real corner keeps both contacts whole.
+        const double length        = norm(b - a);
+        const double reach         = store.radius[i];
+        const auto   bent_slightly = [&](const Vec2 &p0, const Vec2 &p1) {
+          return dot(b - a, p1 - p0) > 0.984807753 * length * norm(p1 - p0);
+        };
+        // The neighbour q0 → q1 and the particle's distance past the
+        // vertex along this segment; before: the neighbour precedes it.
+        const auto share_with = [&](const Vec2  &q0,
+                                    const Vec2  &q1,
+                                    const double here,
+                                    const bool   before) {
+          ContactGeometry neighbour;
+          const double    along = parameter(q0, q1, neighbour);
+          if (along > 0 && along < 1 && bent_slightly(q0, q1))
+            {
+              const double there = (before ? 1 - along : along) * norm(q1 - q0);
+              share *= here / (here + there);
+            }
+        };
+        if (wall.has_previous(k) && t * length < reach)
+          share_with(wall.segment_start(k == 0 ? wall.n_segments() - 1 : k - 1),
+                     a,
+                     t * length,
+                     true);
+        if (wall.has_next(k) && (1 - t) * length < reach)
+          share_with(b,
+                     wall.segment_end(k + 1 == wall.n_segments() ? 0 : k + 1),
+                     (1 - t) * length,
+                     false);
+        if (!disk)
+          {
+            g = line;
+            return g.overlap > 0;
+          }
+        // Interior: the distance along the segment's unit normal (better
+        // conditioned than the difference to the projected point).
+        const Vec2   unit_normal = (1.0 / norm(b - a)) * perp(b - a);
+        const double side        = dot(c - a, unit_normal);
+        const double r           = store.radius[i];
+        if (!(std::abs(side) < r))
+          return false;
+        g.normal   = side > 0 ? -unit_normal : unit_normal;
+        g.overlap  = r - std::abs(side);
+        g.point    = c + (r - 0.5 * g.overlap) * g.normal;
+        g.radius_a = r;
+        g.radius_b = infinity;
+        return true;
+      }
+    else if (t <= 0)
+      {
+        if (wall.has_previous(k))
+          {
+            const std::size_t kp = k == 0 ? wall.n_segments() - 1 : k - 1;
+            ContactGeometry   previous;
+            const double tp = parameter(wall.segment_start(kp), a, previous);
+            if (tp > 0 && tp < 1)
+              return false;
+          }
+        t      = 0;
+        vertex = a;
+      }
+    else
+      {
+        if (wall.has_next(k))
+          return false;
+        t      = 1;
+        vertex = b;
+      }
+    // Vertex contact; the vertex counts as flat in the contact law.
+    if (disk)
+      {
+        const Vec2   d    = vertex - c;
+        const double dist = norm(d);
+        const double r    = store.radius[i];
+        if (!(dist < r))
+          return false;
+        g.normal =
+          dist > 0 ? (1.0 / dist) * d : (1.0 / norm(b - a)) * perp(b - a);
+        g.overlap  = r - dist;
+        g.point    = 0.5 * (c + r * g.normal + vertex);
+        g.radius_a = r;
+        g.radius_b = infinity;
+        return true;
+      }
+    const GeometryStatus status = ellipse_point_contact(e, vertex, normal, g);
+    if (status == GeometryStatus::too_deep)
+      {
+        too_deep = true;
+        return false;
+      }
+    return status == GeometryStatus::ok && g.overlap > 0;
+  }
+
+
+  bool
+  System::wall_geometry(const std::size_t c,
+                        ContactGeometry  &g,
+                        double           &t,
+                        double           &share) const
+  {
+    Vec2 normal   = wall_pair_normal[c];
+    bool too_deep = false;
+    return wall_geometry(wall_pair_particle[c],
+                         wall_list[wall_pair_wall[c]],
+                         wall_pair_segment[c],
+                         g,
+                         t,
+                         normal,
+                         too_deep,
+                         share);
+  }
+
+
+  template <typename Normal, typename Damping, typename Tangential>
+  double
+  System::wall_contact_forces(const double dt_spring)
+  {
+    ParticleStore &s = store;
+
+    // Particle–wall contacts, in candidate order (few, serial).
+    for (Wall &wall : wall_list)
+      {
+        wall.force = {};
+        std::fill(wall.segment_forces.begin(),
+                  wall.segment_forces.end(),
+                  Vec2{});
+        wall.contact_stiffness = 0;
+        wall.n_contacts        = 0;
+        wall.contacts.clear();
+      }
+    // The contact laws per candidate (in parallel: each writes only its
+    // own slots), then the sums on particles and walls in candidate order,
+    // so the result does not depend on the thread count.
+    const std::size_t n_wall_pairs  = wall_pair_particle.size();
+    std::size_t       too_deep_wall = n_wall_pairs;
+    const auto        wall_contact  = [&](const std::size_t c) {
+      const std::uint32_t i    = wall_pair_particle[c];
+      const std::uint32_t w    = wall_pair_wall[c];
+      const std::uint32_t k    = wall_pair_segment[c];
+      const Wall         &wall = wall_list[w];
+      ContactGeometry     g;
+      double              t;
+      bool                deep = false;
+      double              share;
+      const bool          touching =
+        wall_geometry(i, wall, k, g, t, wall_pair_normal[c], deep, share);
+      if (deep)
+        {
+#pragma omp critical(dem_too_deep_wall)
+          too_deep_wall = std::min(too_deep_wall, c);
+        }
+      if (!touching)
+        {
+          wall_pair_touching[c]     = 0;
+          wall_pair_displacement[c] = 0;
+          wall_pair_fx[c]           = 0;
+          wall_pair_fy[c]           = 0;
+          return 0.0;
+        }
+      wall_pair_touching[c]    = 1;
+      const PairProperties &pp = wall_properties(i, w);
+      const NormalResponse  nr =
+        Normal::evaluate(g.overlap, g.radius_a, g.radius_b, pp);
+      const double m   = s.mass[i];
+      const Vec2   r_i = g.point - s.position(i);
+      const Vec2   v_p = {s.vx[i] - s.omega[i] * r_i.y,
+                          s.vy[i] + s.omega[i] * r_i.x};
+      const Vec2   v_w = (1.0 - t) * wall.velocities[k] +
+                       t * wall.velocities[(k + 1) % wall.points.size()];
+      const Vec2   v_rel = v_w - v_p;
+      const Vec2   tt    = perp(g.normal);
+      const double v_n   = dot(v_rel, g.normal);
+      const double v_t   = dot(v_rel, tt);
+      const double c_n   = Damping::coefficient(nr.stiffness, m, pp);
+      double       f_n   = nr.force - c_n * v_n;
+      f_n                = f_n > 0 ? f_n : 0.0;
+      double f_t         = 0;
+      if (wall.tangential && pp.friction > 0)
+        f_t = Tangential::force(wall_pair_displacement[c],
+                                v_t,
+                                dt_spring,
+                                f_n,
+                                nr.stiffness,
+                                c_n,
+                                pp);
+      else
+        wall_pair_displacement[c] = 0;
+      // On the wall; a contact shared by two segments at a vertex
+      // (wall_geometry) counts with its share on each.
+      const Vec2 f           = share * (f_n * g.normal + f_t * tt);
+      wall_pair_fx[c]        = -f.x;
+      wall_pair_fy[c]        = -f.y;
+      wall_pair_px[c]        = g.point.x;
+      wall_pair_py[c]        = g.point.y;
+      wall_pair_t[c]         = t;
+      wall_pair_stiffness[c] = share * nr.stiffness;
+      return g.overlap / s.semi_minor[i];
+    };
+    const double max_fraction = max_over(n_wall_pairs,
+                                         n_wall_pairs > wall_parallel_threshold,
+                                         wall_contact);
+    if (too_deep_wall < n_wall_pairs)
+      fail_too_deep(too_deep_wall, true);
+
+    for (std::size_t c = 0; c < n_wall_pairs; ++c)
+      if (wall_pair_touching[c])
+        {
+          const std::uint32_t i     = wall_pair_particle[c];
+          const std::uint32_t k     = wall_pair_segment[c];
+          Wall               &wall  = wall_list[wall_pair_wall[c]];
+          const Vec2          f     = {-wall_pair_fx[c], -wall_pair_fy[c]};
+          const Vec2          point = {wall_pair_px[c], wall_pair_py[c]};
+          s.fx[i] -= f.x;
+          s.fy[i] -= f.y;
+          s.torque[i] -= cross(point - s.position(i), f);
+          wall.force += f;
+          wall.segment_forces[k] += f;
+          wall.contact_stiffness += wall_pair_stiffness[c];
+          ++wall.n_contacts;
+          if (wall.record_contacts)
+            wall.contacts.push_back({k, wall_pair_t[c], point, f, s.id[i]});
+        }
+    return max_fraction;
+  }
+
+
+  System::WallForceFunction
+  System::wall_force_function_of(const ContactParameters &contact)
+  {
+    WallForceFunction result = nullptr;
+    bind_laws(contact,
+              [&result](auto *normal, auto *damping, auto *tangential) {
+                using N = std::remove_pointer_t<decltype(normal)>;
+                using D = std::remove_pointer_t<decltype(damping)>;
+                using T = std::remove_pointer_t<decltype(tangential)>;
+                result  = &System::wall_contact_forces<N, D, T>;
+              });
+    return result;
+  }
+} // namespace dem

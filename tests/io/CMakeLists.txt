@@ -1,0 +1,1 @@
+demfem_add_tests(io io)
