@@ -18,7 +18,8 @@
 #include <thread>
 
 // The amplitude sweep: one consolidated specimen, its cyclic runs spread over
-// MPI ranks and threads, the backbone gathered and fitted (doc/design.md §5).
+// MPI ranks and threads, the backbone gathered and fitted (doc/design.md §2.6,
+// §2.9).
 
 namespace cases
 {

@@ -390,9 +390,11 @@ namespace dem
     (this->*force_function)(h);
     check_overlaps();
 
-    // The second half kick, then the damping.
-    const auto kick =
-      [a, h, gx, gy, factor](const std::size_t i) __attribute__((always_inline))
+    // The second half kick, then the damping. (The arrays anew: a rebuild
+    // may have sorted the store into new ones.)
+    const ParticleArrays b    = particle_arrays(store);
+    const auto           kick = [a = b, h, gx, gy, factor](const std::size_t i)
+      __attribute__((always_inline))
     {
       a.vx[i] += 0.5 * h * (a.fx[i] * a.inv_mass[i] + gx);
       a.vy[i] += 0.5 * h * (a.fy[i] * a.inv_mass[i] + gy);
