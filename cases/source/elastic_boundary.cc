@@ -1,4 +1,5 @@
 #include <cases/elastic_boundary.h>
+#include <coupling/materials.h>
 #include <dem/exceptions.h>
 
 #include <io/atomic_file.h>
@@ -6,20 +7,6 @@
 
 namespace cases
 {
-  namespace
-  {
-    fem::ElasticMaterial
-    fe_material(const dem::Material &m)
-    {
-      fem::ElasticMaterial e;
-      e.young_modulus = m.young_modulus;
-      e.poisson_ratio = m.poisson_ratio;
-      e.density       = m.density;
-      return e;
-    }
-  } // namespace
-
-
   ElasticBoundary::ElasticBoundary(const TriaxialParameters &p,
                                    const double              width,
                                    const double              height)
@@ -34,9 +21,9 @@ namespace cases
     frame.membrane_thickness = f.membrane_thickness;
     frame.max_inner_element_length =
       f.element_length > 0 ? f.element_length : p.radius();
-    frame.platen              = fe_material(p.materials[f.platen_material]);
-    frame.membrane            = fe_material(p.materials[f.membrane_material]);
-    frame.degree              = f.degree;
+    frame.platen   = coupling::fe_material(p.materials[f.platen_material]);
+    frame.membrane = coupling::fe_material(p.materials[f.membrane_material]);
+    frame.degree   = f.degree;
     frame.platen_grading      = f.platen_grading;
     frame.guided_top          = f.guided_top;
     frame.rayleigh_mass       = f.rayleigh_mass;
