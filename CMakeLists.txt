@@ -15,6 +15,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
 option(DEMFEM_NATIVE "Optimise for the build machine (-march=native)" ON)
+set(DEMFEM_MARCH "" CACHE STRING
+  "Target instruction set (-march=VALUE, e.g. x86-64-v3 for AVX2 and FMA); overrides DEMFEM_NATIVE")
 option(DEMFEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DEMFEM_BUILD_BENCHMARKS "Build the benchmarks in tests/bench" ON)
 
@@ -44,7 +46,9 @@ endif()
 # that use it, less their -O2: demfem_use_deal_ii).
 set(DEMFEM_WARNINGS -Wall -Wextra -Wpedantic)
 set(DEMFEM_ARCH_FLAGS "")
-if(DEMFEM_NATIVE)
+if(DEMFEM_MARCH)
+  set(DEMFEM_ARCH_FLAGS -march=${DEMFEM_MARCH})
+elseif(DEMFEM_NATIVE)
   set(DEMFEM_ARCH_FLAGS -march=native)
 endif()
 # The same bits from every build and instruction set (README.md,

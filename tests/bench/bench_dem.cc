@@ -11,6 +11,7 @@
 // radii, velocities and spins; no contact history, as in LAMMPS), so that a
 // large packing settles once and both codes time the same state.
 
+#include <cases/build_info.h>
 #include <dem/specimen.h>
 #include <dem/system.h>
 
@@ -275,7 +276,15 @@ main(int argc, char **argv)
             << " contacts_per_particle " << contacts << " neighbor_pairs "
             << system.n_neighbor_pairs() << " rebuilds "
             << system.n_rebuilds() - rebuilds_before << " max_rss_bytes "
-            << max_rss_bytes() << '\n';
+            << max_rss_bytes();
+  // The instruction set of the build and of the CPU, then the flags (the
+  // rest of the line).
+  const cases::BuildInfo build = cases::build_info();
+  std::string            cpu;
+  for (const std::string &e : build.cpu_extensions)
+    cpu += (cpu.empty() ? "" : ",") + e;
+  std::cout << " target_level " << build.target_level << " cpu_extensions "
+            << (cpu.empty() ? "none" : cpu) << " flags " << build.flags << '\n';
 
   if (!o.lammps_data.empty())
     {

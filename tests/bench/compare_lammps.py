@@ -6,6 +6,11 @@ invocation, and prints particle-steps per second of both and their ratio.
   tests/bench/compare_lammps.py [--build build] [--n 1000,10000,100000]
                                 [--threads 1,2] [--steps 2000] [--repeat 5]
 
+The first line names the instruction set (x86-64 level) and flags demfem was
+built with and the CPU's vector extensions. An AVX2 build on any x86-64 CPU
+that has AVX2: cmake -B build-v3 -DDEMFEM_MARCH=x86-64-v3; a generic one:
+-DDEMFEM_NATIVE=OFF.
+
 bench_dem settles the packing once per N (40000 steps on all threads) and
 writes it as a LAMMPS data file; every timed run of either code then starts
 from exactly that state (positions, radii, velocities, no contact history)
@@ -96,9 +101,11 @@ def run_demfem(build, n, threads, steps, data):
     out = subprocess.run([os.path.join(build, "tests/bench/bench_dem"), "--read-data", data,
                           "--settle", "0", "--steps", str(steps)],
                          env=env, check=True, capture_output=True, text=True).stdout
-    fields = out.split()
+    head, _, flags = out.partition(" flags ")
+    fields = head.split()
     values = dict(zip(fields[0::2], fields[1::2]))
-    return float(values["particle_steps_per_second"]), float(values["contacts_per_particle"])
+    values["flags"] = flags.strip()
+    return float(values["particle_steps_per_second"]), float(values["contacts_per_particle"]), values
 
 
 def run_lammps(n, threads, steps, data, law, kn):
@@ -133,10 +140,9 @@ def main():
     if shutil.which("lmp") is None:
         sys.exit("compare_lammps.py: error: LAMMPS (lmp) not found; run cases/install-dependencies --bench")
     kn_hooke, kn_hertz = stiffness()
-    print(f"{'N':>8} {'threads':>7} {'demfem':>12} {'hooke':>12} {'hertz':>12} "
-          f"{'demfem/hooke':>12} {'demfem/hertz':>12} {'contacts/particle':>17}")
     sizes = [int(s) for s in args.n.split(",") if s]
     extra = [int(s) for s in args.demfem_only.split(",") if s]
+    announced = False
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes + extra:
             data = os.path.join(tmp, f"packing_{n}.data")
@@ -144,7 +150,14 @@ def main():
             for threads in [int(t) for t in args.threads.split(",")]:
                 ours, hooke, hertz, ratio_hooke, ratio_hertz, z = [], [], [], [], [], 0
                 for k in range(args.repeat):
-                    pps, z = run_demfem(args.build, n, threads, args.steps, data)
+                    pps, z, build = run_demfem(args.build, n, threads, args.steps, data)
+                    if not announced:
+                        # Which instruction set and flags the rows below used.
+                        print(f"# demfem build: {build['target_level']}, flags: {build['flags']}; "
+                              f"CPU vector extensions: {build['cpu_extensions']}")
+                        print(f"{'N':>8} {'threads':>7} {'demfem':>12} {'hooke':>12} {'hertz':>12} "
+                              f"{'demfem/hooke':>12} {'demfem/hertz':>12} {'contacts/particle':>17}", flush=True)
+                        announced = True
                     ours.append(pps)
                     if n in sizes:
                         h = run_lammps(n, threads, args.steps, data, "hooke", kn_hooke)
