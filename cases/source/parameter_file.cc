@@ -7,6 +7,7 @@
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -176,9 +177,177 @@ namespace cases
   }
 
 
+  std::size_t
+  edit_distance(const std::string &a, const std::string &b)
+  {
+    // Levenshtein distance, case-insensitive, one row at a time.
+    const std::string        x = lower(a), y = lower(b);
+    std::vector<std::size_t> row(y.size() + 1);
+    for (std::size_t j = 0; j <= y.size(); ++j)
+      row[j] = j;
+    for (std::size_t i = 1; i <= x.size(); ++i)
+      {
+        std::size_t diagonal = row[0];
+        row[0]               = i;
+        for (std::size_t j = 1; j <= y.size(); ++j)
+          {
+            const std::size_t above = row[j];
+            row[j]                  = std::min({row[j] + 1,
+                                                row[j - 1] + 1,
+                                                diagonal + (x[i - 1] == y[j - 1] ? 0 : 1)});
+            diagonal                = above;
+          }
+      }
+    return row[y.size()];
+  }
+
+
+  std::vector<std::string>
+  closest_names(const std::string              &name,
+                const std::vector<std::string> &candidates,
+                const std::size_t               n)
+  {
+    std::vector<std::pair<std::size_t, std::string>> ranked;
+    for (const std::string &c : candidates)
+      ranked.emplace_back(edit_distance(name, c), c);
+    std::stable_sort(ranked.begin(),
+                     ranked.end(),
+                     [](const auto &l, const auto &r) {
+                       return l.first < r.first;
+                     });
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < ranked.size() && k < n; ++k)
+      names.push_back(ranked[k].second);
+    return names;
+  }
+
+
+  namespace
+  {
+    /// "'a', 'b' or 'c'".
+    std::string
+    quoted_list(const std::vector<std::string> &names)
+    {
+      std::string out;
+      for (std::size_t k = 0; k < names.size(); ++k)
+        out += (k == 0                ? "" :
+                k + 1 == names.size() ? " or " :
+                                        ", ") +
+               ("'" + names[k] + "'");
+      return out;
+    }
+
+    /**
+     * Checks every `set` and `subsection` line of the file against the
+     * declared entries and throws dem::Error for the first unknown one,
+     * naming the file, the line, the subsection and the closest declared
+     * names. deal.II's own message for it names neither the subsection's
+     * entries nor what was probably meant.
+     */
+    void
+    check_declared_names(const dealii::ParameterHandler &prm,
+                         const std::string              &path)
+    {
+      std::stringstream json;
+      prm.print_parameters(json, dealii::ParameterHandler::JSON);
+      boost::property_tree::ptree declared;
+      boost::property_tree::read_json(json, declared);
+
+      std::ifstream in(path, std::ios::binary);
+      if (!in)
+        return; // deal.II reports it
+      // The declared subsection of each open level (nullptr: unknown).
+      std::vector<const boost::property_tree::ptree *> stack{&declared};
+      std::vector<std::string>                         names;
+      std::string                                      line;
+      unsigned                                         number = 0;
+      while (std::getline(in, line))
+        {
+          ++number;
+          std::string content = trim(line.substr(0, line.find('#')));
+          while (!content.empty() && content.back() == '\\' &&
+                 std::getline(in, line))
+            {
+              ++number;
+              content.pop_back();
+              content += " " + trim(line.substr(0, line.find('#')));
+            }
+          std::istringstream words(content);
+          std::string        keyword, rest;
+          words >> keyword;
+          std::getline(words, rest);
+          const std::string                  key   = lower(keyword);
+          const boost::property_tree::ptree *level = stack.back();
+          const std::string where = path + ":" + std::to_string(number);
+          std::string       in_subsection;
+          for (const std::string &s : names)
+            in_subsection += (in_subsection.empty() ? "" : "/") + s;
+          const std::string scope = in_subsection.empty() ?
+                                      "at the top level" :
+                                      "in subsection '" + in_subsection + "'";
+          if (key == "subsection")
+            {
+              const std::string                  name  = trim(rest);
+              const boost::property_tree::ptree *child = nullptr;
+              std::vector<std::string>           candidates;
+              if (level != nullptr)
+                for (const auto &[n, node] : *level)
+                  if (node.count("value") == 0)
+                    {
+                      candidates.push_back(n);
+                      if (n == name)
+                        child = &node;
+                    }
+              if (level != nullptr && child == nullptr)
+                throw dem::Error(
+                  where + ": there is no subsection '" + name + "' " + scope +
+                  (candidates.empty() ?
+                     std::string() :
+                     "; the closest declared subsections are " +
+                       quoted_list(closest_names(name, candidates, 3))));
+              stack.push_back(child);
+              names.push_back(name);
+            }
+          else if (key == "end")
+            {
+              if (stack.size() > 1)
+                {
+                  stack.pop_back();
+                  names.pop_back();
+                }
+            }
+          else if (key == "set" && level != nullptr)
+            {
+              const auto equal = rest.find('=');
+              if (equal == std::string::npos)
+                continue; // deal.II reports the malformed line
+              const std::string        name = trim(rest.substr(0, equal));
+              std::vector<std::string> candidates;
+              bool                     found = false;
+              for (const auto &[n, node] : *level)
+                if (node.count("value") > 0)
+                  {
+                    candidates.push_back(n);
+                    found = found || n == name;
+                  }
+              if (!found)
+                throw dem::Error(
+                  where + ": there is no entry '" + name + "' " + scope +
+                  (candidates.empty() ?
+                     std::string() :
+                     "; the closest declared entries are " +
+                       quoted_list(closest_names(name, candidates, 3))) +
+                  " (demfem <command> --print-parameters lists them all)");
+            }
+        }
+    }
+  } // namespace
+
+
   void
   parse_parameter_file(dealii::ParameterHandler &prm, const std::string &path)
   {
+    check_declared_names(prm, path);
     try
       {
         prm.parse_input(path, "", /*skip_undefined=*/false, true);

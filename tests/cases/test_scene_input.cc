@@ -134,9 +134,10 @@ TEST(SceneInput, GoodSceneRuns)
 TEST(SceneInput, ParameterFileErrors)
 {
   // Unknown entry: named with its line.
-  expect_error(good_prm("subsection contact\n  set normal lw = paper\nend\n"),
-               good_particles,
-               {"scene.prm", "normal lw", "Line <13>"});
+  expect_error(
+    good_prm("subsection contact\n  set normal lw = paper\nend\n"),
+    good_particles,
+    {"scene.prm:13", "'normal lw'", "subsection 'contact'", "'normal law'"});
   // Unknown law: the allowed names are listed.
   expect_error(good_prm("subsection contact\n  set normal law = hertz\nend\n"),
                good_particles,

@@ -53,12 +53,25 @@ namespace cases
   scan_parameter_file(const std::string &path);
 
   /**
-   * Parses the file into `prm` (entries declared beforehand). Unknown
-   * entries, values that do not match their pattern and malformed lines
-   * become a dem::Error that names the file, the line and what is allowed.
+   * Parses the file into `prm` (entries declared beforehand). An unknown
+   * entry or subsection is reported with its file, line and subsection and
+   * the closest declared names (by edit_distance()); values that do not match
+   * their pattern and malformed lines become a dem::Error that names the file,
+   * the line and what is allowed.
    */
   void
   parse_parameter_file(dealii::ParameterHandler &prm, const std::string &path);
+
+  /// The Levenshtein distance of two names, ignoring case.
+  std::size_t
+  edit_distance(const std::string &a, const std::string &b);
+
+  /// The (at most) n candidates closest to `name` by edit_distance(),
+  /// closest first, ties in the candidates' order.
+  std::vector<std::string>
+  closest_names(const std::string              &name,
+                const std::vector<std::string> &candidates,
+                std::size_t                     n);
 
   /// The entries in the form users write them (every parameter as used).
   std::string
