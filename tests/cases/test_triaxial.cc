@@ -2,6 +2,7 @@
 // servo control, force balance after consolidation, a linear elastic lattice,
 // and bad input stopping before anything runs.
 
+#include <cases/parameter_file.h>
 #include <cases/triaxial.h>
 #include <cases/triaxial_parameters.h>
 #include <dem/exceptions.h>
@@ -206,6 +207,37 @@ TEST(Triaxial, ElasticLatticeHasNoDampingAndAStableModulus)
             << "cycle " << k + 1;
         }
     }
+}
+
+// A misspelt entry names the file, the line, the subsection and the
+// declared entries closest to it; a misspelt subsection the same.
+TEST(Triaxial, UnknownEntryNamesTheClosestDeclared)
+{
+  const Case        entry("# a comment\nsubsection consolidation\n"
+                          "  set confining presure = 1e5\nend\n");
+  const std::string message = entry.error();
+  for (const std::string fragment :
+       {std::string("case.prm:3"),
+        std::string("'confining presure'"),
+        std::string("subsection 'consolidation'"),
+        std::string("closest declared entries are 'confining pressure'")})
+    EXPECT_NE(message.find(fragment), std::string::npos)
+      << fragment << " in '" << message << "'";
+  EXPECT_FALSE(fs::exists(entry.dir / "out"));
+
+  const Case section("subsection consolidaton\n  set damping = 1\nend\n");
+  EXPECT_NE(section.error().find(
+              "case.prm:1: there is no subsection 'consolidaton' at the top "
+              "level; the closest declared subsections are 'consolidation'"),
+            std::string::npos)
+    << section.error();
+
+  EXPECT_EQ(cases::edit_distance("confining presure", "Confining Pressure"),
+            1u);
+  EXPECT_EQ(cases::closest_names("amplitde",
+                                 {"frequency", "amplitudes", "amplitude"},
+                                 2),
+            (std::vector<std::string>{"amplitude", "amplitudes"}));
 }
 
 // Bad input stops with a clear message before anything runs (nothing is
