@@ -6,11 +6,14 @@
 
 Reads SWEEP_DIR/backbone.csv and SWEEP_DIR/model.json and writes
 DIR/backbone.png (loop tips and the fitted hyperbola), DIR/modulus_reduction.png
-(G/G_max against γ, log axis) and DIR/damping.png (D against γ).
+(G/G_max against γ, log axis) and DIR/damping.png (D against γ). A model
+that model.json marks as not valid ("valid": false) is not drawn: the
+plots show the measured points and the model's "reason".
 """
 
 import argparse
 import os
+import textwrap
 
 from plot_common import (
     draw_backbone,
@@ -19,6 +22,7 @@ from plot_common import (
     output_directory,
     plt,
     read_sweep,
+    valid_fit,
     run,
     save,
 )
@@ -39,6 +43,17 @@ def main():
     ):
         figure, ax = plt.subplots(figsize=(6.5, 4.8), constrained_layout=True)
         draw(ax, backbone, model)
+        if not valid_fit(model):
+            title = title.replace("Hardin–Drnevich fit", "no valid fit")
+            ax.text(
+                0.5,
+                -0.2,
+                textwrap.fill("Not fitted: " + model.get("reason", ""), 95),
+                transform=ax.transAxes,
+                ha="center",
+                va="top",
+                fontsize="x-small",
+            )
         ax.set_title(title)
         ax.legend(fontsize="small")
         save(figure, os.path.join(directory, name))

@@ -184,7 +184,20 @@ def read_model(path):
     for key in ("E_max", "sigma_ult", "G_max", "gamma_r"):
         if model[key] <= 0:
             raise InputError(f"'{path}': \"{key}\" = {model[key]} is not positive")
+    if not isinstance(model.get("valid", True), bool):
+        raise InputError(f"'{path}': \"valid\" is not true or false")
     return model
+
+
+def valid_fit(model):
+    """Whether model.json holds a fit to draw (its "valid"; files written
+    before the key existed count as valid)."""
+    return model.get("valid", True)
+
+
+def note_invalid_fit(ax, model, prefix):
+    """An empty legend entry saying why no fitted curve is drawn."""
+    ax.plot([], [], " ", label=f"{prefix}no valid fit (model.json): see its \"reason\"")
 
 
 def read_backbone(path):
@@ -270,17 +283,20 @@ def draw_backbone(ax, backbone, model, colour="C0", label=None):
         color=colour,
         label=f"{prefix}loop tips",
     )
-    ax.plot(
-        100 * eps,
-        fitted / 1e3,
-        "-",
-        color=colour,
-        label=(
-            f"{prefix}fit: $E_{{max}}$ = {model['E_max'] / 1e6:.4g} MPa, "
-            f"$\\sigma_{{ult}}$ = {model['sigma_ult'] / 1e3:.4g} kPa, "
-            f"$R^2$ = {model['r_squared']:.4f}"
-        ),
-    )
+    if not valid_fit(model):
+        note_invalid_fit(ax, model, prefix)
+    else:
+        ax.plot(
+            100 * eps,
+            fitted / 1e3,
+            "-",
+            color=colour,
+            label=(
+                f"{prefix}fit: $E_{{max}}$ = {model['E_max'] / 1e6:.4g} MPa, "
+                f"$\\sigma_{{ult}}$ = {model['sigma_ult'] / 1e3:.4g} kPa, "
+                f"$R^2$ = {model['r_squared']:.4f}"
+            ),
+        )
     ax.set_xlabel("axial strain amplitude $\\varepsilon_a$ (%)")
     ax.set_ylabel("deviator stress amplitude $\\sigma_a$ (kPa)")
     floor_at_zero(ax)
@@ -295,16 +311,19 @@ def draw_modulus_reduction(ax, backbone, model, colour="C0", label=None):
     curve = shear_strain_range(gamma)
     prefix = f"{label}: " if label else ""
     ax.semilogx(100 * gamma, ratio, "o", color=colour, label=f"{prefix}loops")
-    ax.semilogx(
-        100 * curve,
-        1 / (1 + curve / model["gamma_r"]),
-        "-",
-        color=colour,
-        label=(
-            f"{prefix}model: $G_{{max}}$ = {model['G_max'] / 1e6:.4g} MPa, "
-            f"$\\gamma_r$ = {100 * model['gamma_r']:.3g} %"
-        ),
-    )
+    if not valid_fit(model):
+        note_invalid_fit(ax, model, prefix)
+    else:
+        ax.semilogx(
+            100 * curve,
+            1 / (1 + curve / model["gamma_r"]),
+            "-",
+            color=colour,
+            label=(
+                f"{prefix}model: $G_{{max}}$ = {model['G_max'] / 1e6:.4g} MPa, "
+                f"$\\gamma_r$ = {100 * model['gamma_r']:.3g} %"
+            ),
+        )
     ax.set_xlabel("shear strain amplitude $\\gamma_a$ (%)")
     ax.set_ylabel("$G/G_{max}$")
     # Small-strain loops can lie above the fitted G_max: keep them in view.
@@ -327,13 +346,16 @@ def draw_damping(ax, backbone, model, colour="C0", label=None):
         color=colour,
         label=f"{prefix}loops",
     )
-    ax.semilogx(
-        100 * curve,
-        100 * model["D_max"] * (1 - ratio),
-        "-",
-        color=colour,
-        label=f"{prefix}model: $D_{{max}}$ = {100 * model['D_max']:.3g} %",
-    )
+    if not valid_fit(model):
+        note_invalid_fit(ax, model, prefix)
+    else:
+        ax.semilogx(
+            100 * curve,
+            100 * model["D_max"] * (1 - ratio),
+            "-",
+            color=colour,
+            label=f"{prefix}model: $D_{{max}}$ = {100 * model['D_max']:.3g} %",
+        )
     ax.set_xlabel("shear strain amplitude $\\gamma_a$ (%)")
     ax.set_ylabel("damping ratio $D$ (%)")
     floor_at_zero(ax, x=False)

@@ -40,6 +40,16 @@ namespace cases
       return out.str();
     }
 
+    /// Four significant digits, for messages.
+    std::string
+    brief(double value)
+    {
+      std::ostringstream out;
+      out.precision(4);
+      out << value;
+      return out.str();
+    }
+
     // Shoelace formula on n vertices starting at x, y, relative to vertex 0.
     double
     signed_area(const double *x, const double *y, std::size_t n)
@@ -441,7 +451,50 @@ namespace cases
     model.damping_r_squared = r_squared(damping, fitted);
     if (std::isnan(model.damping_r_squared))
       model.damping_r_squared = fitted == damping ? 1.0 : 0.0;
+    assess_fit(model, points);
     return model;
+  }
+
+
+
+  void
+  assess_fit(HardinDrnevichModel              &model,
+             const std::vector<BackbonePoint> &points)
+  {
+    // A fit is a description of the measured range (doc/design.md §2.9):
+    // parameters far outside it are extrapolation, not measurement.
+    double max_stress = 0, min_gamma = 0, max_gamma = 0;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      {
+        const double gamma = points[i].shear_strain_amplitude;
+        max_stress         = std::max(max_stress, points[i].stress_amplitude);
+        min_gamma          = i == 0 ? gamma : std::min(min_gamma, gamma);
+        max_gamma          = std::max(max_gamma, gamma);
+      }
+    std::vector<std::string> reasons;
+    const std::string        factor = brief(fit_range_factor);
+    if (model.ultimate_stress > fit_range_factor * max_stress)
+      reasons.push_back(
+        "sigma_ult = " + brief(model.ultimate_stress) + " Pa is more than " +
+        factor + " times the largest measured stress amplitude " +
+        brief(max_stress) +
+        " Pa (the backbone shows no softening within the sweep; extend it "
+        "to larger amplitudes)");
+    if (model.reference_shear_strain > fit_range_factor * max_gamma ||
+        model.reference_shear_strain < min_gamma / fit_range_factor)
+      reasons.push_back("gamma_r = " + brief(model.reference_shear_strain) +
+                        " lies more than a factor " + factor +
+                        " outside the measured shear strains " +
+                        brief(min_gamma) + " .. " + brief(max_gamma));
+    if (model.damping_r_squared < 0)
+      reasons.push_back(
+        "the damping R^2 = " + brief(model.damping_r_squared) +
+        " is negative (D_max (1 - G/G_max) fits the damping ratios worse "
+        "than their mean)");
+    model.valid  = reasons.empty();
+    model.reason = "";
+    for (std::size_t k = 0; k < reasons.size(); ++k)
+      model.reason += (k ? "; " : "") + reasons[k];
   }
 
 
@@ -498,6 +551,7 @@ namespace cases
     json.text("model", "hardin-drnevich");
     for (const auto &[key, value] : values)
       json.number(key, value);
+    json.boolean("valid", model.valid).text("reason", model.reason);
     json.integer("n_points", model.axial.n_points)
       .text("r_squared_definition",
             "coefficient of determination of the fitted hyperbola against "

@@ -393,6 +393,78 @@ TEST(Backbone, HardinDrnevichRecoversParameters)
   EXPECT_NEAR(model.damping_r_squared, 1.0, 1e-14);
   EXPECT_DOUBLE_EQ(model.modulus_ratio(gamma_r), 0.5);
   EXPECT_DOUBLE_EQ(model.damping_ratio(gamma_r), d_max / 2);
+  EXPECT_TRUE(model.valid) << model.reason;
+  EXPECT_EQ(model.reason, "");
+}
+
+
+
+// A straight backbone (an elastic specimen, D ≈ 1e-5) still fits a
+// hyperbola, with σ_ult far beyond the measured stresses and a damping
+// model worse than the mean: flagged as not valid, with the reasons, in
+// the model and in model.json; a hyperbolic backbone is valid.
+TEST(Backbone, DegenerateFitIsMarkedInvalid)
+{
+  const auto sweep = [](const double               a,
+                        const double               b,
+                        const std::vector<double> &damping) {
+    std::vector<cases::BackbonePoint> points;
+    for (std::size_t i = 0; i < damping.size(); ++i)
+      {
+        cases::BackbonePoint p;
+        p.amplitude        = 2e-5 * std::pow(2.0, i);
+        p.strain_amplitude = 3e-4 * std::pow(2.0, i);
+        p.stress_amplitude = p.strain_amplitude / (a + b * p.strain_amplitude);
+        p.shear_strain_amplitude = 1.5 * p.strain_amplitude;
+        p.shear_stress_amplitude = p.stress_amplitude / 2;
+        p.damping_ratio          = damping[i];
+        points.push_back(p);
+      }
+    return points;
+  };
+  // E = 30 MPa, σ_ult = 1 GPa: straight up to the largest 290 kPa.
+  const auto straight = cases::fit_hardin_drnevich(
+    sweep(1 / 30e6, 1e-9, {1.1e-5, 0.9e-5, 1.2e-5, 0.8e-5, 1.1e-5, 0.9e-5}));
+  EXPECT_FALSE(straight.valid);
+  EXPECT_NE(straight.reason.find("sigma_ult"), std::string::npos)
+    << straight.reason;
+  EXPECT_NE(straight.reason.find("largest measured stress amplitude"),
+            std::string::npos)
+    << straight.reason;
+  EXPECT_NE(straight.reason.find("gamma_r"), std::string::npos)
+    << straight.reason;
+  EXPECT_LT(straight.damping_r_squared, 0);
+  EXPECT_NE(straight.reason.find("damping R^2"), std::string::npos)
+    << straight.reason;
+
+  // E = 30 MPa, σ_ult = 80 kPa, D rising with γ as the model has it.
+  auto hyperbolic = sweep(1 / 30e6, 1 / 80e3, std::vector<double>(6, 0.0));
+  {
+    const auto first = cases::fit_hardin_drnevich(hyperbolic);
+    for (auto &p : hyperbolic)
+      p.damping_ratio =
+        0.3 * (1 - first.modulus_ratio(p.shear_strain_amplitude));
+  }
+  const auto proper = cases::fit_hardin_drnevich(hyperbolic);
+  EXPECT_TRUE(proper.valid) << proper.reason;
+
+  const auto dir = scratch_directory();
+  for (const auto &[model, expected] :
+       {std::pair<const cases::HardinDrnevichModel *, std::string>{
+          &straight, "\"valid\": false"},
+        {&proper, "\"valid\": true"}})
+    {
+      cases::write_model_json((dir / "model.json").string(), *model);
+      std::ifstream     in(dir / "model.json");
+      const std::string text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      EXPECT_NE(text.find(expected), std::string::npos) << text;
+      EXPECT_NE(text.find("\"reason\": \"" + model->reason + "\""),
+                std::string::npos)
+        << text;
+      EXPECT_NE(text.find("\"sigma_ult\""), std::string::npos);
+    }
+  std::filesystem::remove_all(dir);
 }
 
 

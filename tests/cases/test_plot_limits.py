@@ -2,7 +2,8 @@
 """The comparison plots keep every point in view: two sweeps drawn on the
 same axes (rigid, then elastic with larger stresses), the axes start at 0
 and reach the largest value of either, and small-strain loops above the
-fitted G_max stay visible. Exit status 1 with a message otherwise.
+fitted G_max stay visible; a model marked not valid draws no fitted
+curve. Exit status 1 with a message otherwise.
 
     /usr/bin/python3 test_plot_limits.py
 """
@@ -75,6 +76,22 @@ for ax, name in zip(axes, largest):
         )
 if axes[0].get_xlim()[0] != 0:
     failures.append("backbone: the x axis does not start at 0")
+
+# A model that model.json marks as not valid draws the points only.
+figure, axes = plt.subplots(1, 3)
+for valid, expected in ((False, 1), (True, 2)):
+    backbone, model = sweep(1.0, 1.0, 2.3e5)
+    model["valid"] = valid
+    for ax, draw in zip(axes, (draw_backbone, draw_modulus_reduction, draw_damping)):
+        ax.clear()
+        draw(ax, backbone, model)
+        drawn = [line for line in ax.get_lines() if len(line.get_xdata()) > 0]
+        if len(drawn) != expected:
+            failures.append(
+                f"{draw.__name__} with valid = {valid}: {len(drawn)} curves "
+                f"drawn, expected {expected}"
+            )
+plt.close(figure)
 
 if failures:
     sys.exit("test_plot_limits: " + "; ".join(failures))

@@ -281,6 +281,11 @@ namespace cases
     /// R² of D = D_max (1 − G/G_max) against the measured D (0 when the
     /// measured D are all equal and the model does not match them).
     double damping_r_squared = 0.0;
+    /// false when the fit is degenerate (assess_fit()): its parameters lie
+    /// far outside what the sweep measured, or it explains the damping
+    /// worse than the mean; `reason` says which. JSON keys valid, reason.
+    bool        valid = true;
+    std::string reason;
 
     /// G/G_max = 1/(1 + γ/γ_r).
     double
@@ -307,6 +312,23 @@ namespace cases
   fit_hardin_drnevich(const std::vector<BackbonePoint> &points);
 
   /**
+   * Whether a fitted model describes the sweep it was fitted to (sets
+   * model.valid and model.reason; fit_hardin_drnevich() calls it). A model
+   * is not valid when σ_ult exceeds fit_range_factor times the largest
+   * measured stress amplitude (no softening within the sweep: a straight
+   * backbone gives b ≈ 0), when γ_r lies more than fit_range_factor beyond
+   * the measured shear strains on either side, or when the damping R² is
+   * negative (D_max (1 − G/G_max) explains the damping ratios worse than
+   * their mean).
+   */
+  void
+  assess_fit(HardinDrnevichModel              &model,
+             const std::vector<BackbonePoint> &points);
+
+  /// How far beyond the measured range a fitted parameter may lie.
+  constexpr double fit_range_factor = 10.0;
+
+  /**
    * Writes `loops.csv`: the header
    * `cycle,strain_amplitude,stress_amplitude,secant_modulus,dissipated_energy,
    * damping_ratio,shear_strain_amplitude,shear_stress_amplitude,
@@ -331,7 +353,8 @@ namespace cases
   /**
    * Writes `model.json` with the keys E_max, sigma_ult, G_max, gamma_r, D_max,
    * r_squared, model ("hardin-drnevich"), and the extras a, b, a_shear,
-   * b_shear, tau_max, r_squared_shear, r_squared_damping, n_points, units.
+   * b_shear, tau_max, r_squared_shear, r_squared_damping, n_points, units,
+   * valid and reason (assess_fit()).
    */
   void
   write_model_json(const std::string &path, const HardinDrnevichModel &model);
