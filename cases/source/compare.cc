@@ -156,12 +156,16 @@ namespace cases
                     " m"});
       }
     std::cout << "compare: results in " << dir
-              << " (comparison.csv, comparison.png, comparison_loops.png, "
-              << (p.snapshots ? "deformed_frame.png; " : "")
-              << "the sweeps in rigid/ and elastic/"
+              << written_files(dir,
+                               {"comparison.csv",
+                                "comparison.png",
+                                "comparison_loops.png",
+                                "deformed_frame.png",
+                                "rigid/",
+                                "elastic/"})
               << (p.snapshots ? "" :
                                 "; no deformed_frame.png: output/snapshots = "
                                 "false")
-              << ")" << std::endl;
+              << std::endl;
   }
 } // namespace cases

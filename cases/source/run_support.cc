@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -67,6 +68,26 @@ namespace cases
     s.precision(digits);
     s << value;
     return s.str();
+  }
+
+
+  std::string
+  written_files(const std::string              &directory,
+                const std::vector<std::string> &names)
+  {
+    std::string list;
+    for (const std::string &name : names)
+      {
+        const std::filesystem::path path =
+          std::filesystem::path(directory) / name;
+        std::error_code error;
+        const bool      exists = !name.empty() && name.back() == '/' ?
+                                   std::filesystem::is_directory(path, error) :
+                                   std::filesystem::is_regular_file(path, error);
+        if (exists)
+          list += (list.empty() ? "" : ", ") + name;
+      }
+    return list.empty() ? "" : " (" + list + ")";
   }
 
 

@@ -222,7 +222,11 @@ namespace cases
               "t = " + std::to_string(system.time()) + " s"});
     std::cout << "scene: done at t = " << system.time() << " s; results in "
               << p.output_directory
-              << " (particles.csv, walls.csv, parameters.prm, "
-                 "specimen_final.png)\n";
+              << written_files(p.output_directory,
+                               {"particles.csv",
+                                "walls.csv",
+                                "parameters.prm",
+                                "specimen_final.png"})
+              << "\n";
   }
 } // namespace cases

@@ -160,6 +160,10 @@ namespace cases
                 " Pa, gamma_r = " + short_number(model.reference_shear_strain) +
                 ", D_max = " + short_number(model.max_damping_ratio) +
                 ", R^2 = " + short_number(model.axial.r_squared));
+            if (!model.valid)
+              say("sweep: the fit is not valid (model.json \"valid\": "
+                  "false): " +
+                  model.reason);
             run_plot("plot_backbone.py", {dir, "--output-dir", dir});
           }
         catch (const dem::Error &e)
@@ -173,8 +177,13 @@ namespace cases
         runs.push_back(dir + "/loops.png");
         run_plot("plot_loops.py", runs);
         say("sweep: results in " + dir +
-            " (backbone.csv, model.json, backbone.png, modulus_reduction.png, "
-            "damping.png, loops.png)");
+            written_files(dir,
+                          {"backbone.csv",
+                           "model.json",
+                           "backbone.png",
+                           "modulus_reduction.png",
+                           "damping.png",
+                           "loops.png"}));
       }
     return backbone;
   }

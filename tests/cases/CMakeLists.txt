@@ -31,6 +31,13 @@ add_test(NAME MpiSweepMatchesSerial
 set_tests_properties(MpiSweepMatchesSerial PROPERTIES LABELS case PROCESSORS 2
   ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
 
+# The closing line of a sweep names only the files that were written.
+add_test(NAME OutputClosingLineNamesWrittenFiles
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/closing_lines_test.sh $<TARGET_FILE:demfem>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/small-sweep.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/closing_lines)
+set_tests_properties(OutputClosingLineNamesWrittenFiles PROPERTIES LABELS case)
+
 # SIGKILL at random moments, restart, bitwise identical results (rigid).
 add_test(NAME RestartAfterKillRigid
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:demfem>

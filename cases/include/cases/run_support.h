@@ -45,6 +45,17 @@ namespace cases
   std::string
   short_number(double value, int digits = 4);
 
+  /**
+   * " (a, b, c)": those of the files `names` (relative to `directory`; a
+   * name ending in '/' is a directory) that exist, in the given order, for
+   * the closing line of a command; "" if none does. A closing line names
+   * only what was written: no model.json when no model was fitted, no
+   * plots when they are off or failed.
+   */
+  std::string
+  written_files(const std::string              &directory,
+                const std::vector<std::string> &names);
+
   /// Whether plots are made (false if DEMFEM_NO_PLOTS is set, e.g. in tests).
   bool
   plots_enabled();
