@@ -157,7 +157,18 @@ namespace cases
                 << short_number(r.backbone.stress_amplitude, 6)
                 << " Pa, damping ratio "
                 << short_number(r.backbone.damping_ratio, 6) << "; results in "
-                << dir << std::endl;
+                << dir
+                << written_files(dir,
+                                 {"history.csv",
+                                  "history.h5",
+                                  "loops.csv",
+                                  "run.json",
+                                  "parameters.prm",
+                                  "loops.png",
+                                  "specimen_consolidated.png",
+                                  "specimen_peak.png",
+                                  "particles.xdmf"})
+                << std::endl;
     }
   } // namespace
 
@@ -179,7 +190,9 @@ namespace cases
               << " particles, time step "
               << short_number(state.system.time_step(), 6) << " s (stable "
               << short_number(state.system.time_step_limits().stable(), 6)
-              << " s), " << p.boundary.boundary << " boundary" << std::endl;
+              << " s, the " << state.system.time_step_limits().binding()
+              << " limit binding), " << p.boundary.boundary << " boundary"
+              << std::endl;
     state.after_step = Checkpointer(p,
                                     p.output_directory + "/checkpoint.h5",
                                     state.system.time());

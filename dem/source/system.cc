@@ -36,6 +36,23 @@ namespace dem
       return s.str();
     }
 
+    /// "safety f x min(Rayleigh .. s, spring limit .. s), the .. limit
+    /// binding", or the spring limit alone when the Rayleigh step does not
+    /// apply.
+    std::string
+    describe_limits(const TimeStepLimits &limits)
+    {
+      if (!limits.rayleigh_applies)
+        return "safety " + to_string(limits.safety) + " x spring limit " +
+               to_string(limits.spring) +
+               " s (no Rayleigh step: the normal law's stiffness does not "
+               "come from E)";
+      return "safety " + to_string(limits.safety) + " x min(Rayleigh " +
+             to_string(limits.rayleigh) + " s, spring limit " +
+             to_string(limits.spring) + " s), the " + limits.binding() +
+             " limit binding";
+    }
+
     std::string
     join(const std::vector<std::string> &names)
     {
@@ -158,10 +175,8 @@ namespace dem
           throw Error(
             "time step = " + to_string(params.time_step) +
             " s exceeds the stable time step " + to_string(limits.stable()) +
-            " s = safety " + to_string(limits.safety) + " x min(Rayleigh " +
-            to_string(limits.rayleigh) + " s, spring limit " +
-            to_string(limits.spring) +
-            " s); use a smaller time step, 'auto', or a larger time step "
+            " s = " + describe_limits(limits) +
+            "; use a smaller time step, 'auto', or a larger time step "
             "safety (at most 1)");
         dt = params.time_step;
       }
@@ -191,7 +206,8 @@ namespace dem
         else
           message << "particles " << initial.id_a << " and " << initial.id_b;
         message << " (allowed: " << params.initial_overlap_tolerance
-                << " of the smaller radius)";
+                << " of the smaller radius, numerics/initial overlap "
+                   "tolerance)";
         throw InitialOverlapError(message.str(),
                                   initial.id_a,
                                   initial.id_b,
@@ -216,9 +232,10 @@ namespace dem
                   "allowed: " + join(law_names(TangentialLaws{})));
 
     find_law(c.normal_law, NormalLaws{}, [&](auto *normal) {
-      using N         = std::remove_pointer_t<decltype(normal)>;
-      normal_function = &N::evaluate;
-      check_function  = &N::check_pair;
+      using N                 = std::remove_pointer_t<decltype(normal)>;
+      normal_function         = &N::evaluate;
+      check_function          = &N::check_pair;
+      limits.rayleigh_applies = stiffness_from_young_modulus<N>(c);
     });
     // The loops over the laws, each instantiated for every registered
     // combination in its own file.
@@ -234,18 +251,21 @@ namespace dem
     // §2.5: Rayleigh step of the smallest particle, spring limit
     // 2 sqrt(m* / K_max) with K_max the tangent stiffness at a reference
     // overlap and m* of the lightest particles.
+    // The Rayleigh step only if the stiffness comes from E (a linear
+    // spring of its own has no elastic wave to resolve).
     limits.safety   = params.time_step_safety;
     limits.rayleigh = infinity;
     double min_mass = infinity;
     for (std::size_t i = 0; i < store.size(); ++i)
       {
         const Material &m = material_list[store.material[i]];
-        limits.rayleigh   = std::min(limits.rayleigh,
-                                   rayleigh_time_step(store.semi_minor[i],
-                                                      m.density,
-                                                      m.shear_modulus(),
-                                                      m.poisson_ratio));
-        min_mass          = std::min(min_mass, store.mass[i]);
+        if (limits.rayleigh_applies)
+          limits.rayleigh = std::min(limits.rayleigh,
+                                     rayleigh_time_step(store.semi_minor[i],
+                                                        m.density,
+                                                        m.shear_modulus(),
+                                                        m.poisson_ratio));
+        min_mass = std::min(min_mass, store.mass[i]);
       }
     const double reference_overlap =
       params.reference_overlap_fraction * smallest_radius;
@@ -381,7 +401,8 @@ namespace dem
               }
           }
         fail_step("particle moved " + to_string(value) +
-                    " radii in one step (limit " + to_string(step_limit) + ")",
+                    " radii in one step (limit " + to_string(step_limit) +
+                    " = numerics/max step fraction)",
                   worst);
       }
 
@@ -430,9 +451,9 @@ namespace dem
             << step_count_ << "): " << what << "; particle id " << store.id[i]
             << " at (" << store.x[i] << ", " << store.y[i] << "), velocity ("
             << store.vx[i] << ", " << store.vy[i] << ") m/s; time step " << dt
-            << " s against the stable " << limits.stable() << " s (Rayleigh "
-            << limits.rayleigh << " s, spring " << limits.spring
-            << " s). Lower the time step or the loading rate, or check the "
+            << " s against the stable " << limits.stable() << " s ("
+            << describe_limits(limits)
+            << "). Lower the time step or the loading rate, or check the "
                "particle stiffness.";
     throw Error(message.str());
   }
@@ -506,10 +527,14 @@ namespace dem
     if (worst.wall)
       what << "overlap of " << worst.fraction << " radii between particle "
            << worst.id_a << " and wall " << worst.id_b << " ('"
-           << wall_list[worst.id_b].name << "') (limit " << limit << ")";
+           << wall_list[worst.id_b].name << "')";
     else
       what << "overlap of " << worst.fraction << " radii between particles "
-           << worst.id_a << " and " << worst.id_b << " (limit " << limit << ")";
+           << worst.id_a << " and " << worst.id_b;
+    // The entry of the parameter files (subsection numerics) that sets it.
+    what << " (limit " << limit
+         << " = numerics/max overlap fraction: raise it only if overlaps "
+            "this deep are meant, the contact laws assume small ones)";
     fail_step(what.str(), store.index_by_id()[worst.id_a]);
   }
 

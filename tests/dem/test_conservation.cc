@@ -203,6 +203,55 @@ TEST(TimeStepGuard, RefusesTooLargeStep)
   EXPECT_NO_THROW(dem::System(s, {dem_test::glass()}, floor, p));
 }
 
+// The linear law with a stiffness of its own (not from E) gets the spring
+// limit 2 sqrt(m*/k) alone: a soft spring runs with a step larger than the
+// Rayleigh step of the grains' E, and the limits say which one binds.
+TEST(TimeStepGuard, LinearLawWithItsOwnStiffnessTakesTheSpringLimit)
+{
+  dem::ParticleStore s;
+  s.add_disk({0, 0}, 0.01, 2800, 0);
+  const std::vector<dem::Wall> floor = {
+    dem::make_straight_wall("floor", {-1, -0.02}, {1, -0.02}, 0, true)};
+  const double          m    = 2800 * M_PI * 1e-4;
+  const double          k    = 1e6; // N/m per m: far softer than pi E*/4
+  dem::SystemParameters soft = dem_test::parameters("linear");
+  soft.contact.linear_normal_stiffness = k;
+  const dem::System          system(s, {dem_test::glass()}, floor, soft);
+  const dem::TimeStepLimits &limits = system.time_step_limits();
+  EXPECT_FALSE(limits.rayleigh_applies);
+  EXPECT_TRUE(std::isinf(limits.rayleigh));
+  EXPECT_DOUBLE_EQ(limits.spring, 2 * std::sqrt(0.5 * m / k));
+  EXPECT_STREQ(limits.binding(), "spring");
+  EXPECT_DOUBLE_EQ(system.time_step(), 0.2 * limits.spring);
+  EXPECT_GT(system.time_step(), 1.2928e-5); // the Rayleigh step of its E
+
+  // From E (k = pi E*/4) the Rayleigh step still applies and binds with
+  // the Hertz laws; a refused step says which limit binds.
+  for (const std::string law : {"linear", "paper", "hertz_line"})
+    {
+      const dem::System elastic(s,
+                                {dem_test::glass()},
+                                floor,
+                                dem_test::parameters(law));
+      EXPECT_TRUE(elastic.time_step_limits().rayleigh_applies) << law;
+      EXPECT_NEAR(elastic.time_step_limits().rayleigh, 1.2928e-5, 1e-9) << law;
+    }
+  soft.time_step = 2 * 0.2 * limits.spring;
+  try
+    {
+      dem::System(s, {dem_test::glass()}, floor, soft);
+      FAIL() << "the time step was accepted";
+    }
+  catch (const dem::Error &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("x spring limit"), std::string::npos)
+        << e.what();
+      EXPECT_NE(std::string(e.what()).find("no Rayleigh step"),
+                std::string::npos)
+        << e.what();
+    }
+}
+
 // The tangential history is keyed by persistent ids: a frictional pile run
 // with a spatial sort at every rebuild matches the run without sorting
 // (positions by id to 1e-9 relative of the box: only the summation order of

@@ -599,6 +599,34 @@ TEST(DeepOverlap, ClearErrorNamingTheParticles)
     }
 }
 
+// The overlap guard names the parameter-file entry that sets its limit,
+// next to its advice (README.md, Stability guard).
+TEST(DeepOverlap, GuardMessageNamesTheParameterEntry)
+{
+  const double               a = 0.002, b = 0.001;
+  dem::SystemParameters      p    = dem_test::parameters("paper");
+  std::vector<dem::Material> soft = {dem_test::glass(0.5, 0.3)};
+  soft[0].young_modulus           = 1e7;
+  dem::ParticleStore collide;
+  collide.add_ellipse({0, 0}, a, b, 0.2, 2800, 0, {5, 0});
+  collide.add_ellipse({2.2 * a, 0}, a, b, 1.2, 2800, 0, {-5, 0});
+  p.stability.max_step_fraction = 1e9;
+  dem::System       system(collide,
+                     soft,
+                     {},
+                     with_step_fraction(p, collide, soft, {}, 0.25));
+  const std::string message = error_message([&] {
+    for (int k = 0; k < 100000; ++k)
+      system.step();
+  });
+  for (const std::string fragment :
+       {std::string("overlap of"),
+        std::string("(limit 0.1 = numerics/max overlap fraction"),
+        std::string("Lower the time step or the loading rate")})
+    EXPECT_NE(message.find(fragment), std::string::npos)
+      << fragment << " in '" << message << "'";
+}
+
 // ---------------------------------------------------------------------------
 // The torque of the off-centre contact (doc/design.md §2.2).
 // ---------------------------------------------------------------------------

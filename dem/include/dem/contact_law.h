@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 namespace dem
 {
@@ -45,6 +47,38 @@ namespace dem
     /// k_t/k_n; a value ≤ 0 means 2(1−ν)/(2−ν) with the pair's mean ν.
     double tangential_stiffness_ratio = 0;
   };
+
+  namespace internal
+  {
+    template <typename Law, typename = void>
+    struct DeclaresStiffnessSource : std::false_type
+    {};
+
+    template <typename Law>
+    struct DeclaresStiffnessSource<
+      Law,
+      std::void_t<decltype(Law::stiffness_from_young_modulus(
+        std::declval<const ContactParameters &>()))>> : std::true_type
+    {};
+  } // namespace internal
+
+  /**
+   * Whether the normal stiffness of a law comes from the materials' E, so
+   * that the Rayleigh step of the grains bounds the time step beside the
+   * spring limit (doc/design.md §2.5). A law whose stiffness is its own
+   * (the linear law with `linear normal stiffness`) says so with a static
+   * `bool stiffness_from_young_modulus(const ContactParameters &)`; a law
+   * without that function takes its stiffness from E.
+   */
+  template <typename Law>
+  bool
+  stiffness_from_young_modulus(const ContactParameters &parameters)
+  {
+    if constexpr (internal::DeclaresStiffnessSource<Law>::value)
+      return Law::stiffness_from_young_modulus(parameters);
+    else
+      return true;
+  }
 
   /**
    * Mixes two materials into the properties of their contact. Restitution

@@ -50,9 +50,20 @@ namespace dem
   /// The time-step limits of §2.5, computed from the particles.
   struct TimeStepLimits
   {
+    /// +inf when the normal law's stiffness does not come from E (the
+    /// linear law with its own k_n): then the spring limit alone applies.
     double rayleigh = 0;
     double spring   = 0;
     double safety   = 0.2;
+    /// Whether the Rayleigh step applies (see rayleigh).
+    bool rayleigh_applies = true;
+
+    /// Which limit sets critical(): "rayleigh" or "spring".
+    const char *
+    binding() const
+    {
+      return rayleigh < spring ? "rayleigh" : "spring";
+    }
 
     /// min(Δt_R, spring limit).
     double

@@ -38,6 +38,13 @@ namespace dem
     {
       return nullptr;
     }
+
+    // A k_n of its own does not come from E: no Rayleigh limit then.
+    static bool
+    stiffness_from_young_modulus(const ContactParameters &parameters)
+    {
+      return !(parameters.linear_normal_stiffness > 0);
+    }
   };
 } // namespace dem
 
