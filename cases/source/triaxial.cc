@@ -1,6 +1,7 @@
 #include <cases/build_info.h>
 #include <cases/elastic_boundary.h>
 #include <cases/particle_file.h>
+#include <cases/plausibility.h>
 #include <cases/run_support.h>
 #include <cases/triaxial.h>
 #include <dem/exceptions.h>
@@ -143,6 +144,13 @@ namespace cases
     dem::ServoParameters servo = p.boundary.servo;
     if (servo.max_velocity == 0) // auto: 1e-3 r per step
       servo.max_velocity = 1e-3 * r / system.time_step();
+    // Every rank of a sweep builds the same specimen: one report.
+    int mpi_on = 0, rank = 0;
+    MPI_Initialized(&mpi_on);
+    if (mpi_on)
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    if (rank == 0)
+      report_warnings(specimen_warnings(p, system.time_step()));
     auto                      boundary = std::make_unique<RigidBoundary>(servo);
     SpecimenState             state(std::move(system), std::move(boundary));
     const BoundaryMeasurement m = state.boundary->measure(state.system);
@@ -268,6 +276,68 @@ namespace cases
     }
 
     /**
+     * What a consolidation that did not converge saw, and what to change:
+     * no contacts between the grains (the specimen never formed), faces
+     * that touch no grain, a servo at its velocity clamp. "" if none of
+     * these.
+     */
+    std::string
+    consolidation_diagnosis(const SpecimenState       &state,
+                            const TriaxialParameters  &p,
+                            const BoundaryMeasurement &m,
+                            const bool                 rigid_stage)
+    {
+      const dem::System       &system = state.system;
+      std::vector<std::string> seen;
+      if (system.n_contacts() == 0)
+        seen.push_back(
+          "no two of the " + std::to_string(system.particles().size()) +
+          " grains touch: the specimen never formed (check specimen/width, "
+          "height and particle radius, consolidation/settling time and "
+          "time/gravity)");
+      std::string loose;
+      for (const auto &[face, force] :
+           {std::pair<const char *, double>{"bottom", m.bottom_force},
+            {"top", m.top_force},
+            {"left", m.left_force},
+            {"right", m.right_force}})
+        if (!(force > 0))
+          loose += (loose.empty() ? "" : ", ") + std::string(face);
+      if (!loose.empty())
+        seen.push_back("the " + loose +
+                       " face(s) touch no grain (no force): the walls do "
+                       "not reach the specimen");
+      if (rigid_stage && p.boundary.boundary == "rigid")
+        {
+          const double clamp = p.boundary.servo.max_velocity > 0 ?
+                                 p.boundary.servo.max_velocity :
+                                 1e-3 * p.radius() / system.time_step();
+          std::string  saturated;
+          for (const auto &[face, k] :
+               {std::pair<const char *, unsigned>{"top", rigid_walls::top},
+                {"left", rigid_walls::left},
+                {"right", rigid_walls::right}})
+            {
+              const dem::Wall &w = system.walls()[k];
+              if (!w.velocities.empty() &&
+                  dem::norm(w.velocities[0]) >= (1 - 1e-9) * clamp)
+                saturated +=
+                  (saturated.empty() ? "" : ", ") + std::string(face);
+            }
+          if (!saturated.empty())
+            seen.push_back("the servo of the " + saturated +
+                           " wall(s) runs at its velocity clamp " +
+                           short_number(clamp) +
+                           " m/s (raise boundary/servo max velocity, or "
+                           "consolidation/time limit)");
+        }
+      std::string text;
+      for (const std::string &s : seen)
+        text += (text.empty() ? "" : "; ") + s;
+      return text;
+    }
+
+    /**
      * Steps the consolidation until the criteria of ConsolidationParameters
      * hold, from cursor.phase_start: with the pressure ramp (the rigid
      * stage) or at p from the start (the elastic frame fitted to the
@@ -320,19 +390,24 @@ namespace cases
               ufr < c.unbalanced_force_ratio && ke < c.kinetic_energy_ratio)
             break;
           if (system.time() - start > c.time_limit)
-            throw dem::Error(
-              std::string("consolidation") +
-              (ramp ? "" : " against the elastic frame") +
-              " did not converge within the time limit of " +
-              short_number(c.time_limit) + " s: wall stress error " +
-              short_number(stress_error) + " (tolerance " +
-              short_number(c.stress_tolerance) + "), unbalanced force ratio " +
-              short_number(ufr) + " (threshold " +
-              short_number(c.unbalanced_force_ratio) +
-              "), kinetic/elastic energy " + short_number(ke) + " (threshold " +
-              short_number(c.kinetic_energy_ratio) +
-              "). Raise 'consolidation/time limit', relax the thresholds, "
-              "or check the servo settings and the particle damping.");
+            {
+              const std::string seen =
+                consolidation_diagnosis(state, p, m, ramp);
+              throw dem::Error(
+                std::string("consolidation") +
+                (ramp ? "" : " against the elastic frame") +
+                " did not converge within the time limit of " +
+                short_number(c.time_limit) + " s: wall stress error " +
+                short_number(stress_error) + " (tolerance " +
+                short_number(c.stress_tolerance) +
+                "), unbalanced force ratio " + short_number(ufr) +
+                " (threshold " + short_number(c.unbalanced_force_ratio) +
+                "), kinetic/elastic energy " + short_number(ke) +
+                " (threshold " + short_number(c.kinetic_energy_ratio) + ")." +
+                (seen.empty() ? std::string() : " Seen: " + seen + ".") +
+                " Raise 'consolidation/time limit', relax the thresholds, "
+                "or check the servo settings and the particle damping.");
+            }
         }
       progress.finish();
     }
@@ -456,6 +531,7 @@ namespace cases
     const double   t_end      = t0 + n * period;
     if (!cursor.cycling)
       {
+        report_warnings(amplitude_warnings(p, amplitude));
         cursor.phase       = Phase::cyclic;
         cursor.cycling     = true;
         cursor.done        = false;
@@ -578,6 +654,10 @@ namespace cases
     write_loops_csv(directory + "/loops.csv", result.loops);
     write_parameters(directory, p);
     {
+      std::vector<std::string> warnings =
+        specimen_warnings(p, system.time_step());
+      for (const std::string &w : amplitude_warnings(p, amplitude))
+        warnings.push_back(w);
       const BackbonePoint &b = result.backbone;
       io::AtomicFile       file(directory + "/run.json");
       io::JsonWriter       json(file.stream());
@@ -592,6 +672,8 @@ namespace cases
         .number("consolidated_height", state.reference_height)
         .integer("particles", system.particles().size())
         .number("time_step", system.time_step())
+        .text("time_step_limit", system.time_step_limits().binding())
+        .texts("warnings", warnings)
         .number("wall_seconds", result.wall_seconds);
       json.inline_object("boundary_seconds");
       for (const auto &[part, seconds] : state.boundary->timings())

@@ -3,7 +3,9 @@
 // default case is the specimen and protocol of rigid-backbone.prm, as
 // cases/README.md says, so that its rigid half is that experiment.
 
+#include <cases/plausibility.h>
 #include <cases/scene.h>
+#include <cases/triaxial.h>
 #include <cases/triaxial_parameters.h>
 
 #include <gtest/gtest.h>
@@ -43,6 +45,26 @@ TEST(ShippedCases, EveryTriaxialFileReads)
         cases::read_triaxial_parameters(file.string(), true, "unused-output"));
     }
   EXPECT_FALSE(fs::exists("unused-output")) << "a reader wrote output";
+}
+
+
+// The shipped cases' values are plausible (plausibility.h): no warning on
+// their stiffness number, time step or amplitudes.
+TEST(ShippedCases, NoPlausibilityWarnings)
+{
+  for (const std::string name :
+       {"coupled-backbone.prm", "rigid-backbone.prm", "lattice-backbone.prm"})
+    {
+      SCOPED_TRACE(name);
+      const cases::TriaxialParameters p     = read_case(name);
+      const cases::SpecimenState      state = cases::build_specimen(p);
+      for (const std::string &w :
+           cases::specimen_warnings(p, state.system.time_step()))
+        ADD_FAILURE() << w;
+      for (const double s0 : p.cyclic.amplitudes)
+        for (const std::string &w : cases::amplitude_warnings(p, s0))
+          ADD_FAILURE() << w;
+    }
 }
 
 

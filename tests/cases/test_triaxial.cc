@@ -3,6 +3,7 @@
 // and bad input stopping before anything runs.
 
 #include <cases/parameter_file.h>
+#include <cases/plausibility.h>
 #include <cases/triaxial.h>
 #include <cases/triaxial_parameters.h>
 #include <dem/exceptions.h>
@@ -238,6 +239,136 @@ TEST(Triaxial, UnknownEntryNamesTheClosestDeclared)
                                  {"frequency", "amplitudes", "amplitude"},
                                  2),
             (std::vector<std::string>{"amplitude", "amplitudes"}));
+}
+
+// Values the file admits but that are probably not meant warn with what was
+// seen and the plausible range, each at its threshold (plausibility.h).
+TEST(Triaxial, PlausibilityWarningsAndTheirThresholds)
+{
+  namespace pl        = cases::plausibility;
+  const auto contains = [](const std::vector<std::string> &warnings,
+                           const std::string              &fragment) {
+    for (const std::string &w : warnings)
+      if (w.find(fragment) != std::string::npos)
+        return true;
+    return false;
+  };
+  // Glass E = 70 GPa (the default) with p = 200 meant as kPa.
+  const auto kpa = Case("subsection consolidation\n  set confining pressure = "
+                        "200\nend\n")
+                     .parameters();
+  const auto glass = cases::specimen_warnings(kpa, 0);
+  ASSERT_EQ(glass.size(), 2u); // disks and ellipses
+  EXPECT_TRUE(contains(glass, "stiffness number E*/p = 1.867e+08")) << glass[0];
+  EXPECT_TRUE(contains(glass, "confining pressure = 200 Pa"));
+  EXPECT_TRUE(contains(glass, "plausible: p in [3733, 7.467e+08] Pa"));
+
+  // κ = E/(2(1 − ν²))/p at both ends of [50, 1e7], ν = 0.
+  const auto kappa = [](const double k) {
+    return Case("subsection consolidation\n  set confining pressure = 1e5\n"
+                "end\nsubsection specimen\n  set ellipse fraction = 0\nend\n"
+                "subsection material 0\n  set poisson ratio = 0\n"
+                "  set young modulus = " +
+                std::to_string(2 * k * 1e5) + "\nend\n")
+      .parameters();
+  };
+  EXPECT_TRUE(
+    cases::specimen_warnings(kappa(pl::min_stiffness_number), 0).empty());
+  EXPECT_EQ(
+    cases::specimen_warnings(kappa(0.99 * pl::min_stiffness_number), 0).size(),
+    1u);
+  EXPECT_TRUE(
+    cases::specimen_warnings(kappa(pl::max_stiffness_number), 0).empty());
+  EXPECT_EQ(
+    cases::specimen_warnings(kappa(1.01 * pl::max_stiffness_number), 0).size(),
+    1u);
+  // The linear law with its own stiffness: κ of E* = 4 k_n/π.
+  const auto spring = Case("subsection contact\n  set normal law = linear\n"
+                           "  set linear normal stiffness = 1e3\nend\n")
+                        .parameters();
+  EXPECT_TRUE(contains(cases::specimen_warnings(spring, 0),
+                       "contact/linear normal stiffness = 1000 Pa"));
+
+  // The shipped scaled values warn of nothing (f = 10 Hz, dt = 1.2 µs).
+  const Case scaled(random_specimen);
+  const auto p = scaled.parameters();
+  EXPECT_TRUE(cases::specimen_warnings(p, 1.2e-6).empty());
+  EXPECT_TRUE(cases::amplitude_warnings(p, 2e-5).empty());
+
+  // Steps per cycle: T = 0.1 s against [100, 1e7].
+  EXPECT_TRUE(cases::specimen_warnings(p, 0.1 / 101).empty());
+  EXPECT_TRUE(cases::specimen_warnings(p, 0.1 / 0.99e7).empty());
+  const auto coarse = cases::specimen_warnings(p, 0.1 / 99);
+  ASSERT_EQ(coarse.size(), 1u);
+  EXPECT_TRUE(contains(coarse, "99 steps per loading cycle")) << coarse[0];
+  EXPECT_TRUE(contains(coarse, "plausible: a frequency in"));
+  EXPECT_EQ(cases::specimen_warnings(p, 0.1 / 1.01e7).size(), 1u);
+
+  // Strain amplitude s0/h with h = 2 r height = 0.04 m.
+  const double h = 0.04;
+  EXPECT_TRUE(
+    cases::amplitude_warnings(p, pl::max_strain_amplitude * h * 0.999).empty());
+  const auto large =
+    cases::amplitude_warnings(p, pl::max_strain_amplitude * h * 1.01);
+  ASSERT_EQ(large.size(), 1u);
+  EXPECT_TRUE(contains(large, "plausible: s0 in [4e-09, 0.0012] m"))
+    << large[0];
+  EXPECT_TRUE(
+    cases::amplitude_warnings(p, pl::min_strain_amplitude * h * 1.01).empty());
+  EXPECT_EQ(
+    cases::amplitude_warnings(p, pl::min_strain_amplitude * h * 0.99).size(),
+    1u);
+}
+
+// A consolidation that cannot converge says what it saw and what to change:
+// grains held apart (no gravity, no settling) with servos that creep never
+// form a specimen, touch no wall, and the servos run at their clamp.
+TEST(Triaxial, ConsolidationThatCannotConvergeSaysWhatItSaw)
+{
+  const Case                      apart(R"(
+subsection specimen
+  set arrangement      = random
+  set particle radius  = 0.001
+  set width            = 5
+  set height           = 10
+end
+subsection boundary
+  set servo max velocity = 1e-9
+end
+subsection consolidation
+  set settling time = 0
+  set time limit    = 0.002
+end
+subsection time
+  set gravity = 0, 0
+end
+subsection material 0
+  set young modulus = 1e8
+end
+subsection material 1
+  set young modulus = 1e8
+end
+)");
+  const cases::TriaxialParameters p     = apart.parameters();
+  cases::SpecimenState            state = cases::build_specimen(p);
+  std::string                     message;
+  try
+    {
+      cases::settle_and_consolidate(state, p, "");
+    }
+  catch (const dem::Error &e)
+    {
+      message = e.what();
+    }
+  for (const std::string fragment :
+       {std::string("did not converge within the time limit"),
+        std::string("the specimen never formed"),
+        std::string("touch no grain"),
+        std::string("velocity clamp 1e-09 m/s"),
+        std::string("raise boundary/servo max velocity"),
+        std::string("consolidation/time limit")})
+    EXPECT_NE(message.find(fragment), std::string::npos)
+      << fragment << " in '" << message << "'";
 }
 
 // Bad input stops with a clear message before anything runs (nothing is
