@@ -105,7 +105,8 @@ namespace cases
   void
   declare_material(ParameterHandler    &prm,
                    const unsigned int   k,
-                   const dem::Material &defaults)
+                   const dem::Material &defaults,
+                   const std::string   &young_modulus_note)
   {
     prm.enter_subsection("material " + std::to_string(k));
     prm.declare_entry("density",
@@ -115,7 +116,10 @@ namespace cases
     prm.declare_entry("young modulus",
                       number(defaults.young_modulus),
                       Double(1e-12),
-                      "Young's modulus E in Pa (> 0).");
+                      "Young's modulus E in Pa (> 0)." +
+                        (young_modulus_note.empty() ?
+                           std::string() :
+                           " " + young_modulus_note));
     prm.declare_entry("poisson ratio",
                       number(defaults.poisson_ratio),
                       Double(-0.999999, 0.499999),

@@ -361,8 +361,10 @@ namespace cases
 
       declare_contact_parameters(prm);
       declare_numerics_parameters(prm);
-      // Materials 0 and 1 default to a quartz-like grain, 2 and 3 to steel
-      // (rigid walls, platens), 4 to latex (membrane).
+      // Materials 0 and 1 default to a quartz-like grain with the shipped
+      // cases' scaled stiffness (cases/README.md, Particle stiffness,
+      // scaled), 2 and 3 to steel (rigid walls, platens), 4 to latex
+      // (membrane).
       dem::Material steel;
       steel.density       = 7850;
       steel.young_modulus = 2e11;
@@ -375,12 +377,25 @@ namespace cases
       latex.poisson_ratio = 0.49;
       latex.friction      = 0.5;
       latex.restitution   = 0.5;
+      dem::Material disks;
+      disks.young_modulus = 1e8;
+      dem::Material ellipses;
+      ellipses.young_modulus = 2e8;
+      const std::string scaled =
+        "The default is the shipped cases' scaled grain stiffness, not "
+        "quartz's 70 GPa: what controls the mechanics is E*/p (about 500 "
+        "at p = 100 kPa, small overlaps), and the time step grows as "
+        "1/sqrt(E), so that an empty parameter file runs in minutes "
+        "rather than hours (cases/README.md).";
       for (unsigned int k = 0; k < n_materials; ++k)
         declare_material(prm,
                          k,
+                         k == 0           ? disks :
+                         k == 1           ? ellipses :
                          k == 2 || k == 3 ? steel :
                          k == 4           ? latex :
-                                            dem::Material{});
+                                            dem::Material{},
+                         k < 2 ? scaled : std::string());
     }
 
     std::string

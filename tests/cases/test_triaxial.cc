@@ -253,9 +253,11 @@ TEST(Triaxial, PlausibilityWarningsAndTheirThresholds)
         return true;
     return false;
   };
-  // Glass E = 70 GPa (the default) with p = 200 meant as kPa.
+  // Quartz, E = 70 GPa, with p = 200 meant as kPa.
   const auto kpa = Case("subsection consolidation\n  set confining pressure = "
-                        "200\nend\n")
+                        "200\nend\nsubsection material 0\n  set young "
+                        "modulus = 7e10\nend\nsubsection material 1\n  set "
+                        "young modulus = 7e10\nend\n")
                      .parameters();
   const auto glass = cases::specimen_warnings(kpa, 0);
   ASSERT_EQ(glass.size(), 2u); // disks and ellipses

@@ -32,11 +32,14 @@ namespace cases
                               unsigned int              n,
                               const dem::Material      &defaults = {});
 
-  /// `subsection material <k>` for one k, with the given defaults.
+  /// `subsection material <k>` for one k, with the given defaults;
+  /// `young_modulus_note` is appended to the documentation of its E (why
+  /// the default is what it is).
   void
   declare_material(dealii::ParameterHandler &prm,
                    unsigned int              k,
-                   const dem::Material      &defaults);
+                   const dem::Material      &defaults,
+                   const std::string        &young_modulus_note = "");
   std::vector<dem::Material>
   parse_material_parameters(dealii::ParameterHandler &prm, unsigned int n);
 
