@@ -472,7 +472,9 @@ namespace cases
 
 
   void
-  write_model_json(const std::string &path, const HardinDrnevichModel &model)
+  write_model_json(const std::string                           &path,
+                   const HardinDrnevichModel                   &model,
+                   const std::function<void(io::JsonWriter &)> &more)
   {
     const std::vector<std::pair<std::string, double>> values = {
       {"E_max", model.initial_modulus},
@@ -516,6 +518,9 @@ namespace cases
                                                             {"b_shear",
                                                              "1/Pa"}})
       json.text(key, unit);
+    json.end_object();
+    if (more)
+      more(json);
     json.end();
     file.commit();
   }

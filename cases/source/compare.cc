@@ -36,42 +36,100 @@ namespace cases
 
 
   std::vector<ComparisonRow>
+  compare_ensembles(const std::vector<std::vector<BackbonePoint>> &rigid,
+                    const std::vector<std::vector<BackbonePoint>> &elastic)
+  {
+    if (rigid.size() != elastic.size() || rigid.empty())
+      throw dem::Error("compare: the two sweeps have different specimens");
+    for (std::size_t s = 0; s < rigid.size(); ++s)
+      if (rigid[s].size() != elastic[s].size() ||
+          rigid[s].size() != rigid[0].size())
+        throw dem::Error("compare: the two sweeps have different amplitudes");
+    // The means (with one specimen, its values: x/1 = x).
+    const std::vector<BackbonePoint> r_mean = ensemble_backbone(rigid).mean,
+                                     e_mean = ensemble_backbone(elastic).mean;
+    std::vector<ComparisonRow> rows;
+    auto                       row = [&](const std::string         &quantity,
+                   const double               amplitude,
+                   const double               r,
+                   const double               e,
+                   const std::vector<double> &r_s,
+                   const std::vector<double> &e_s) {
+      rows.push_back({quantity, amplitude, r, e, paired_difference(r_s, e_s)});
+    };
+    // The quantities of each amplitude, by their index in
+    // EnsembleBackbonePoint::quantities.
+    const std::vector<std::pair<const char *, std::size_t>> quantities = {
+      {"strain_amplitude", 0},
+      {"stress_amplitude", 1},
+      {"secant_modulus", 4},
+      {"damping_ratio", 5}};
+    for (std::size_t k = 0; k < r_mean.size(); ++k)
+      for (const auto &[name, q] : quantities)
+        {
+          std::vector<double> r_s, e_s;
+          for (std::size_t s = 0; s < rigid.size(); ++s)
+            {
+              r_s.push_back(backbone_quantity(rigid[s][k], q));
+              e_s.push_back(backbone_quantity(elastic[s][k], q));
+            }
+          row(name,
+              r_mean[k].amplitude,
+              backbone_quantity(r_mean[k], q),
+              backbone_quantity(e_mean[k], q),
+              r_s,
+              e_s);
+        }
+    const auto fit_rigid = try_fit(r_mean), fit_elastic = try_fit(e_mean);
+    if (fit_rigid && fit_elastic)
+      {
+        // The specimens whose two sweeps can be fitted give the pairs.
+        std::vector<std::pair<HardinDrnevichModel, HardinDrnevichModel>> pairs;
+        for (std::size_t s = 0; s < rigid.size(); ++s)
+          {
+            const auto r = try_fit(rigid[s]), e = try_fit(elastic[s]);
+            if (r && e)
+              pairs.emplace_back(*r, *e);
+          }
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        using Get        = double (*)(const HardinDrnevichModel &);
+        const std::vector<std::pair<const char *, Get>> parameters = {
+          {"E_max",
+           [](const HardinDrnevichModel &m) { return m.initial_modulus; }},
+          {"sigma_ult",
+           [](const HardinDrnevichModel &m) { return m.ultimate_stress; }},
+          {"G_max",
+           [](const HardinDrnevichModel &m) {
+             return m.initial_shear_modulus;
+           }},
+          {"gamma_r",
+           [](const HardinDrnevichModel &m) {
+             return m.reference_shear_strain;
+           }},
+          {"D_max",
+           [](const HardinDrnevichModel &m) { return m.max_damping_ratio; }},
+          {"r_squared",
+           [](const HardinDrnevichModel &m) { return m.axial.r_squared; }}};
+        for (const auto &[name, get] : parameters)
+          {
+            std::vector<double> r_s, e_s;
+            for (const auto &[r, e] : pairs)
+              {
+                r_s.push_back(get(r));
+                e_s.push_back(get(e));
+              }
+            row(name, nan, get(*fit_rigid), get(*fit_elastic), r_s, e_s);
+          }
+      }
+    return rows;
+  }
+
+
+  std::vector<ComparisonRow>
   compare_backbones(const std::vector<BackbonePoint> &rigid,
                     const std::vector<BackbonePoint> &elastic)
   {
-    if (rigid.size() != elastic.size())
-      throw dem::Error("compare: the two sweeps have different amplitudes");
-    std::vector<ComparisonRow> rows;
-    for (std::size_t k = 0; k < rigid.size(); ++k)
-      {
-        const BackbonePoint &r = rigid[k], &e = elastic[k];
-        const double         s0 = r.amplitude;
-        rows.push_back(
-          {"strain_amplitude", s0, r.strain_amplitude, e.strain_amplitude});
-        rows.push_back(
-          {"stress_amplitude", s0, r.stress_amplitude, e.stress_amplitude});
-        rows.push_back(
-          {"secant_modulus", s0, r.secant_modulus, e.secant_modulus});
-        rows.push_back({"damping_ratio", s0, r.damping_ratio, e.damping_ratio});
-      }
-    const auto fit_rigid = try_fit(rigid), fit_elastic = try_fit(elastic);
-    if (fit_rigid && fit_elastic)
-      {
-        const double nan             = std::numeric_limits<double>::quiet_NaN();
-        const HardinDrnevichModel &r = *fit_rigid, &e = *fit_elastic;
-        rows.push_back({"E_max", nan, r.initial_modulus, e.initial_modulus});
-        rows.push_back(
-          {"sigma_ult", nan, r.ultimate_stress, e.ultimate_stress});
-        rows.push_back(
-          {"G_max", nan, r.initial_shear_modulus, e.initial_shear_modulus});
-        rows.push_back(
-          {"gamma_r", nan, r.reference_shear_strain, e.reference_shear_strain});
-        rows.push_back(
-          {"D_max", nan, r.max_damping_ratio, e.max_damping_ratio});
-        rows.push_back(
-          {"r_squared", nan, r.axial.r_squared, e.axial.r_squared});
-      }
-    return rows;
+    return compare_ensembles({rigid}, {elastic});
   }
 
 
@@ -82,20 +140,71 @@ namespace cases
     io::AtomicFile file(path);
     std::ostream  &out = file.stream();
     out << std::setprecision(17)
-        << "quantity,amplitude,rigid,elastic,difference,relative_difference\n";
+        << "quantity,amplitude,rigid,elastic,difference,relative_difference,"
+           "n_specimens,relative_difference_ci_low,"
+           "relative_difference_ci_high,resolved\n";
     for (const ComparisonRow &row : rows)
       {
         out << row.quantity << ',';
         if (std::isfinite(row.amplitude))
           out << row.amplitude;
-        const double difference = row.elastic - row.rigid;
+        const double   difference = row.elastic - row.rigid;
+        const Summary &d          = row.paired.relative;
         out << ',' << row.rigid << ',' << row.elastic << ',' << difference
             << ',';
-        if (row.rigid != 0)
-          out << difference / std::abs(row.rigid);
-        out << '\n';
+        if (d.n > 0)
+          out << d.mean;
+        out << ',' << d.n << ',';
+        if (d.n >= 2)
+          out << d.ci_low << ',' << d.ci_high;
+        else
+          out << ',';
+        out << ',' << (row.paired.resolved ? "true" : "false") << '\n';
       }
     file.commit();
+  }
+
+
+  void
+  print_comparison_verdict(std::ostream                     &out,
+                           const std::vector<ComparisonRow> &rows)
+  {
+    const unsigned int n = rows.empty() ? 0 : rows[0].paired.relative.n;
+    out << "compare: elastic - rigid, mean paired relative difference over "
+        << n << " specimen(s) and its 95 % interval"
+        << (n < 2 ? " (one specimen: no interval, nothing resolved)" : "")
+        << ":\n";
+    auto percent = [](const double x) {
+      std::ostringstream s;
+      s << std::fixed << std::setprecision(2) << 100 * x << " %";
+      return s.str();
+    };
+    out << "  " << std::left << std::setw(18) << "quantity" << std::setw(12)
+        << "amplitude" << std::setw(12) << "difference" << std::setw(26)
+        << "95 % interval" << std::setw(16) << "verdict"
+        << "specimens for +-3 %\n";
+    for (const ComparisonRow &row : rows)
+      {
+        const Summary &d = row.paired.relative;
+        out << "  " << std::left << std::setw(18) << row.quantity
+            << std::setw(12)
+            << (std::isfinite(row.amplitude) ? short_number(row.amplitude) :
+                                               std::string("fit"))
+            << std::setw(12) << (d.n > 0 ? percent(d.mean) : std::string("-"))
+            << std::setw(26)
+            << (d.n >= 2 ?
+                  "[" + percent(d.ci_low) + ", " + percent(d.ci_high) + "]" :
+                  std::string("-"))
+            << std::setw(16)
+            << (row.paired.resolved ? "resolved" : "not resolved");
+        const unsigned int needed = specimens_for_half_width(d, 0.03);
+        if (needed > 0)
+          out << needed;
+        else
+          out << "- (needs 2 specimens to measure the spread)";
+        out << '\n';
+      }
+    out << std::flush;
   }
 
 
@@ -108,9 +217,11 @@ namespace cases
     if (rank == 0)
       io::prepare_output_directory(dir);
 
-    // The same file twice; only the boundary differs.
-    std::vector<BackbonePoint> backbones[2];
-    const char                *names[2] = {"rigid", "elastic"};
+    // The same file twice; only the boundary differs. Specimen s of both
+    // sweeps is the same packing (seed + s): the runs are paired
+    // (doc/design.md §2.11).
+    SweepResult backbones[2];
+    const char *names[2] = {"rigid", "elastic"};
     for (unsigned b = 0; b < 2; ++b)
       {
         TriaxialParameters sweep = p;
@@ -120,24 +231,33 @@ namespace cases
           std::string("\n# demfem compare ran this sweep with "
                       "'boundary/boundary = ") +
           names[b] + "'.\n";
+        for (std::string &text : sweep.specimen_parameters_text)
+          text += std::string("\n# demfem compare ran this sweep with "
+                              "'boundary/boundary = ") +
+                  names[b] + "'.\n";
         if (rank == 0)
           std::cout << "compare: the sweep with the " << names[b] << " boundary"
                     << std::endl;
-        backbones[b] = run_sweep(sweep);
+        backbones[b] = run_ensemble_sweep(sweep);
       }
     if (rank != 0)
       return;
 
-    write_comparison_csv(dir + "/comparison.csv",
-                         compare_backbones(backbones[0], backbones[1]));
+    const std::vector<ComparisonRow> rows =
+      compare_ensembles(backbones[0].specimens, backbones[1].specimens);
+    write_comparison_csv(dir + "/comparison.csv", rows);
+    print_comparison_verdict(std::cout, rows);
     run_plot("plot_comparison.py",
              {dir + "/rigid", dir + "/elastic", "--output-dir", dir});
     // The grains in the deformed frame at the peak of the largest
     // amplitude; without the pictures the runs wrote no peak files to draw.
     if (p.snapshots)
       {
+        const std::string elastic = p.specimen.specimens > 1 ?
+                                      specimen_directory(dir + "/elastic", 0) :
+                                      dir + "/elastic";
         const std::string peak =
-          amplitude_directory(dir + "/elastic", p.cyclic.amplitudes.size() - 1);
+          amplitude_directory(elastic, p.cyclic.amplitudes.size() - 1);
         run_plot("plot_specimen.py",
                  {peak + "/specimen_peak.csv",
                   "--boundary",

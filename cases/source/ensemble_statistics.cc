@@ -263,17 +263,18 @@ namespace cases
 
 
   const std::array<const char *, EnsembleBackbonePoint::n_quantities>
-    EnsembleBackbonePoint::quantities = {"strain_amplitude",
-                                         "stress_amplitude",
-                                         "shear_strain_amplitude",
-                                         "shear_stress_amplitude",
-                                         "secant_modulus",
-                                         "damping_ratio",
-                                         "shear_strain_amplitude_assumed",
-                                         "shear_modulus"};
+    EnsembleBackbonePoint::quantities = {{"strain_amplitude",
+                                          "stress_amplitude",
+                                          "shear_strain_amplitude",
+                                          "shear_stress_amplitude",
+                                          "secant_modulus",
+                                          "damping_ratio",
+                                          "shear_strain_amplitude_assumed",
+                                          "shear_modulus"}};
 
   const std::array<const char *, EnsembleBackbonePoint::n_quantities>
-    EnsembleBackbonePoint::units = {"1", "Pa", "1", "Pa", "Pa", "1", "1", "Pa"};
+    EnsembleBackbonePoint::units = {
+      {"1", "Pa", "1", "Pa", "Pa", "1", "1", "Pa"}};
 
 
   const std::vector<std::string> &

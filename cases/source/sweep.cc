@@ -1,5 +1,6 @@
 #include <cases/analysis.h>
 #include <cases/build_info.h>
+#include <cases/ensemble_statistics.h>
 #include <cases/run_support.h>
 #include <cases/triaxial.h>
 
@@ -13,12 +14,14 @@
 #include <algorithm>
 #include <exception>
 #include <iomanip>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
-// The amplitude sweep: one consolidated specimen, its cyclic runs spread over
-// MPI ranks and threads, the backbone gathered and fitted (doc/design.md §5).
+// The amplitude sweep: one consolidated specimen (or an ensemble of them,
+// doc/design.md §2.11), its cyclic runs spread over MPI ranks and threads,
+// the backbone gathered and fitted (doc/design.md §5).
 
 namespace cases
 {
@@ -32,42 +35,198 @@ namespace cases
   }
 
 
+  std::string
+  specimen_directory(const std::string &sweep, const std::size_t s)
+  {
+    std::ostringstream name;
+    name << sweep << "/specimen_" << std::setw(2) << std::setfill('0') << s + 1;
+    return name.str();
+  }
+
+
+  namespace
+  {
+    /// The files of a single-specimen sweep in p.output_directory:
+    /// parameters.prm, backbone.csv, model.json and the plots.
+    void
+    write_sweep_results(const TriaxialParameters         &p,
+                        const std::vector<BackbonePoint> &backbone)
+    {
+      const std::string &dir = p.output_directory;
+      write_parameters(dir, p);
+      write_backbone_csv(dir + "/backbone.csv", backbone);
+      try
+        {
+          const HardinDrnevichModel model = fit_hardin_drnevich(backbone);
+          write_model_json(dir + "/model.json", model);
+          say("sweep: Hardin-Drnevich fit: E_max = " +
+              short_number(model.initial_modulus) +
+              " Pa, sigma_ult = " + short_number(model.ultimate_stress) +
+              " Pa, G_max = " + short_number(model.initial_shear_modulus) +
+              " Pa, gamma_r = " + short_number(model.reference_shear_strain) +
+              ", D_max = " + short_number(model.max_damping_ratio) +
+              ", R^2 = " + short_number(model.axial.r_squared));
+          run_plot("plot_backbone.py", {dir, "--output-dir", dir});
+        }
+      catch (const dem::Error &e)
+        {
+          say(std::string("sweep: no model fitted: ") + e.what());
+        }
+      std::vector<std::string> runs;
+      for (std::size_t k = 0; k < backbone.size(); ++k)
+        runs.push_back(amplitude_directory(dir, k));
+      runs.push_back("--output");
+      runs.push_back(dir + "/loops.png");
+      run_plot("plot_loops.py", runs);
+      say("sweep: results in " + dir +
+          " (backbone.csv, model.json, backbone.png, modulus_reduction.png, "
+          "damping.png, loops.png)");
+    }
+
+
+    /// The ensemble's files in the sweep directory (doc/design.md §2.11):
+    /// backbone.csv of the means, backbone_ensemble.csv, model.json of the
+    /// means with bootstrap intervals over specimens.
+    void
+    write_ensemble_results(const TriaxialParameters &p,
+                           const SweepResult        &result,
+                           const EnsembleBackbone   &ensemble)
+    {
+      const std::string &dir = p.output_directory;
+      write_parameters(dir, p);
+      write_backbone_csv(dir + "/backbone.csv", ensemble.mean);
+      write_backbone_ensemble_csv(dir + "/backbone_ensemble.csv",
+                                  ensemble.summary);
+      try
+        {
+          const HardinDrnevichModel model = fit_hardin_drnevich(ensemble.mean);
+          const ModelIntervals      intervals =
+            bootstrap_model_intervals(result.specimens, 1000, p.specimen.seed);
+          write_model_json(dir + "/model.json", model, [&](io::JsonWriter &j) {
+            j.begin_object("confidence_intervals");
+            for (const auto &[name, interval] : intervals.parameters)
+              j.numbers(name, {interval.low, interval.high});
+            j.end_object();
+            j.inline_object("bootstrap")
+              .integer("n_specimens", intervals.n_specimens)
+              .integer("n_resamples", intervals.n_resamples)
+              .integer("n_fitted", intervals.parameters[0].second.n_estimates)
+              .integer("seed", intervals.seed)
+              .number("level", 0.95)
+              .end_object();
+          });
+          say("sweep: Hardin-Drnevich fit of the means of " +
+              std::to_string(result.specimens.size()) +
+              " specimens: E_max = " + short_number(model.initial_modulus) +
+              " Pa (95 % bootstrap interval " +
+              short_number(intervals.parameters[0].second.low) + " .. " +
+              short_number(intervals.parameters[0].second.high) +
+              "), D_max = " + short_number(model.max_damping_ratio));
+          run_plot("plot_backbone.py", {dir, "--output-dir", dir});
+        }
+      catch (const dem::Error &e)
+        {
+          say(std::string("sweep: no model fitted to the means: ") + e.what());
+        }
+      say("sweep: ensemble results in " + dir +
+          " (backbone.csv of the means, backbone_ensemble.csv, model.json; "
+          "each specimen in specimen_NN/)");
+    }
+  } // namespace
+
+
   std::vector<BackbonePoint>
   run_sweep(const TriaxialParameters &p)
+  {
+    return run_ensemble_sweep(p).backbone;
+  }
+
+
+  SweepResult
+  run_ensemble_sweep(const TriaxialParameters &p)
   {
     int rank = 0, size = 1;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
-    const std::string dir   = p.output_directory;
-    SpecimenState     state = build_specimen(p);
+    const std::string          dir        = p.output_directory;
+    const std::vector<double> &amplitudes = p.cyclic.amplitudes;
+    const std::size_t          n_specimens =
+      std::max<std::size_t>(1, p.specimen.specimens);
+    const std::size_t n_amplitudes = amplitudes.size();
+    const std::size_t n_runs       = n_specimens * n_amplitudes;
+    // Specimen s: seed + s, in its own folder when there are several.
+    std::vector<TriaxialParameters> specimen(n_specimens);
+    for (std::size_t s = 0; s < n_specimens; ++s)
+      {
+        specimen[s] = specimen_parameters(p, static_cast<unsigned int>(s));
+        specimen[s].output_directory =
+          n_specimens == 1 ? dir : specimen_directory(dir, s);
+      }
+    // Run j = s n_amplitudes + k goes to rank j mod size; a rank consolidates
+    // the specimens of its runs, the rank of a specimen's first run writes
+    // its consolidation (doc/design.md §2.11).
+    std::vector<std::size_t> mine;
+    std::vector<bool>        needed(n_specimens, false);
+    for (std::size_t j = 0; j < n_runs; ++j)
+      if (static_cast<int>(j % size) == rank)
+        {
+          mine.push_back(j);
+          needed[j / n_amplitudes] = true;
+        }
+    auto writes = [&](const std::size_t s) {
+      return static_cast<int>((s * n_amplitudes) % size) == rank;
+    };
+    std::vector<std::unique_ptr<SpecimenState>> states(n_specimens);
+    for (std::size_t s = 0; s < n_specimens; ++s)
+      if (needed[s])
+        states[s] =
+          std::make_unique<SpecimenState>(build_specimen(specimen[s]));
     if (rank == 0)
       {
         io::prepare_output_directory(dir);
-        io::prepare_output_directory(dir + "/consolidation");
-        say("sweep: " + std::to_string(state.system.particles().size()) +
-            " particles, " + std::to_string(p.cyclic.amplitudes.size()) +
-            " amplitudes, " + std::to_string(size) + " rank(s), time step " +
-            short_number(state.system.time_step()) + " s");
+        for (const TriaxialParameters &sp : specimen)
+          {
+            if (n_specimens > 1)
+              io::prepare_output_directory(sp.output_directory);
+            io::prepare_output_directory(sp.output_directory +
+                                         "/consolidation");
+          }
+        say("sweep: " +
+            (n_specimens > 1 ?
+               std::to_string(n_specimens) + " specimens (seeds " +
+                 std::to_string(p.specimen.seed) + " .. " +
+                 std::to_string(p.specimen.seed + n_specimens - 1) +
+                 "), the first with " :
+               std::string()) +
+            std::to_string(states[0]->system.particles().size()) +
+            " particles, " + std::to_string(n_amplitudes) + " amplitudes, " +
+            std::to_string(size) + " rank(s), time step " +
+            short_number(states[0]->system.time_step()) + " s");
       }
     MPI_Barrier(MPI_COMM_WORLD);
-    // Every rank consolidates the same specimen (deterministic, so the
-    // states are identical); rank 0 writes its outputs.
-    settle_and_consolidate(state,
-                           p,
-                           rank == 0 ? dir + "/consolidation" : std::string());
-    if (rank == 0)
-      {
-        write_history(dir + "/consolidation/history.csv", state.history);
-        say("sweep: consolidated at t = " + short_number(state.system.time()) +
-            " s, h0 = " + short_number(state.reference_height) + " m");
-      }
+    // Every rank that needs a specimen consolidates it (deterministic, so
+    // the states are identical); one rank writes its outputs.
+    for (std::size_t s = 0; s < n_specimens; ++s)
+      if (needed[s])
+        {
+          const std::string consolidation =
+            specimen[s].output_directory + "/consolidation";
+          settle_and_consolidate(*states[s],
+                                 specimen[s],
+                                 writes(s) ? consolidation : std::string());
+          if (writes(s))
+            {
+              write_history(consolidation + "/history.csv", states[s]->history);
+              say(std::string("sweep: ") +
+                  (n_specimens > 1 ? "specimen " + std::to_string(s + 1) + " " :
+                                     "") +
+                  "consolidated at t = " +
+                  short_number(states[s]->system.time()) + " s, h0 = " +
+                  short_number(states[s]->reference_height) + " m");
+            }
+        }
 
-    // This rank's amplitudes, run by a pool of threads.
-    const std::vector<double> &amplitudes = p.cyclic.amplitudes;
-    std::vector<std::size_t>   mine;
-    for (std::size_t k = 0; k < amplitudes.size(); ++k)
-      if (static_cast<int>(k % size) == rank)
-        mine.push_back(k);
+    // This rank's runs, by a pool of threads.
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     // The elastic frame's FE objects (Trilinos, deal.II) are not safe to
     // run side by side in threads: an elastic sweep runs its amplitudes one
@@ -78,8 +237,8 @@ namespace cases
         (p.cyclic.parallel_runs > 0 ? p.cyclic.parallel_runs : cores);
     const unsigned n_threads = std::max<unsigned>(
       1, std::min<unsigned>(requested, static_cast<unsigned>(mine.size())));
-    std::vector<CyclicResult>       results(amplitudes.size());
-    std::vector<std::exception_ptr> errors(amplitudes.size());
+    std::vector<CyclicResult>       results(n_runs);
+    std::vector<std::exception_ptr> errors(n_runs);
     std::size_t                     next = 0;
     std::mutex                      queue;
     auto                            worker = [&]() {
@@ -88,30 +247,36 @@ namespace cases
         omp_set_num_threads(1);
       while (true)
         {
-          std::size_t k;
+          std::size_t j;
           {
             std::lock_guard<std::mutex> lock(queue);
             if (next == mine.size())
               return;
-            k = mine[next++];
+            j = mine[next++];
           }
+          const std::size_t s = j / n_amplitudes, k = j % n_amplitudes;
           try
             {
-              const std::string run_dir = amplitude_directory(dir, k);
+              const std::string run_dir =
+                amplitude_directory(specimen[s].output_directory, k);
               io::prepare_output_directory(run_dir);
-              results[k] = run_cyclic(state, amplitudes[k], p, run_dir);
+              results[j] =
+                run_cyclic(*states[s], amplitudes[k], specimen[s], run_dir);
               say(
-                "sweep: s0 = " + short_number(amplitudes[k]) +
+                std::string("sweep: ") +
+                (n_specimens > 1 ? "specimen " + std::to_string(s + 1) + ", " :
+                                                              "") +
+                "s0 = " + short_number(amplitudes[k]) +
                 " m: strain amplitude " +
-                short_number(results[k].backbone.strain_amplitude) +
+                short_number(results[j].backbone.strain_amplitude) +
                 ", stress amplitude " +
-                short_number(results[k].backbone.stress_amplitude) +
-                " Pa, D = " + short_number(results[k].backbone.damping_ratio) +
-                " (" + short_number(results[k].wall_seconds) + " s)");
+                short_number(results[j].backbone.stress_amplitude) +
+                " Pa, D = " + short_number(results[j].backbone.damping_ratio) +
+                " (" + short_number(results[j].wall_seconds) + " s)");
             }
           catch (...)
             {
-              errors[k] = std::current_exception();
+              errors[j] = std::current_exception();
             }
         }
     };
@@ -124,16 +289,17 @@ namespace cases
     for (const std::exception_ptr &e : errors)
       if (e)
         std::rethrow_exception(e);
+    states.clear();
 
-    // Gather the backbone on every rank: each point is packed by its field
+    // Gather the backbones on every rank: each point is packed by its field
     // table on the rank that ran it and is zero on the others.
     const std::size_t   n_values = io::packed_size<BackbonePoint>();
-    std::vector<double> values(n_values * amplitudes.size(), 0.0);
-    for (const std::size_t k : mine)
+    std::vector<double> values(n_values * n_runs, 0.0);
+    for (const std::size_t j : mine)
       {
         std::vector<double> row;
-        io::pack(results[k].backbone, row);
-        std::copy(row.begin(), row.end(), values.begin() + n_values * k);
+        io::pack(results[j].backbone, row);
+        std::copy(row.begin(), row.end(), values.begin() + n_values * j);
       }
     MPI_Allreduce(MPI_IN_PLACE,
                   values.data(),
@@ -141,41 +307,28 @@ namespace cases
                   MPI_DOUBLE,
                   MPI_SUM,
                   MPI_COMM_WORLD);
-    std::vector<BackbonePoint> backbone(amplitudes.size());
-    for (std::size_t k = 0; k < amplitudes.size(); ++k)
-      io::unpack(values.data() + n_values * k, backbone[k]);
+    SweepResult result;
+    result.specimens.assign(n_specimens,
+                            std::vector<BackbonePoint>(n_amplitudes));
+    for (std::size_t j = 0; j < n_runs; ++j)
+      io::unpack(values.data() + n_values * j,
+                 result.specimens[j / n_amplitudes][j % n_amplitudes]);
 
+    if (n_specimens == 1)
+      {
+        result.backbone = result.specimens[0];
+        if (rank == 0)
+          write_sweep_results(p, result.backbone);
+        return result;
+      }
+    const EnsembleBackbone ensemble = ensemble_backbone(result.specimens);
+    result.backbone                 = ensemble.mean;
     if (rank == 0)
       {
-        write_parameters(dir, p);
-        write_backbone_csv(dir + "/backbone.csv", backbone);
-        try
-          {
-            const HardinDrnevichModel model = fit_hardin_drnevich(backbone);
-            write_model_json(dir + "/model.json", model);
-            say("sweep: Hardin-Drnevich fit: E_max = " +
-                short_number(model.initial_modulus) +
-                " Pa, sigma_ult = " + short_number(model.ultimate_stress) +
-                " Pa, G_max = " + short_number(model.initial_shear_modulus) +
-                " Pa, gamma_r = " + short_number(model.reference_shear_strain) +
-                ", D_max = " + short_number(model.max_damping_ratio) +
-                ", R^2 = " + short_number(model.axial.r_squared));
-            run_plot("plot_backbone.py", {dir, "--output-dir", dir});
-          }
-        catch (const dem::Error &e)
-          {
-            say(std::string("sweep: no model fitted: ") + e.what());
-          }
-        std::vector<std::string> runs;
-        for (std::size_t k = 0; k < amplitudes.size(); ++k)
-          runs.push_back(amplitude_directory(dir, k));
-        runs.push_back("--output");
-        runs.push_back(dir + "/loops.png");
-        run_plot("plot_loops.py", runs);
-        say("sweep: results in " + dir +
-            " (backbone.csv, model.json, backbone.png, modulus_reduction.png, "
-            "damping.png, loops.png)");
+        for (std::size_t s = 0; s < n_specimens; ++s)
+          write_sweep_results(specimen[s], result.specimens[s]);
+        write_ensemble_results(p, result, ensemble);
       }
-    return backbone;
+    return result;
   }
 } // namespace cases

@@ -6,7 +6,11 @@
 #include <cases/triaxial_parameters.h>
 #include <dem/exceptions.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace cases
@@ -71,6 +75,15 @@ namespace cases
                         Patterns::Integer(0),
                         "Seed of the choice of ellipses and of the random "
                         "packing (reproducible across machines).");
+      prm.declare_entry("specimens",
+                        "1",
+                        Patterns::Anything(),
+                        "demfem sweep and compare: the number K of "
+                        "independent specimens, seeds seed, seed+1, ..., "
+                        "seed+K-1; a whole number >= 1 (at most what the "
+                        "memory holds). With K > 1 each specimen has its "
+                        "folder specimen_01, ... and the results are "
+                        "ensemble statistics.");
       prm.declare_entry("disk material",
                         "0",
                         Patterns::Integer(0),
@@ -447,7 +460,8 @@ namespace cases
     sp.ellipses_in_boundary_rows = prm.get_bool("ellipses in boundary rows");
     sp.min_radius_ratio          = prm.get_double("min radius ratio");
     sp.aspect_ratio              = prm.get_double("aspect ratio");
-    sp.seed          = static_cast<unsigned>(prm.get_integer("seed"));
+    sp.seed = static_cast<unsigned>(prm.get_integer("seed"));
+    const std::string specimens_text = prm.get("specimens");
     sp.disk_material = static_cast<unsigned>(prm.get_integer("disk material"));
     sp.ellipse_material =
       static_cast<unsigned>(prm.get_integer("ellipse material"));
@@ -467,6 +481,40 @@ namespace cases
                   sp.ellipse_fraction,
                   "the lattice admits at most 0.5 (a checkerboard of pairs)");
       }
+
+    {
+      // Checked before anything runs: a whole number in [1, memory limit].
+      const unsigned int limit = max_specimens(sp);
+      auto               bad   = [&](const std::string &why) {
+        throw dem::Error("parameter file '" + parameter_file +
+                         "', subsection 'specimen', entry 'specimens' = '" +
+                         specimens_text + "': " + why +
+                         "; allowed: a whole number in [1, " +
+                         std::to_string(limit) + "]");
+      };
+      char        *end   = nullptr;
+      const double value = std::strtod(specimens_text.c_str(), &end);
+      while (end != nullptr && (*end == ' ' || *end == '\t'))
+        ++end;
+      if (specimens_text.empty() || end == specimens_text.c_str() ||
+          *end != '\0' || !std::isfinite(value))
+        bad("not a number");
+      if (value != std::floor(value))
+        bad("not a whole number");
+      if (value < 1)
+        bad("at least one specimen is needed");
+      if (value > limit)
+        bad("the grains of that many specimens would not fit in the "
+            "memory of this machine");
+      sp.specimens = static_cast<unsigned>(value);
+      if (sp.specimens > 1 &&
+          static_cast<unsigned long long>(sp.seed) + sp.specimens - 1 >
+            0xffffffffULL)
+        bad("the seeds seed .. seed+K-1 must stay below 2^32");
+      if (sp.specimens > 1 && !sweep)
+        bad("demfem run runs one specimen (ensembles are for demfem sweep "
+            "and compare)");
+    }
 
     BoundaryParameters &b = p.boundary;
     prm.enter_subsection("boundary");
@@ -608,6 +656,20 @@ namespace cases
     parse_numerics_parameters(prm, p.system);
     p.materials       = parse_material_parameters(prm, n_materials);
     p.parameters_text = parameters_as_text(prm);
+    if (sp.specimens > 1)
+      {
+        // Each specimen's own file: a single-specimen run with its seed.
+        prm.enter_subsection("specimen");
+        prm.set("specimens", "1");
+        for (unsigned int s = 0; s < sp.specimens; ++s)
+          {
+            prm.set("seed", static_cast<long int>(sp.seed + s));
+            p.specimen_parameters_text.push_back(parameters_as_text(prm));
+          }
+        prm.set("seed", static_cast<long int>(sp.seed));
+        prm.set("specimens", specimens_text);
+        prm.leave_subsection();
+      }
     return p;
   }
 
@@ -634,6 +696,44 @@ namespace cases
           message += (c == '\n') ? ' ' : c;
         throw dem::Error("parameter file '" + parameter_file + "': " + message);
       }
+  }
+
+
+
+  TriaxialParameters
+  specimen_parameters(const TriaxialParameters &p, const unsigned int s)
+  {
+    if (p.specimen.specimens <= 1)
+      return p;
+    TriaxialParameters one = p;
+    one.specimen.seed      = p.specimen.seed + s;
+    one.specimen.specimens = 1;
+    one.parameters_text    = p.specimen_parameters_text.at(s);
+    one.specimen_parameters_text.clear();
+    return one;
+  }
+
+
+  unsigned int
+  max_specimens(const SpecimenParameters &sp)
+  {
+    // Grains of one specimen: the lattice sites, or the region over the
+    // area of the smallest disk. Bytes per grain: the particle store, the
+    // neighbour and contact lists and the copies of a sweep's threads,
+    // generously (a 50-grain specimen of the tests takes about 2 MB).
+    const double r_min =
+      sp.arrangement == "lattice" ? 1.0 : sp.min_radius_ratio;
+    const double grains          = sp.arrangement == "lattice" ?
+                                     sp.width * sp.height :
+                                     sp.width * sp.height * 4 / (M_PI * r_min * r_min);
+    const double bytes_per_grain = 64.0 * 1024;
+    const long   pages           = sysconf(_SC_PHYS_PAGES);
+    const long   page_size       = sysconf(_SC_PAGE_SIZE);
+    const double memory          = pages > 0 && page_size > 0 ?
+                                     static_cast<double>(pages) * page_size :
+                                     4.0 * 1024 * 1024 * 1024;
+    const double k = memory / (bytes_per_grain * std::max(1.0, grains));
+    return static_cast<unsigned int>(std::max(1.0, std::min(k, 1e6)));
   }
 
 

@@ -66,6 +66,25 @@ add_test(NAME CompareTableAndRanks
 set_tests_properties(CompareTableAndRanks PROPERTIES LABELS "case;coupling"
   PROCESSORS 2 ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
 
+# An ensemble of two specimens (doc/design.md §2.11): demfem compare on 1
+# and 2 ranks bitwise equal, specimen_02 = the single run with seed + 1, the
+# statistics of comparison.csv and backbone_ensemble.csv from the
+# specimens' files.
+add_test(NAME EnsembleCompareRanksAndSpecimens
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_compare_test.sh $<TARGET_FILE:demfem>
+          ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/data/small-ensemble.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/ensemble_compare ${DEMFEM_PYTHON})
+set_tests_properties(EnsembleCompareRanksAndSpecimens PROPERTIES
+  LABELS "case;coupling" PROCESSORS 2
+  ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
+# Bad `specimens` (0, -1, 1.5, 10^9, text) stop with the message, nothing
+# written.
+add_test(NAME EnsembleBadSpecimensStop
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_bad_input_test.sh $<TARGET_FILE:demfem>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/small-ensemble.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/ensemble_bad_input)
+set_tests_properties(EnsembleBadSpecimensStop PROPERTIES LABELS case)
+
 # Reproducibility (README.md): no fused multiply-add in the project's code,
 # in this build and in the DEM core compiled for AVX-512, and no call of
 # libm's elementary functions.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # demfem compare: comparison.csv holds, per amplitude, the two sweeps'
 # backbone values and their difference, then both fits, all as the sweeps
-# wrote them; n_loops counts the loops each backbone point averages; two MPI
+# wrote them (one specimen: no interval, not resolved); n_loops counts the loops each backbone point averages; two MPI
 # ranks give the serial files bitwise (the default case runs on all cores);
 # the comparison plots are written; bad input on 2 ranks stops with one
 # message.
@@ -27,7 +27,8 @@ def rows(path):
         return list(csv.DictReader(f))
 with open(f"{d}/comparison.csv") as f:
     header = f.readline().strip()
-assert header == "quantity,amplitude,rigid,elastic,difference,relative_difference", header
+assert header == ("quantity,amplitude,rigid,elastic,difference,relative_difference,"
+                  "n_specimens,relative_difference_ci_low,relative_difference_ci_high,resolved"), header
 table = rows(f"{d}/comparison.csv")
 sweeps = {b: rows(f"{d}/{b}/backbone.csv") for b in ("rigid", "elastic")}
 n = len(sweeps["rigid"])
@@ -40,6 +41,9 @@ def check(row, rigid, elastic):
     assert (r, e) == (rigid, elastic), (row, rigid, elastic)
     assert float(row["difference"]) == e - r, row
     assert float(row["relative_difference"]) == (e - r) / abs(r), row
+    # One specimen: no interval, nothing resolved.
+    assert row["n_specimens"] == "1" and row["relative_difference_ci_low"] == "" and \
+        row["relative_difference_ci_high"] == "" and row["resolved"] == "false", row
 for k in range(n):
     rb, eb = sweeps["rigid"][k], sweeps["elastic"][k]
     assert rb["amplitude"] == eb["amplitude"]

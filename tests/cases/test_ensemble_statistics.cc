@@ -255,3 +255,63 @@ TEST(EnsembleStatistics, EnsembleBackboneMeansAndColumns)
   EXPECT_EQ(names.back(), "n_specimens");
   EXPECT_EQ(names.size(), 2 + 5 * EnsembleBackbonePoint::n_quantities);
 }
+
+
+// Bootstrap intervals of the Hardin–Drnevich parameters over specimens
+// whose backbones are exact hyperbolas with E_max spread by ±5 %: the
+// interval of E_max holds the fit of the mean backbone and lies within the
+// specimens' E_max; the same seed gives the same bits.
+TEST(EnsembleStatistics, BootstrapOfTheModelOverSpecimens)
+{
+  SplitMix64                              noise(3);
+  std::vector<std::vector<BackbonePoint>> specimens(6);
+  double                                  e_low = 1e300, e_high = 0;
+  for (std::vector<BackbonePoint> &specimen : specimens)
+    {
+      const double u = (noise.next() >> 11) * (1.0 / 9007199254740992.0) - 0.5;
+      const double e_max = 1e8 * (1 + 0.1 * u), sigma_ult = 1e5;
+      e_low  = std::min(e_low, e_max);
+      e_high = std::max(e_high, e_max);
+      for (const double eps : {1e-4, 3e-4, 1e-3, 3e-3})
+        {
+          BackbonePoint p;
+          p.amplitude              = eps * 0.028;
+          p.strain_amplitude       = eps;
+          p.stress_amplitude       = eps / (1 / e_max + eps / sigma_ult);
+          p.shear_strain_amplitude = 1.5 * eps;
+          p.shear_stress_amplitude =
+            1.5 * eps / (3 / e_max + 1.5 * eps / (0.5 * sigma_ult));
+          p.secant_modulus = p.stress_amplitude / eps;
+          p.damping_ratio  = 0.3 * (1 - 1 / (1 + 1.5 * eps / 1e-3));
+          p.shear_modulus = p.shear_stress_amplitude / p.shear_strain_amplitude;
+          p.n_loops       = 1;
+          specimen.push_back(p);
+        }
+    }
+  const ModelIntervals a = bootstrap_model_intervals(specimens, 1000, 11);
+  const ModelIntervals b = bootstrap_model_intervals(specimens, 1000, 11);
+  ASSERT_EQ(a.parameters.size(), 5u);
+  EXPECT_EQ(a.parameters[0].first, "initial_modulus");
+  EXPECT_EQ(a.parameters[4].first, "max_damping_ratio");
+  std::vector<double> bits_a, bits_b;
+  for (std::size_t j = 0; j < 5; ++j)
+    {
+      bits_a.insert(bits_a.end(),
+                    {a.parameters[j].second.low, a.parameters[j].second.high});
+      bits_b.insert(bits_b.end(),
+                    {b.parameters[j].second.low, b.parameters[j].second.high});
+      EXPECT_EQ(a.parameters[j].second.n_estimates, 1000u);
+      EXPECT_LE(a.parameters[j].second.low, a.parameters[j].second.high);
+    }
+  EXPECT_EQ(checksum(bits_a), checksum(bits_b));
+  const HardinDrnevichModel mean =
+    fit_hardin_drnevich(ensemble_backbone(specimens).mean);
+  const BootstrapInterval &e = a.parameters[0].second;
+  EXPECT_LE(e.low, mean.initial_modulus);
+  EXPECT_GE(e.high, mean.initial_modulus);
+  EXPECT_GE(e.low, 0.99 * e_low);
+  EXPECT_LE(e.high, 1.01 * e_high);
+  // σ_ult is the same in every specimen: a narrow interval around it.
+  EXPECT_NEAR(a.parameters[1].second.low, 1e5, 2e3);
+  EXPECT_NEAR(a.parameters[1].second.high, 1e5, 2e3);
+}

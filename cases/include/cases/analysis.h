@@ -2,6 +2,7 @@
 #define cases_analysis_h
 
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -21,6 +22,11 @@
  * - the loading s(t) = s0 (1 + sin(ωt + φ0)) gives one-sided loops, so every
  *   amplitude is a single amplitude over a loop: x_a = (x_max − x_min)/2.
  */
+namespace io
+{
+  class JsonWriter;
+}
+
 namespace cases
 {
   /**
@@ -331,10 +337,13 @@ namespace cases
   /**
    * Writes `model.json` with the keys E_max, sigma_ult, G_max, gamma_r, D_max,
    * r_squared, model ("hardin-drnevich"), and the extras a, b, a_shear,
-   * b_shear, tau_max, r_squared_shear, r_squared_damping, n_points, units.
+   * b_shear, tau_max, r_squared_shear, r_squared_damping, n_points, units;
+   * then whatever `more` writes (an ensemble's confidence intervals).
    */
   void
-  write_model_json(const std::string &path, const HardinDrnevichModel &model);
+  write_model_json(const std::string                           &path,
+                   const HardinDrnevichModel                   &model,
+                   const std::function<void(io::JsonWriter &)> &more = {});
 
   /**
    * A CSV table read by read_csv_table(): numeric columns and text columns

@@ -2,6 +2,7 @@
 #define cases_compare_h
 
 #include <cases/analysis.h>
+#include <cases/ensemble_statistics.h>
 #include <cases/triaxial_parameters.h>
 
 #include <string>
@@ -9,7 +10,8 @@
 
 namespace cases
 {
-  /// One row of comparison.csv: a quantity of the rigid and the elastic run.
+  /// One row of comparison.csv: a quantity of the rigid and the elastic run
+  /// (with several specimens: their means, doc/design.md §2.11).
   struct ComparisonRow
   {
     std::string quantity;
@@ -17,23 +19,47 @@ namespace cases
     double amplitude = 0;
     double rigid     = 0;
     double elastic   = 0;
+    /// The paired relative differences (elastic − rigid)/|rigid| over the
+    /// specimens, their mean and 95 % interval, and whether the interval
+    /// excludes zero.
+    PairedDifference paired;
   };
 
   /**
-   * The rows of comparison.csv from the two backbones: per amplitude the
-   * strain and stress amplitudes, the secant modulus and the damping ratio;
-   * then the Hardin–Drnevich parameters of each fit (E_max, sigma_ult,
-   * G_max, gamma_r, D_max, r_squared) where both sweeps could be fitted.
+   * The rows of comparison.csv from the backbones of the specimens
+   * (`rigid[s][k]`, `elastic[s][k]`: amplitude k of specimen s, both from
+   * the same specimen s): per amplitude the strain and stress amplitudes,
+   * the secant modulus and the damping ratio; then the Hardin–Drnevich
+   * parameters (E_max, sigma_ult, G_max, gamma_r, D_max, r_squared) fitted
+   * to the mean backbones, where both could be fitted, their paired
+   * differences from the specimens whose two sweeps could be fitted.
    */
+  std::vector<ComparisonRow>
+  compare_ensembles(const std::vector<std::vector<BackbonePoint>> &rigid,
+                    const std::vector<std::vector<BackbonePoint>> &elastic);
+
+  /// compare_ensembles() of one specimen.
   std::vector<ComparisonRow>
   compare_backbones(const std::vector<BackbonePoint> &rigid,
                     const std::vector<BackbonePoint> &elastic);
 
-  /// Writes comparison.csv: `quantity,amplitude,rigid,elastic,difference,
-  /// relative_difference` (difference = elastic − rigid, relative to rigid).
+  /**
+   * Writes comparison.csv: `quantity,amplitude,rigid,elastic,difference,
+   * relative_difference,n_specimens,relative_difference_ci_low,
+   * relative_difference_ci_high,resolved` (difference = elastic − rigid;
+   * relative_difference the mean paired relative difference, with one
+   * specimen (elastic − rigid)/|rigid|; the interval empty and resolved
+   * `false` with fewer than two specimens).
+   */
   void
   write_comparison_csv(const std::string                &path,
                        const std::vector<ComparisonRow> &rows);
+
+  /// The verdict table of `demfem compare`: per row the mean difference, its
+  /// interval, resolved or not, and the specimens a ±3 % interval needs.
+  void
+  print_comparison_verdict(std::ostream                     &out,
+                           const std::vector<ComparisonRow> &rows);
 
   /**
    * `demfem compare`: the sweep of the file with rigid servo-controlled walls

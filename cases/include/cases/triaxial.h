@@ -268,10 +268,34 @@ namespace cases
   /**
    * `demfem sweep`: one consolidation, then every amplitude (in parallel,
    * and over the MPI ranks), then backbone.csv, model.json and the plots.
-   * Returns the backbone.
+   * Returns the backbone (with several specimens: the ensemble means).
    */
   std::vector<BackbonePoint>
   run_sweep(const TriaxialParameters &parameters);
+
+  /// The backbones of a sweep's specimens and the sweep's backbone.
+  struct SweepResult
+  {
+    /// specimens[s][k]: amplitude k of specimen s.
+    std::vector<std::vector<BackbonePoint>> specimens;
+    /// The backbone of backbone.csv: the single specimen's, or the
+    /// ensemble means (doc/design.md §2.11).
+    std::vector<BackbonePoint> backbone;
+  };
+
+  /**
+   * The sweep of run_sweep() over `specimen/specimens` specimens: every
+   * (specimen, amplitude) run spread over the MPI ranks and threads; with
+   * more than one specimen each has its folder SWEEP/specimen_01, … with the
+   * files of a single-specimen sweep, and SWEEP holds the ensemble's
+   * backbone.csv (means), backbone_ensemble.csv and model.json.
+   */
+  SweepResult
+  run_ensemble_sweep(const TriaxialParameters &parameters);
+
+  /// The folder of specimen s (from 0) of an ensemble: SWEEP/specimen_01, …
+  std::string
+  specimen_directory(const std::string &sweep, std::size_t s);
 
   /// The output directory of amplitude k (from 0) of a sweep:
   /// SWEEP/amplitude_01, amplitude_02, …

@@ -28,8 +28,11 @@ namespace cases
     /// Random: smallest radius as a fraction of the largest.
     double min_radius_ratio = 0.6;
     /// Random: a/b of the ellipses.
-    double   aspect_ratio     = 2.0;
-    unsigned seed             = 1;
+    double   aspect_ratio = 2.0;
+    unsigned seed         = 1;
+    /// Independent specimens of a sweep or comparison, seeds seed,
+    /// seed + 1, … (doc/design.md §2.11).
+    unsigned specimens        = 1;
     unsigned disk_material    = 0;
     unsigned ellipse_material = 1;
   };
@@ -157,6 +160,9 @@ namespace cases
     double stop_time = 0;
     /// Every parameter as used, in .prm form.
     std::string parameters_text;
+    /// With specimens > 1: specimen s's parameters in .prm form, a
+    /// single-specimen file with seed + s (doc/design.md §2.11).
+    std::vector<std::string> specimen_parameters_text;
 
     /// Lattice radius or largest random radius.
     double
@@ -186,6 +192,22 @@ namespace cases
   read_triaxial_parameters(const std::string &parameter_file,
                            bool               sweep,
                            const std::string &output_directory = "");
+
+  /**
+   * The parameters of specimen s (from 0) of an ensemble: seed + s, one
+   * specimen, its own parameter text; `parameters` itself when it holds a
+   * single specimen.
+   */
+  TriaxialParameters
+  specimen_parameters(const TriaxialParameters &parameters, unsigned int s);
+
+  /**
+   * The largest number of specimens whose grains fit in the machine's
+   * memory (sysconf), from an estimate of the bytes per grain and the
+   * grains of one specimen; at least 1.
+   */
+  unsigned int
+  max_specimens(const SpecimenParameters &specimen);
 
   /// Every entry with its documentation, unit and range.
   void
