@@ -21,7 +21,7 @@
 
 // The amplitude sweep: one consolidated specimen (or an ensemble of them,
 // doc/design.md §2.11), its cyclic runs spread over MPI ranks and threads,
-// the backbone gathered and fitted (doc/design.md §5).
+// the backbone gathered and fitted (doc/design.md §2.6 item 7, §2.9).
 
 namespace cases
 {
