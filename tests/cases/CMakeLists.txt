@@ -77,6 +77,14 @@ add_test(NAME EnsembleCompareRanksAndSpecimens
 set_tests_properties(EnsembleCompareRanksAndSpecimens PROPERTIES
   LABELS "case;coupling" PROCESSORS 2
   ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
+# A rigid sweep of three specimens on 2 ranks bitwise equal to serial,
+# model.json with the bootstrap intervals, backbone.csv of the means.
+add_test(NAME MpiEnsembleSweepMatchesSerial
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_sweep_test.sh $<TARGET_FILE:demfem>
+          ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/data/small-sweep.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/ensemble_sweep ${DEMFEM_PYTHON})
+set_tests_properties(MpiEnsembleSweepMatchesSerial PROPERTIES LABELS case
+  PROCESSORS 2 ENVIRONMENT OMPI_MCA_rmaps_base_oversubscribe=1)
 # Bad `specimens` (0, -1, 1.5, 10^9, text) stop with the message, nothing
 # written.
 add_test(NAME EnsembleBadSpecimensStop
