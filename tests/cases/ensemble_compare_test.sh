@@ -21,7 +21,9 @@ status=0
 files=$(cd "$work/serial" && find . \( -name '*.csv' -o -name 'model.json' -o -name 'parameters.prm' \) | sort)
 [[ $(echo "$files" | wc -l) -ge 20 ]] || { echo "too few files in the ensemble: $files"; status=1; }
 for f in $files; do
-  cmp -s "$work/serial/$f" "$work/ranks/$f" || { echo "2 ranks differ from serial: $f"; status=1; }
+  # parameters.prm records the output directory, which differs.
+  cmp -s <(grep -v 'output directory' "$work/serial/$f") <(grep -v 'output directory' "$work/ranks/$f") ||
+    { echo "2 ranks differ from serial: $f"; status=1; }
 done
 for b in rigid elastic; do
   for f in backbone.csv consolidation/history.csv amplitude_01/loops.csv amplitude_01/history.csv \
