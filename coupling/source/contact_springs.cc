@@ -41,6 +41,32 @@ namespace coupling
 
 
 
+  void
+  FrameCoupler::Impl::add_spring(const unsigned int f,
+                                 const unsigned int segment,
+                                 const double       t,
+                                 const dem::Vec2    direction,
+                                 const double       stiffness,
+                                 const double       damping,
+                                 const double       reference_displacement,
+                                 const double       reference_velocity,
+                                 const double       position_weight)
+  {
+    frame.add_point_spring(frame_faces[f],
+                           segment,
+                           t,
+                           {{direction.x, direction.y}},
+                           stiffness,
+                           damping,
+                           reference_displacement,
+                           reference_velocity,
+                           parameters.load_interpolation,
+                           position_weight);
+    spring_places.push_back({f, segment, t, direction});
+  }
+
+
+
   // The contacts of the last sub-step, each as a spring k and dashpot
   // c = 2ζ sqrt(k m) along its normal n (into the grain), about a reference
   // motion: the face's mean displacement in the previous window advanced by
@@ -49,12 +75,13 @@ namespace coupling
   // F̄ − n [k (n·u − ū) + c (n·v − v̄)] at the window's end (doc/design.md §2.8):
   // the previous window's mean force plus its linear change with the gap
   // between face and grain. k is the wall's summed contact stiffness shared
-  // equally. (About the previous window's mean displacement itself, ū lags
-  // by a window, and k (n·u − ū) ≈ k T n·v acts as a dashpot kT: the
-  // bouncing-gas test lost 6.1 % of its energy with it, 2.3 % with the
-  // face's extrapolation alone (GrainMotion::stationary), 0.28 % with the
-  // ballistic grain. The grain's window-mean velocity of the last window
-  // made it gain 4.2 %, and without the cap on the unloading, 2.4 %.)
+  // equally.
+  // (About the previous window's mean displacement itself, ū lags by a window,
+  // and k (n·u − ū) ≈ k T n·v acts as a dashpot kT: the bouncing-gas test
+  // lost 6.1 % of its energy with it, 2.3 % with the face's extrapolation alone
+  // (GrainMotion::stationary), 0.28 % with the ballistic grain. The grain's
+  // window-mean velocity of the last window made it gain 4.2 %, and without the
+  // cap on the unloading, 2.4 %.)
   void
   FrameCoupler::Impl::add_contact_springs(const dem::System &system,
                                           const unsigned int last_sub_steps)
@@ -154,16 +181,15 @@ namespace coupling
                 reference_motion +=
                   (departure - dem::dot(n, reference_motion)) * n;
               }
-            frame.add_point_spring(frame_faces[f],
-                                   c.segment,
-                                   c.t,
-                                   {{n.x, n.y}},
-                                   k,
-                                   damping,
-                                   dem::dot(n, u + reference_motion),
-                                   dem::dot(n, v),
-                                   parameters.load_interpolation,
-                                   lag);
+            add_spring(f,
+                       c.segment,
+                       c.t,
+                       n,
+                       k,
+                       damping,
+                       dem::dot(n, u + reference_motion),
+                       dem::dot(n, v),
+                       lag);
             // A sticking frictional contact: its tangential spring
             // k_t = (k_t/k_n) k and dashpot too (doc/design.md §2.4); a
             // sliding one pulls with μ F_N whatever the face does.
@@ -172,16 +198,15 @@ namespace coupling
             const double    f_t = dem::dot(tangent, c.force);
             if (w.tangential && pair.friction > 0 &&
                 std::abs(f_t) < (1. - 1e-9) * pair.friction * f_n)
-              frame.add_point_spring(frame_faces[f],
-                                     c.segment,
-                                     c.t,
-                                     {{tangent.x, tangent.y}},
-                                     pair.tangential_ratio * k,
-                                     pair.sqrt_tangential_ratio * damping,
-                                     dem::dot(tangent, u + reference_motion),
-                                     dem::dot(tangent, v),
-                                     parameters.load_interpolation,
-                                     lag);
+              add_spring(f,
+                         c.segment,
+                         c.t,
+                         tangent,
+                         pair.tangential_ratio * k,
+                         pair.sqrt_tangential_ratio * damping,
+                         dem::dot(tangent, u + reference_motion),
+                         dem::dot(tangent, v),
+                         lag);
           }
       }
   }

@@ -56,6 +56,8 @@ namespace coupling
         pending_loads[f].assign(n, dem::Vec2{});
         vertex_forces[f].assign(n, dem::Vec2{});
         new_vertex_forces[f].assign(n, dem::Vec2{});
+        impulse_deficit[f].assign(n, dem::Vec2{});
+        window_load[f].assign(n, dem::Vec2{});
       }
   }
 
@@ -99,24 +101,30 @@ namespace coupling
       frame.set_top_displacement(top_displacement(system.time() + window));
 
     const Clock::time_point assembly_start = Clock::now();
-    // Window-averaged consistent nodal loads. A node's load enters at the
-    // start (t = 0) of the segment beginning there (the last node: the end
-    // of the last segment), where the shape functions are 1 and 0.
+    // Window-averaged consistent nodal loads, plus the impulse the FE still
+    // owes the grains spread over this window (§2.8, "Exact impulse"). A
+    // node's load enters at the start (t = 0) of the segment beginning
+    // there (the last node: the end of the last segment), where the shape
+    // functions are 1 and 0.
     frame.clear_point_loads();
-    const double inverse_m = 1. / last_sub_steps;
+    const double inverse_m      = 1. / last_sub_steps;
+    const double inverse_window = 1. / window;
     for (unsigned int f = 0; f < 4; ++f)
       {
         const unsigned int n_segments = polylines[f].n_segments();
         for (unsigned int a = 0; a < pending_loads[f].size(); ++a)
           {
-            const dem::Vec2 load = pending_loads[f][a];
+            impulse_deficit[f][a] += dt * pending_loads[f][a];
+            const dem::Vec2 load = inverse_m * pending_loads[f][a] +
+                                   inverse_window * impulse_deficit[f][a];
+            window_load[f][a] = load;
             if (load.x == 0. && load.y == 0.)
               continue;
             const bool last = a == n_segments;
             frame.add_point_load(frame_faces[f],
                                  last ? a - 1 : a,
                                  last ? 1. : 0.,
-                                 {{inverse_m * load.x, inverse_m * load.y}});
+                                 {{load.x, load.y}});
           }
         std::fill(pending_loads[f].begin(),
                   pending_loads[f].end(),
@@ -124,6 +132,7 @@ namespace coupling
       }
 
     frame.clear_point_springs();
+    spring_places.clear();
     if (parameters.implicit_contacts)
       {
         add_contact_springs(system, last_sub_steps);
@@ -146,9 +155,33 @@ namespace coupling
     const Clock::time_point solve_end = Clock::now();
     timings.load_assembly += seconds(assembly_start, solve_start);
     timings.fe_solve += seconds(solve_start, solve_end);
+    // What the FE integrated: the nodal loads and the springs' forces as
+    // solved, shared among the nodes as they were.
+    const std::vector<double> &spring_forces = frame.point_spring_forces();
+    if (spring_forces.size() != spring_places.size())
+      throw std::logic_error("coupling::FrameCoupler: the frame solved with "
+                             "another set of springs");
+    for (std::size_t c = 0; c < spring_places.size(); ++c)
+      {
+        const SpringPlace &sp = spring_places[c];
+        const NodeWeights  nw = node_weights(polylines[sp.face],
+                                            sp.segment,
+                                            sp.t,
+                                            parameters.load_interpolation);
+        for (unsigned int b = 0; b < nw.n; ++b)
+          window_load[sp.face][nw.node[b]] +=
+            (nw.weight[b] * spring_forces[c]) * sp.direction;
+      }
     for (unsigned int f = 0; f < 4; ++f)
       {
         window_end[f] = positions(f);
+        for (std::size_t a = 0; a < window_end[f].size(); ++a)
+          {
+            impulse_deficit[f][a] -= window * window_load[f][a];
+            face_impulse[f] += window * window_load[f][a];
+            frame_work += dem::dot(window_load[f][a],
+                                   window_end[f][a] - window_start[f][a]);
+          }
         for (std::size_t a = 0; a < window_end[f].size(); ++a)
           window_velocity[f][a] =
             (1. / window) * (window_end[f][a] - window_start[f][a]);
@@ -467,6 +500,34 @@ namespace coupling
 
 
 
+  dem::Vec2
+  FrameCoupler::integrated_impulse(const fem::FrameFace face) const
+  {
+    return impl->face_impulse[static_cast<unsigned int>(face)];
+  }
+
+
+
+  dem::Vec2
+  FrameCoupler::impulse_deficit(const fem::FrameFace face) const
+  {
+    dem::Vec2 sum;
+    for (const dem::Vec2 &d :
+         impl->impulse_deficit[static_cast<unsigned int>(face)])
+      sum += d;
+    return sum;
+  }
+
+
+
+  double
+  FrameCoupler::frame_work() const
+  {
+    return impl->frame_work;
+  }
+
+
+
   LoadResultant
   FrameCoupler::pending_load_resultant() const
   {
@@ -503,6 +564,9 @@ namespace coupling
     state.boundary_work          = d.boundary_work;
     state.face_work              = d.face_work;
     state.vertex_forces          = d.vertex_forces;
+    state.impulse_deficit        = d.impulse_deficit;
+    state.face_impulse           = d.face_impulse;
+    state.frame_work             = d.frame_work;
     state.window_start_particles = d.window_start_particles;
     state.filtered_velocity      = d.filtered_velocity;
     return state;
@@ -518,7 +582,9 @@ namespace coupling
       if (state.window_start[f].size() != d.window_start[f].size() ||
           state.window_end[f].size() != d.window_end[f].size() ||
           state.pending_loads[f].size() != d.pending_loads[f].size() ||
-          state.vertex_forces[f].size() != d.vertex_forces[f].size())
+          state.vertex_forces[f].size() != d.vertex_forces[f].size() ||
+          state.impulse_deficit[f].size() != d.impulse_deficit[f].size() ||
+          state.face_impulse.size() != 4)
         throw std::invalid_argument("coupling::FrameCoupler::set_state: the "
                                     "state is of a different frame");
     const unsigned int sub_steps =
@@ -538,6 +604,9 @@ namespace coupling
     d.boundary_work          = state.boundary_work;
     d.face_work              = state.face_work;
     d.vertex_forces          = state.vertex_forces;
+    d.impulse_deficit        = state.impulse_deficit;
+    d.face_impulse           = state.face_impulse;
+    d.frame_work             = state.frame_work;
     d.window_start_particles = state.window_start_particles;
     d.filtered_velocity      = state.filtered_velocity;
     const double window      = d.parameters.sub_steps * d.dem_time_step;

@@ -58,6 +58,18 @@ namespace coupling
     void
     add_contact_springs(const dem::System &system, unsigned int last_sub_steps);
 
+    /// An implicit spring on face @p f, recorded in spring_places.
+    void
+    add_spring(unsigned int f,
+               unsigned int segment,
+               double       t,
+               dem::Vec2    direction,
+               double       stiffness,
+               double       damping,
+               double       reference_displacement,
+               double       reference_velocity,
+               double       position_weight);
+
     const dem::Wall &
     wall(const dem::System &system, const unsigned int face) const
     {
@@ -77,6 +89,20 @@ namespace coupling
     std::array<std::vector<dem::Vec2>, 4> window_velocity;
     std::array<std::vector<dem::Vec2>, 4> pending_loads;
     std::array<std::vector<dem::Vec2>, 4> vertex_forces, new_vertex_forces;
+    std::array<std::vector<dem::Vec2>, 4> impulse_deficit;
+    std::vector<dem::Vec2> face_impulse = std::vector<dem::Vec2>(4);
+    double                 frame_work   = 0;
+    /// The load each face node received in the window being solved (point
+    /// loads, then the springs' forces added after the solve).
+    std::array<std::vector<dem::Vec2>, 4> window_load;
+    /// Where add_contact_springs() put each spring, in the frame's order.
+    struct SpringPlace
+    {
+      unsigned int face, segment;
+      double       t;
+      dem::Vec2    direction;
+    };
+    std::vector<SpringPlace> spring_places;
     /// Particle positions (by id) at the start of the previous window, for
     /// the grains' mean velocity over it.
     std::vector<dem::Vec2> window_start_particles;

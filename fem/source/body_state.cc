@@ -45,6 +45,7 @@ namespace fem
     d.from_canonical(state.point_load, d.previous_point_load);
     d.from_canonical(state.dirichlet_offset, d.dirichlet_offset);
     std::fill(d.spring_load.begin(), d.spring_load.end(), 0.);
+    d.spring_force.clear();
     d.time             = state.time;
     d.last_time_step   = state.time_step;
     d.external_work    = state.external_work;

@@ -384,6 +384,15 @@ namespace fem
 
 
 
+  template <int dim>
+  const std::vector<double> &
+  ElasticBody<dim>::point_spring_forces() const
+  {
+    return impl->spring_force;
+  }
+
+
+
   // @sect4{Time stepping (newmark.cc)}
 
   template <int dim>

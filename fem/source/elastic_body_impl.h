@@ -505,6 +505,8 @@ namespace fem
     std::vector<PointSpring> springs;
     /// Work vectors of the Woodbury update.
     std::vector<double> spring_beta, spring_y, woodbury;
+    /// The springs' forces along their directions in the last step.
+    std::vector<double> spring_force;
     /// H = S on the interface DOFs the springs touch, kept from window to
     /// window: slot_dofs[a] is the interface DOF of row and column a of
     /// touched_compliance, slot_position[k] the slot of interface DOF k (or

@@ -334,6 +334,14 @@ namespace fem
 
 
 
+  const std::vector<double> &
+  ElasticFrame::point_spring_forces() const
+  {
+    return impl->body->point_spring_forces();
+  }
+
+
+
   void
   ElasticFrame::add_point_spring(const FrameFace              face,
                                  const unsigned int           segment,

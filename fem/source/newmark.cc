@@ -338,6 +338,7 @@ namespace fem
     d.assemble_load(d.load);
     d.previous_point_load = d.point_load;
     std::fill(d.spring_load.begin(), d.spring_load.end(), 0.);
+    d.spring_force.clear();
     d.acceleration = 0.;
     if (d.parameters.integration == TimeIntegration::newmark)
       {

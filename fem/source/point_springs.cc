@@ -222,6 +222,7 @@ namespace fem
   {
     const unsigned int r = springs.size();
     std::fill(spring_load.begin(), spring_load.end(), 0.);
+    spring_force.clear();
     const auto solve_shifted = [&]() {
       solver->solve(increment, rhs);
       if (shift != nullptr)
@@ -304,9 +305,11 @@ namespace fem
 
     correction = 0.;
     double *w  = correction.begin();
+    spring_force.resize(r);
     for (unsigned int c = 0; c < r; ++c)
       {
         const PointSpring &s = springs[c];
+        spring_force[c]      = spring_beta[c] - spring_y[c] / phi;
         for (unsigned int e = 0; e < s.weight.size(); ++e)
           if (s.local[e] >= 0 && !interface_prescribed[s.interface[e]])
             {

@@ -111,6 +111,22 @@ namespace
             EXPECT_EQ(coupler.sub_steps(), m_before);
           }
         const bool window_start = coupler.sub_step() == 0;
+        // The impulse the FE owes (doc/design.md §2.8, "Exact impulse")
+        // before the window starts: sum and moment at the nodes'
+        // reference positions.
+        dem::Vec2 owed;
+        double    owed_moment = 0;
+        {
+          const coupling::CouplerState state = coupler.get_state();
+          for (unsigned int w = 0; w < 4; ++w)
+            for (std::size_t a = 0; a < state.impulse_deficit[w].size(); ++a)
+              {
+                const auto     &x = polylines[w].reference_positions[a];
+                const dem::Vec2 d = state.impulse_deficit[w][a];
+                owed += d;
+                owed_moment += dem::cross({x[0], x[1]}, d);
+              }
+        }
         if (window_start)
           {
             last_window_force  = force_sum;
@@ -131,19 +147,27 @@ namespace
         if (window_start && step > 0)
           {
             // The FE got the mean of the last window's loads, Σ/m, m of
-            // that window.
+            // that window, plus the impulse owed, the last window's
+            // included (Σ Δt_DEM), over this window's length T.
             const fem::FrameLoadResultant fe =
               coupler.frame().point_load_resultant();
-            const double m = last_window_m;
+            const double    m = last_window_m, h = system.time_step();
+            const double    T = window_m * h;
+            const dem::Vec2 expected =
+              (1. / m) * last_window_force +
+              (1. / T) * (owed + h * last_window_force);
+            const double expected_moment =
+              last_window_moment / m +
+              (owed_moment + h * last_window_moment) / T;
             max_fe_force_error =
               std::max(max_fe_force_error,
-                       std::hypot(fe.force[0] - last_window_force.x / m,
-                                  fe.force[1] - last_window_force.y / m) /
-                         (last_force_scale / m));
+                       std::hypot(fe.force[0] - expected.x,
+                                  fe.force[1] - expected.y) /
+                         (last_force_scale / m + dem::norm(owed) / T));
             max_fe_moment_error =
               std::max(max_fe_moment_error,
-                       std::abs(fe.moment - last_window_moment / m) /
-                         (last_moment_scale / m));
+                       std::abs(fe.moment - expected_moment) /
+                         (last_moment_scale / m + std::abs(owed_moment) / T));
             ++n_fe_checks;
           }
         system.step();

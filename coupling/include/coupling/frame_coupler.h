@@ -75,7 +75,9 @@ namespace coupling
      * gas over 1e5 steps (tests/coupling/test_coupled_dynamics.cc), for
      * m = 1, 2, 4, 8: ballistic 0.70, 0.62, 0.28, 2.7 %; stationary 0.63,
      * 1.6, 2.3, 5.4 % (a loss: the FE feels the grain's own approach and
-     * departure a window late).
+     * departure a window late). With the exact impulse (doc/design.md
+     * §2.8), m = 1 and 4: ballistic 0.75 and 1.04 %, stationary 9.0 % at
+     * m = 4.
      */
     GrainMotion grain_motion = GrainMotion::ballistic;
     /**
@@ -151,6 +153,15 @@ namespace coupling
     /// The grain forces of the last step at the wall vertices (the linear
     /// split of each contact force), for the trapezoidal power.
     std::array<std::vector<dem::Vec2>, 4> vertex_forces;
+    /// Per face node: the grains' impulse of the windows done minus the
+    /// impulse the FE has integrated, this window's included (N·s/m); with
+    /// the pending loads × Δt_DEM, the error the next window's load makes
+    /// up for (doc/design.md §2.8, "Exact impulse").
+    std::array<std::vector<dem::Vec2>, 4> impulse_deficit;
+    /// Σ over the windows solved of the load the FE integrated × Δt_FE, per
+    /// face (4 entries; N·s/m), and its work on the face nodes (J/m).
+    std::vector<dem::Vec2> face_impulse;
+    double                 frame_work = 0;
     /// The implicit contact springs' prediction of the grains' motion: the
     /// particle positions at the start of the last window and the filtered
     /// velocities (both by persistent id; empty before the first window).
@@ -174,6 +185,9 @@ namespace coupling
       visit("boundary_work", self.boundary_work, "J/m");
       visit("face_work", self.face_work, "J/m");
       visit("vertex_forces", self.vertex_forces, "N/m");
+      visit("impulse_deficit", self.impulse_deficit, "N s/m");
+      visit("face_impulse", self.face_impulse, "N s/m");
+      visit("frame_work", self.frame_work, "J/m");
       visit("window_start_particles", self.window_start_particles, "m");
       visit("filtered_velocity", self.filtered_velocity, "m/s");
     }
@@ -341,6 +355,23 @@ namespace coupling
     /// the sub-steps done, not divided by m).
     LoadResultant
     pending_load_resultant() const;
+
+    /// Σ over the windows solved of the load the FE integrated on the face
+    /// (nodal loads and implicit springs, each window's own) × Δt_FE: the
+    /// impulse the grains gave the face equals it plus
+    /// impulse_deficit(face) plus the pending loads × Δt_DEM (doc/design.md
+    /// §2.8, "Exact impulse").
+    dem::Vec2
+    integrated_impulse(fem::FrameFace face) const;
+
+    /// The sum over the face's nodes of CouplerState::impulse_deficit.
+    dem::Vec2
+    impulse_deficit(fem::FrameFace face) const;
+
+    /// The work of the loads the FE integrated on the face nodes, Σ over
+    /// the windows solved of f̄·Δu (J/m): what the frame received.
+    double
+    frame_work() const;
 
     /// @}
     /// @name Containment (doc/design.md §2.8: no grain crosses the FE surface)

@@ -261,6 +261,12 @@ namespace fem
                            dealii::Tensor<1, dim>   &force,
                            double                   &moment) const;
 
+    /// The force of each spring of the last step along its direction n, in
+    /// the order added (the body felt f n, shared by the spring's
+    /// weights); empty if the last step had none. Replicated.
+    const std::vector<double> &
+    point_spring_forces() const;
+
     /// @}
     /// @name Time stepping
     /// @{

@@ -253,6 +253,11 @@ namespace fem
     FrameLoadResultant
     point_spring_resultant() const;
 
+    /// ElasticBody::point_spring_forces(): each spring's force along its
+    /// direction in the last step, in the order added.
+    const std::vector<double> &
+    point_spring_forces() const;
+
     /// @}
     /// @name Boundary conditions
     /// @{
