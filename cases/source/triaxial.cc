@@ -177,6 +177,8 @@ namespace cases
                        boundary->walls(),
                        p.system);
     system.set_time(time);
+    // The grain contacts keep their tangential springs (§2.7).
+    system.set_pair_history(state.system.pair_history());
     // The grains keep consolidating with the damping they had (a restart
     // in this stage sets it anew, and must give the same run).
     system.set_velocity_damping(state.system.get_velocity_damping());

@@ -70,6 +70,54 @@ namespace dem
   } // namespace
 
 
+  std::vector<PairHistory>
+  System::pair_history() const
+  {
+    std::vector<PairHistory> history;
+    for (std::size_t p = 0; p < pair_i.size(); ++p)
+      if (pair_touching[p])
+        {
+          const std::uint32_t a = store.id[pair_i[p]];
+          const std::uint32_t b = store.id[pair_j[p]];
+          history.push_back({std::min(a, b),
+                             std::max(a, b),
+                             pair_displacement[p],
+                             a > b ? -pair_normal[p] : pair_normal[p]});
+        }
+    std::sort(history.begin(),
+              history.end(),
+              [](const PairHistory &x, const PairHistory &y) {
+                return pair_key(x.id_a, x.id_b) < pair_key(y.id_a, y.id_b);
+              });
+    return history;
+  }
+
+
+  void
+  System::set_pair_history(const std::vector<PairHistory> &history)
+  {
+    std::vector<SavedHistory> saved;
+    saved.reserve(history.size());
+    for (const PairHistory &h : history)
+      saved.push_back({pair_key(h.id_a, h.id_b),
+                       h.displacement,
+                       h.id_a > h.id_b ? -h.normal : h.normal});
+    std::sort(saved.begin(), saved.end());
+    for (std::size_t p = 0; p < pair_i.size(); ++p)
+      {
+        const std::uint32_t a = store.id[pair_i[p]];
+        const std::uint32_t b = store.id[pair_j[p]];
+        if (const SavedHistory *h = find_history(saved, pair_key(a, b)))
+          {
+            pair_displacement[p] = h->displacement;
+            pair_normal[p]       = a > b ? -h->normal : h->normal;
+            pair_touching[p]     = 1;
+          }
+      }
+    (this->*force_function)(0.0);
+  }
+
+
   bool
   System::needs_rebuild() const
   {

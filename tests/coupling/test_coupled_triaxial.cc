@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -155,6 +156,45 @@ TEST(CoupledTriaxial, TakeOverKeepsTheVelocityDamping)
   ASSERT_EQ(state.boundary->name(), "elastic");
   EXPECT_EQ(state.system.get_velocity_damping(), 123.);
   EXPECT_EQ(state.system.time(), 0.25);
+}
+
+
+// The frame takes over the specimen in a new dem::System that keeps the
+// grain contacts' tangential springs (doc/design.md §2.7): the number of
+// touching grain pairs and Σ|ξ| are the same just before and just after.
+TEST(CoupledTriaxial, TakeOverKeepsTheTangentialSprings)
+{
+  // Settled and consolidated by the rigid walls, then taken over as the
+  // protocol does.
+  const Case                      c(coupled_case(random_specimen, 1, "auto"));
+  const cases::TriaxialParameters p     = c.parameters();
+  cases::TriaxialParameters       rigid = p;
+  rigid.boundary.boundary               = "rigid";
+  cases::SpecimenState state            = cases::build_specimen(rigid);
+  cases::settle_and_consolidate(state, rigid, "");
+  ASSERT_EQ(state.boundary->name(), "rigid");
+  const auto springs = [](const dem::System &s) {
+    double sum = 0;
+    for (const dem::PairHistory &h : s.pair_history())
+      sum += std::abs(h.displacement);
+    return sum;
+  };
+  const std::size_t n_before  = state.system.pair_history().size();
+  const double      xi_before = springs(state.system);
+  ASSERT_GT(n_before, 20u);
+  ASSERT_GT(xi_before, 0.);
+  cases::take_over_consolidated_specimen(state, p);
+  ASSERT_EQ(state.boundary->name(), "elastic");
+  EXPECT_EQ(state.system.pair_history().size(), n_before);
+  // Not bitwise: the new System evaluates its forces once (Δt = 0, as
+  // refresh() does), and a sliding contact's ξ is capped anew at
+  // −(F_t + η v_t)/k_t with the grains' velocities at the step's end
+  // instead of the half-step ones of the step's own evaluation (measured
+  // 2e-6 of Σ|ξ| after the rigid consolidation; without the carried
+  // history Σ|ξ| would be 0).
+  EXPECT_NEAR(springs(state.system), xi_before, 1e-5 * xi_before);
+  std::cout << "take-over: " << n_before << " grain contacts, sum |xi| "
+            << xi_before << std::endl;
 }
 
 

@@ -120,6 +120,16 @@ namespace dem
     std::vector<std::vector<WallContact>> wall_contacts;
   };
 
+  /// The history of one touching grain–grain contact, keyed by the
+  /// particles' persistent ids (id_a < id_b): the tangential spring ξ and
+  /// the contact normal, from a to b (the warm start of ellipse pairs).
+  struct PairHistory
+  {
+    std::uint32_t id_a = 0, id_b = 0;
+    double        displacement = 0;
+    Vec2          normal;
+  };
+
   /**
    * The DEM: particles, walls, contact laws and the velocity-Verlet stepper
    * (doc/design.md §2.2–2.5).
@@ -317,6 +327,21 @@ namespace dem
 
     SystemState
     save_state() const;
+
+    /// The histories of the touching grain–grain contacts, in increasing
+    /// (id_a, id_b).
+    std::vector<PairHistory>
+    pair_history() const;
+
+    /**
+     * Give the contacts of this System's neighbour list that are in
+     * @p history that history, as if they had been touching all along,
+     * and recompute the forces without advancing the springs (refresh()):
+     * a new System over the same grains (the elastic frame taking over the
+     * specimen, doc/design.md §2.7) keeps the tangential springs.
+     */
+    void
+    set_pair_history(const std::vector<PairHistory> &history);
 
     void
     restore_state(const SystemState &state);
