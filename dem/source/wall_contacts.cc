@@ -203,7 +203,49 @@ namespace dem
     // so the result does not depend on the thread count.
     const std::size_t n_wall_pairs  = wall_pair_particle.size();
     std::size_t       too_deep_wall = n_wall_pairs;
-    const auto        wall_contact  = [&](const std::size_t c) {
+    wall_pair_last_displacement     = wall_pair_displacement;
+    wall_pair_last_touching         = wall_pair_touching;
+    // A contact new on segment k of a wall where the particle touched the
+    // adjacent segment k ± 1 in the last evaluation, the two bent by less
+    // than 10° (the vertex rule's "slightly"): the particle slides across
+    // the vertex, and its tangential spring goes on (doc/design.md §2.2).
+    // The spring is a coordinate along the contact's tangent, so it
+    // carries over into the new segment's frame as it is.
+    const auto inherited_spring = [&](const std::size_t c, double &xi) {
+      const std::uint32_t i    = wall_pair_particle[c];
+      const std::uint32_t w    = wall_pair_wall[c];
+      const std::uint32_t k    = wall_pair_segment[c];
+      const Wall         &wall = wall_list[w];
+      const std::size_t   n    = wall.n_segments();
+      const Vec2          e    = wall.segment_end(k) - wall.segment_start(k);
+      const auto          take = [&](const std::size_t d) {
+        if (d == c || wall_pair_particle[d] != i || wall_pair_wall[d] != w ||
+            !wall_pair_last_touching[d])
+          return false;
+        const std::uint32_t q = wall_pair_segment[d];
+        const bool          adjacent =
+          (wall.has_next(k) && q == (k + 1) % n) ||
+          (wall.has_previous(k) && q == (k == 0 ? n - 1 : k - 1));
+        if (!adjacent)
+          return false;
+        const Vec2 f = wall.segment_end(q) - wall.segment_start(q);
+        if (!(dot(e, f) > 0.984807753 * norm(e) * norm(f)))
+          return false;
+        xi = wall_pair_last_displacement[d];
+        return true;
+      };
+      // The particle's candidates are consecutive.
+      for (std::size_t d = c; d-- > 0 && wall_pair_particle[d] == i;)
+        if (take(d))
+          return true;
+      for (std::size_t d = c + 1;
+           d < wall_pair_particle.size() && wall_pair_particle[d] == i;
+           ++d)
+        if (take(d))
+          return true;
+      return false;
+    };
+    const auto wall_contact = [&](const std::size_t c) {
       const std::uint32_t i    = wall_pair_particle[c];
       const std::uint32_t w    = wall_pair_wall[c];
       const std::uint32_t k    = wall_pair_segment[c];
@@ -245,6 +287,9 @@ namespace dem
       double       f_n   = nr.force - c_n * v_n;
       f_n                = f_n > 0 ? f_n : 0.0;
       double f_t         = 0;
+      if (wall.tangential && pp.friction > 0 && !wall_pair_last_touching[c] &&
+          wall.n_segments() > 1)
+        inherited_spring(c, wall_pair_displacement[c]);
       if (wall.tangential && pp.friction > 0)
         f_t = Tangential::force(wall_pair_displacement[c],
                                 v_t,
@@ -257,13 +302,13 @@ namespace dem
         wall_pair_displacement[c] = 0;
       // On the wall; a contact shared by two segments at a vertex
       // (wall_geometry) counts with its share on each.
-      const Vec2 f           = share * (f_n * g.normal + f_t * tt);
-      wall_pair_fx[c]        = -f.x;
-      wall_pair_fy[c]        = -f.y;
-      wall_pair_px[c]        = g.point.x;
-      wall_pair_py[c]        = g.point.y;
-      wall_pair_t[c]         = t;
-      wall_pair_stiffness[c] = share * nr.stiffness;
+      const Vec2 f                = share * (f_n * g.normal + f_t * tt);
+      wall_pair_fx[c]             = -f.x;
+      wall_pair_fy[c]             = -f.y;
+      wall_pair_px[c]             = g.point.x;
+      wall_pair_py[c]             = g.point.y;
+      wall_pair_t[c]              = t;
+      wall_pair_stiffness[c]      = share * nr.stiffness;
       return g.overlap / s.semi_minor[i];
     };
     const double max_fraction = max_over(n_wall_pairs,

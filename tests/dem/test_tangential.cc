@@ -7,7 +7,11 @@
 
 #include "dem_test_helpers.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <utility>
+#include <vector>
 
 namespace
 {
@@ -83,6 +87,62 @@ TEST(Tangential, InclinedPlaneStaticAndKineticFriction)
     const double a = (system.particles().vx[0] - v1) / (system.time() - t1);
     EXPECT_NEAR(a / (g * (std::sin(slope) - 0.1 * std::cos(slope))), 1.0, 1e-2);
   }
+}
+
+// A disk rolling without slip down a slope (tan α = 0.203 < 3 μ: the
+// spring holds F_t = m g sin α / 3 below the cap) over a floor of two
+// collinear segments, across their vertex at x = 5 mm: the contact passes
+// from segment 0 to segment 1 with its spring, and F_t is that of the
+// one-segment floor at every step (without the carried spring it drops to
+// 0 at the vertex and rings). Measured bitwise equal: on y = 0 both
+// segments give the disk the same normal and distance exactly. 1e-12 of
+// F_t leaves room for a floor whose segments round differently (the
+// contact's geometry is computed against another segment after the
+// vertex), and is far below the 100 % jump of a reset spring.
+TEST(Tangential, SpringCarriesAcrossACollinearVertex)
+{
+  const double slope = 0.2, mu = 0.3;
+  const auto   run = [&](const std::vector<dem::Vec2> &floor) {
+    dem::ParticleStore s;
+    s.add_disk({0, r - 2.2e-9}, r, 2800, 0);
+    dem::SystemParameters p = dem_test::parameters("linear");
+    p.gravity               = {g * std::sin(slope), -g * std::cos(slope)};
+    dem::Material m         = dem_test::glass(0.5, mu);
+    m.young_modulus         = 1e8;
+    dem::Wall wall =
+      dem::make_straight_wall("floor", {-10, 0}, {10, 0}, 0, true);
+    wall.points = floor;
+    wall.velocities.assign(floor.size(), dem::Vec2{});
+    wall.segment_forces.assign(floor.size() - 1, dem::Vec2{});
+    dem::System               system(s, {m}, {wall}, p);
+    std::vector<double>       f_t;
+    std::vector<unsigned int> segment;
+    while (system.time() < 0.12)
+      {
+        system.step();
+        f_t.push_back(system.walls()[0].force.x);
+        segment.push_back(system.walls()[0].segment_forces.size() > 1 &&
+                          system.walls()[0].segment_forces[1].y != 0.);
+      }
+    return std::make_pair(f_t, segment);
+  };
+  const auto one = run({{-10, 0}, {10, 0}});
+  const auto two = run({{-10, 0}, {0.005, 0}, {10, 0}});
+  ASSERT_EQ(one.first.size(), two.first.size());
+  // The disk does cross the vertex.
+  ASSERT_EQ(two.second.front(), 0u);
+  ASSERT_EQ(two.second.back(), 1u);
+  const double expected = -2800 * M_PI * r * r * g * std::sin(slope) / 3;
+  double       largest  = 0;
+  for (std::size_t k = 0; k < one.first.size(); ++k)
+    largest = std::max(largest, std::abs(two.first[k] - one.first[k]));
+  EXPECT_LE(largest, 1e-12 * std::abs(expected));
+  std::cout << one.first.size() << " steps, vertex crossed at step "
+            << std::find(two.second.begin(), two.second.end(), 1u) -
+                 two.second.begin()
+            << ", largest |F_t(two) - F_t(one)| / F_t = "
+            << largest / std::abs(expected) << std::endl;
+  EXPECT_NEAR(std::abs(two.first.back() / expected), 1., 1e-2);
 }
 
 // A side wall with `tangential = false` transmits no tangential force even
