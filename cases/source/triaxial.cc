@@ -230,8 +230,10 @@ namespace cases
     r.kinetic_energy                 = e.kinetic();
     r.elastic_energy                 = e.elastic;
     r.boundary_energy                = state.boundary->stored_energy();
-    r.dissipated_work =
-      state.input_work - (e.total() - state.initial_energy) - r.boundary_energy;
+    // The work exchanged with the grains less their energy change (§2.6
+    // item 4): the frame's stored energy, the cell pressure's pre-stress
+    // included, never passed through the grains.
+    r.dissipated_work = state.input_work - (e.total() - state.initial_energy);
     r.unbalanced_force_ratio = system.unbalanced_force_ratio();
     return r;
   }

@@ -198,6 +198,57 @@ TEST(CoupledTriaxial, TakeOverKeepsTheTangentialSprings)
 }
 
 
+// dissipated_work is the boundary's work on the grains less the change of
+// the grains' energy (doc/design.md §2.6 item 4): with e = 1, μ = 0 and no
+// damping it stays at 0 within the coupled energy drift, while the frame
+// takes up the cell pressure's pre-stress (work the grains never received;
+// the former definition subtracted it).
+TEST(CoupledTriaxial, NoDissipationWithoutLosses)
+{
+  std::string prm = random_specimen + R"(
+subsection boundary
+  set boundary = elastic
+end
+subsection elastic frame
+  set rayleigh stiffness = 0
+  set rayleigh mass      = 0
+end
+subsection material 4
+  set young modulus = 1e8
+end
+)";
+  for (unsigned int k = 0; k < 5; ++k)
+    prm += "subsection material " + std::to_string(k) +
+           "\n  set restitution = 1\n  set friction = 0\nend\n";
+  const Case                      c(prm);
+  const cases::TriaxialParameters p     = c.parameters();
+  cases::SpecimenState            state = cases::build_specimen(p);
+  cases::take_over_consolidated_specimen(state, p);
+  ASSERT_EQ(state.boundary->name(), "elastic");
+  state.system.set_velocity_damping(0.);
+  cases::LoadTargets targets;
+  targets.phase    = cases::Phase::consolidate;
+  targets.pressure = 1e4;
+  double scale = 0, largest = 0, frame = 0;
+  for (unsigned int k = 1; k <= 20000; ++k)
+    {
+      cases::advance(state, targets);
+      if (k % 100 != 0)
+        continue;
+      const cases::HistoryRow r =
+        cases::measure(state, cases::Phase::consolidate);
+      scale   = std::max(scale, std::abs(state.input_work) + r.kinetic_energy);
+      largest = std::max(largest, std::abs(r.dissipated_work));
+      frame   = std::max(frame, r.boundary_energy);
+    }
+  ASSERT_GT(scale, 0.);
+  EXPECT_LT(largest, 1e-2 * scale);
+  std::cout << "no losses: largest |dissipated work| " << largest << " J/m of "
+            << scale << " J/m exchanged (frame energy " << frame
+            << " J/m, which the former definition subtracted)" << std::endl;
+}
+
+
 // The consolidation against the frame runs its own m (`consolidation sub
 // steps`, default 1) and the cycles `sub steps`: with `sub steps = 4` the
 // consolidated specimen is bitwise that of m = 1 throughout, and the cycles
