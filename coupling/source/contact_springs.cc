@@ -62,7 +62,7 @@ namespace coupling
                            reference_velocity,
                            parameters.load_interpolation,
                            position_weight);
-    spring_places.push_back({f, segment, t, direction});
+    spring_places.push_back({f, segment, t, direction, stiffness});
   }
 
 
@@ -74,8 +74,8 @@ namespace coupling
   // approach instead (GrainMotion::ballistic). The frame then feels
   // F̄ − n [k (n·u − ū) + c (n·v − v̄)] at the window's end (doc/design.md §2.8):
   // the previous window's mean force plus its linear change with the gap
-  // between face and grain. k is the wall's summed contact stiffness shared
-  // equally.
+  // between face and grain. k and n are the contact's own (its normal
+  // stiffness and normal; a vertex contact's normal is not the segment's).
   // (About the previous window's mean displacement itself, ū lags by a window,
   // and k (n·u − ū) ≈ k T n·v acts as a dashpot kT: the bouncing-gas test
   // lost 6.1 % of its energy with it, 2.3 % with the face's extrapolation alone
@@ -120,13 +120,14 @@ namespace coupling
     const dem::Vec2 gravity  = system.parameters().gravity;
     for (unsigned int f = 0; f < 4; ++f)
       {
-        const dem::Wall &w = wall(system, f);
-        if (w.contacts.empty() || !(w.contact_stiffness > 0.))
-          continue;
-        const double              k  = w.contact_stiffness / w.contacts.size();
+        const dem::Wall          &w  = wall(system, f);
         const fem::FramePolyline &pl = polylines[f];
         for (const dem::WallContact &c : w.contacts)
           {
+            // The contact's own stiffness and normal (§2.8).
+            const double k = c.stiffness;
+            if (!(k > 0.))
+              continue;
             const std::size_t         i = index[c.particle_id];
             const dem::PairProperties pair =
               dem::make_pair_properties(materials[s.material[i]],
@@ -137,12 +138,9 @@ namespace coupling
             // grain's mass (the face is of infinite mass).
             const double damping = dem::damping_coefficient(
               system.parameters().contact, k, s.mass[i], pair);
-            // The segment's normal on the grain's side (the grain pushes
-            // the face along −n).
-            const dem::Vec2 e = w.points[c.segment + 1] - w.points[c.segment];
-            dem::Vec2       n = (1. / dem::norm(e)) * dem::Vec2{-e.y, e.x};
-            if (dem::dot(n, c.force) > 0.)
-              n = -n;
+            // The contact's normal into the grain (the grain pushes the
+            // face along −n).
+            const dem::Vec2 n = -c.normal;
             // Mean displacement and velocity of the previous window at
             // the contact point, with the face shape functions.
             const NodeWeights nw =

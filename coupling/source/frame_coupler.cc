@@ -520,6 +520,18 @@ namespace coupling
 
 
 
+  std::vector<FrameCoupler::ContactSpring>
+  FrameCoupler::contact_springs() const
+  {
+    std::vector<ContactSpring> springs;
+    for (const Impl::SpringPlace &s : impl->spring_places)
+      springs.push_back(
+        {frame_faces[s.face], s.segment, s.t, s.direction, s.stiffness});
+    return springs;
+  }
+
+
+
   double
   FrameCoupler::frame_work() const
   {

@@ -101,6 +101,7 @@ namespace coupling
       unsigned int face, segment;
       double       t;
       dem::Vec2    direction;
+      double       stiffness;
     };
     std::vector<SpringPlace> spring_places;
     /// Particle positions (by id) at the start of the previous window, for

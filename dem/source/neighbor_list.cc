@@ -438,6 +438,7 @@ namespace dem
     wall_pair_py.assign(n_wall_pairs, 0.0);
     wall_pair_t.assign(n_wall_pairs, 0.0);
     wall_pair_stiffness.assign(n_wall_pairs, 0.0);
+    wall_pair_contact_normal.assign(n_wall_pairs, Vec2{});
     for (std::size_t c = 0; c < n_wall_pairs; ++c)
       if (const SavedHistory *h =
             find_history(saved_walls,

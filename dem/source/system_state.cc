@@ -205,6 +205,7 @@ namespace dem
     wall_pair_py.assign(n_wall_pairs, 0.0);
     wall_pair_t.assign(n_wall_pairs, 0.0);
     wall_pair_stiffness.assign(n_wall_pairs, 0.0);
+    wall_pair_contact_normal.assign(n_wall_pairs, Vec2{});
     build_pair_index();
     max_displacement_sq = 0;
     for (std::size_t i = 0; i < store.size(); ++i)

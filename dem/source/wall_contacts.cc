@@ -309,6 +309,7 @@ namespace dem
       wall_pair_py[c]             = g.point.y;
       wall_pair_t[c]              = t;
       wall_pair_stiffness[c]      = share * nr.stiffness;
+      wall_pair_contact_normal[c] = g.normal;
       return g.overlap / s.semi_minor[i];
     };
     const double max_fraction = max_over(n_wall_pairs,
@@ -333,7 +334,13 @@ namespace dem
           wall.contact_stiffness += wall_pair_stiffness[c];
           ++wall.n_contacts;
           if (wall.record_contacts)
-            wall.contacts.push_back({k, wall_pair_t[c], point, f, s.id[i]});
+            wall.contacts.push_back({k,
+                                     wall_pair_t[c],
+                                     point,
+                                     f,
+                                     s.id[i],
+                                     wall_pair_stiffness[c],
+                                     wall_pair_contact_normal[c]});
         }
     return max_fraction;
   }

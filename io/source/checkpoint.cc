@@ -316,9 +316,10 @@ namespace io
       for (const auto &[name, member] : state_point_lists)
         write_point_lists(state, name, s.*member);
       // The recorded wall contacts, flattened: per wall a count, per contact
-      // the segment, the particle id and (t, point, force).
+      // the segment, the particle id, (t, point, force) and (stiffness,
+      // normal).
       std::vector<std::uint32_t> counts, segments, ids;
-      std::vector<double>        values;
+      std::vector<double>        values, springs;
       for (const std::vector<WallContact> &contacts : s.wall_contacts)
         {
           counts.push_back(static_cast<std::uint32_t>(contacts.size()));
@@ -328,12 +329,15 @@ namespace io
               ids.push_back(c.particle_id);
               values.insert(values.end(),
                             {c.t, c.point.x, c.point.y, c.force.x, c.force.y});
+              springs.insert(springs.end(),
+                             {c.stiffness, c.normal.x, c.normal.y});
             }
         }
       write_vector(state, "wall_contact_counts", counts);
       write_vector(state, "wall_contact_segments", segments);
       write_vector(state, "wall_contact_ids", ids);
       write_vector(state, "wall_contact_values", values);
+      write_vector(state, "wall_contact_springs", springs);
     }
 
     SystemState
@@ -375,11 +379,13 @@ namespace io
         read_vector<std::uint32_t>(r, state, "wall_contact_segments");
       const auto ids = read_vector<std::uint32_t>(r, state, "wall_contact_ids");
       const auto values = read_vector<double>(r, state, "wall_contact_values");
+      const auto springs =
+        read_vector<double>(r, state, "wall_contact_springs");
       std::size_t total = 0;
       for (const std::uint32_t n : counts)
         total += n;
       if (segments.size() != total || ids.size() != total ||
-          values.size() != 5 * total)
+          values.size() != 5 * total || springs.size() != 3 * total)
         r.fail("the recorded wall contacts are inconsistent");
       std::size_t k = 0;
       for (const std::uint32_t n : counts)
@@ -392,6 +398,8 @@ namespace io
               c.t           = values[5 * k];
               c.point       = {values[5 * k + 1], values[5 * k + 2]};
               c.force       = {values[5 * k + 3], values[5 * k + 4]};
+              c.stiffness   = springs[3 * k];
+              c.normal      = {springs[3 * k + 1], springs[3 * k + 2]};
               ++k;
             }
           s.wall_contacts.push_back(std::move(contacts));

@@ -250,6 +250,83 @@ TEST(CoupledExactness, ImpulseOfNinetyEightGrains)
 }
 
 
+// A disk (E = 1e8 Pa) and a tilted ellipse (E = 5e8 Pa) resting on the
+// bottom platen under gravity: each enters the FE step as a spring of its
+// own contact's stiffness along its own normal, so the springs' stiffness
+// Σ k n ⊗ n is the contacts' Σ k_c n_c ⊗ n_c (not the face's mean
+// stiffness along the segment normal, which would give each k = K_c / 2).
+TEST(CoupledExactness, ContactSpringsAreTheContactsOwn)
+{
+  const fem::FrameParameters f         = small_frame();
+  std::vector<dem::Material> materials = dem_materials(f, 0.5, 0.5);
+  materials.push_back(materials[0]);
+  materials[0].young_modulus = 1e8;
+  materials[3].young_modulus = 5e8;
+  const double       r       = 1e-3;
+  dem::ParticleStore particles;
+  particles.add_disk({0.005, r}, r, 2650., 0);
+  // Tilted by 0.4 rad, its lowest point 0.82 r below its centre.
+  particles.add_ellipse({0.0143, 0.82 * r}, 1.3 * r, 0.7 * r, 0.4, 2650., 3);
+  Coupled s(f, coupling_parameters(), particles, materials, {});
+  s.coupler.set_cell_pressure(0.);
+  s.coupler.set_top_pressure(0.);
+  // Until both touch at a window start (the springs are those of the last
+  // sub-step's contacts).
+  unsigned int checked = 0;
+  for (unsigned int k = 0; k < 20000 && checked < 20; ++k)
+    {
+      const bool window_start = s.coupler.sub_step() == 0;
+      const std::vector<dem::WallContact> contacts =
+        s.system.walls()[0].contacts;
+      run(s, 1);
+      if (!window_start || contacts.size() != 2 || k < 4000)
+        continue;
+      const std::vector<coupling::FrameCoupler::ContactSpring> springs =
+        s.coupler.contact_springs();
+      std::array<double, 3> from_springs{}, from_contacts{};
+      double                scale = 0;
+      for (const auto &c : contacts)
+        {
+          from_contacts[0] += c.stiffness * c.normal.x * c.normal.x;
+          from_contacts[1] += c.stiffness * c.normal.x * c.normal.y;
+          from_contacts[2] += c.stiffness * c.normal.y * c.normal.y;
+          scale += c.stiffness;
+        }
+      std::array<double, 2> k_normal{};
+      unsigned int          n_normal = 0;
+      for (const auto &sp : springs)
+        {
+          ASSERT_EQ(sp.face, fem::FrameFace::bottom);
+          // The normal springs (a sticking contact adds a tangential one,
+          // perpendicular, of α k).
+          bool normal = false;
+          for (const auto &c : contacts)
+            if (std::abs(dem::dot(sp.direction, c.normal) + 1.) < 1e-14 &&
+                sp.segment == c.segment && sp.t == c.t)
+              normal = true;
+          if (!normal)
+            continue;
+          ASSERT_LT(n_normal, 2u);
+          k_normal[n_normal++] = sp.stiffness;
+          from_springs[0] += sp.stiffness * sp.direction.x * sp.direction.x;
+          from_springs[1] += sp.stiffness * sp.direction.x * sp.direction.y;
+          from_springs[2] += sp.stiffness * sp.direction.y * sp.direction.y;
+        }
+      ASSERT_EQ(n_normal, 2u);
+      for (unsigned int a = 0; a < 3; ++a)
+        EXPECT_NEAR(from_springs[a], from_contacts[a], 1e-14 * scale);
+      // The two contacts' stiffnesses differ (E* differs): a shared mean
+      // would not do.
+      EXPECT_GT(std::abs(k_normal[0] - k_normal[1]),
+                0.1 * (k_normal[0] + k_normal[1]));
+      ++checked;
+    }
+  EXPECT_EQ(checked, 20u);
+  std::cout << "contact springs: checked " << checked << " windows"
+            << std::endl;
+}
+
+
 int
 main(int argc, char **argv)
 {

@@ -368,6 +368,22 @@ namespace coupling
     dem::Vec2
     impulse_deficit(fem::FrameFace face) const;
 
+    /// One implicit contact spring of the last window (doc/design.md §2.8).
+    struct ContactSpring
+    {
+      fem::FrameFace face;
+      unsigned int   segment;
+      double         t;
+      /// Unit direction (the contact's normal into the grain, or its
+      /// tangent) and stiffness k.
+      dem::Vec2 direction;
+      double    stiffness;
+    };
+
+    /// The springs the last window's step solved with, in order.
+    std::vector<ContactSpring>
+    contact_springs() const;
+
     /// The work of the loads the FE integrated on the face nodes, Σ over
     /// the windows solved of f̄·Δu (J/m): what the frame received.
     double

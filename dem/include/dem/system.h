@@ -578,6 +578,7 @@ namespace dem
     std::vector<double>       wall_pair_px, wall_pair_py; // contact point
     // Of the last force evaluation: segment parameter and shared stiffness.
     std::vector<double> wall_pair_t, wall_pair_stiffness;
+    std::vector<Vec2>   wall_pair_contact_normal;
     // The springs and contact flags as the force evaluation found them (a
     // new contact takes over the spring of its neighbouring segment's).
     std::vector<double>       wall_pair_last_displacement;

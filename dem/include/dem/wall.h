@@ -22,6 +22,11 @@ namespace dem
     Vec2 force;
     /// Persistent id of the grain.
     std::uint32_t particle_id = 0;
+    /// The contact's normal stiffness (times its share where two segments
+    /// share it at a vertex, doc/design.md §2.2) and its unit normal, from
+    /// the grain into the wall (a vertex contact's is not the segment's).
+    double stiffness = 0;
+    Vec2   normal;
   };
 
   /**
