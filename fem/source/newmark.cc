@@ -508,6 +508,16 @@ namespace fem
         d.scratch.add(-2. / dt, d.velocity);
         d.velocity.sadd(-1., 2. / dt, d.increment);
         d.acceleration.swap(d.scratch);
+        // A prescribed DOF moves at its step's rate Δu/Δt (doc/design.md
+        // §2.7): 2 Δu/Δt − v_n would alternate about it when the motion
+        // starts from rest (the switch to displacement control).
+        double *v = d.velocity.begin();
+        double *a = d.acceleration.begin();
+        for (const unsigned int k : d.constrained_local)
+          {
+            v[k] = du[k] / dt;
+            a[k] = 0.;
+          }
       }
     else if (newmark)
       {

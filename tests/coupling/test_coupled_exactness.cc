@@ -327,6 +327,46 @@ TEST(CoupledExactness, ContactSpringsAreTheContactsOwn)
 }
 
 
+// After the switch to displacement control the top face moves at the
+// prescribed rate: s(t) lowers it at ṡ = −0.01 m/s from where it was, and
+// its velocity (fem::ElasticFrame::top_velocity) is ṡ after every window.
+// (The step-mean scheme's v_{n+1} = 2 Δu/Δt − v_n on a prescribed DOF
+// alternates between 0 and 2ṡ when it starts from rest.)
+TEST(CoupledExactness, TopMovesAtThePrescribedRate)
+{
+  const fem::FrameParameters f = small_frame();
+  dem::ParticleStore         particles;
+  particles.add_disk({0.01, 0.02}, 1e-3, 2650., 0);
+  dem::SystemParameters sp;
+  sp.gravity = {0., 0.};
+  Coupled s(
+    f, coupling_parameters(), particles, dem_materials(f, 0.5, 0.5), sp);
+  s.coupler.set_cell_pressure(0.);
+  s.coupler.set_top_pressure(0.);
+  run(s, 40);
+  ASSERT_EQ(s.coupler.sub_step(), 0u);
+  const double rate = -0.01, t0 = s.system.time();
+  const double u0 = s.coupler.frame().top_displacement();
+  s.coupler.switch_top_to_displacement_control(
+    [=](const double t) { return u0 + rate * (t - t0); });
+  double largest = 0;
+  for (unsigned int k = 0; k < 40; ++k)
+    {
+      run(s, 4);
+      ASSERT_EQ(s.coupler.sub_step(), 0u);
+      largest =
+        std::max(largest,
+                 std::abs(s.coupler.frame().top_velocity() / rate - 1.));
+    }
+  EXPECT_NEAR(s.coupler.frame().top_displacement(),
+              u0 + rate * (s.system.time() - t0),
+              1e-12 * std::abs(rate) * (s.system.time() - t0));
+  EXPECT_LT(largest, 1e-9);
+  std::cout << "top velocity after the switch: largest |v / s' - 1| " << largest
+            << std::endl;
+}
+
+
 int
 main(int argc, char **argv)
 {
