@@ -191,7 +191,10 @@ TEST(CoupledExactness, ImpulseOfAGrainBouncingOnTheTopPlaten)
   std::cout << "bouncing grain: impulse error " << s.exchange.max_impulse_error
             << ", largest owed " << largest_owed(s.exchange)
             << " of the impact's impulse, frame work " << s.coupler.frame_work()
-            << ", boundary work " << s.coupler.boundary_work()
+            << " (the FE's own count " << s.coupler.frame().point_load_work()
+            << ", stored " << s.coupler.stored_energy() << "), boundary work "
+            << s.coupler.boundary_work() << ", grain kinetic energy "
+            << s.system.energies().kinetic()
             << ", work mismatch (frame received + faces' work on grains) "
             << max_work_error << " of the largest work" << std::endl;
 }
