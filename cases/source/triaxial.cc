@@ -185,6 +185,8 @@ namespace cases
                        boundary->walls(),
                        p.system);
     system.set_time(time);
+    // The grain contacts keep their tangential springs (§2.7).
+    system.set_pair_history(state.system.pair_history());
     // The grains keep consolidating with the damping they had (a restart
     // in this stage sets it anew, and must give the same run).
     system.set_velocity_damping(state.system.get_velocity_damping());
@@ -236,8 +238,10 @@ namespace cases
     r.kinetic_energy                 = e.kinetic();
     r.elastic_energy                 = e.elastic;
     r.boundary_energy                = state.boundary->stored_energy();
-    r.dissipated_work =
-      state.input_work - (e.total() - state.initial_energy) - r.boundary_energy;
+    // The work exchanged with the grains less their energy change (§2.6
+    // item 4): the frame's stored energy, the cell pressure's pre-stress
+    // included, never passed through the grains.
+    r.dissipated_work = state.input_work - (e.total() - state.initial_energy);
     r.unbalanced_force_ratio = system.unbalanced_force_ratio();
     return r;
   }

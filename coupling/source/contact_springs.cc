@@ -41,6 +41,32 @@ namespace coupling
 
 
 
+  void
+  FrameCoupler::Impl::add_spring(const unsigned int f,
+                                 const unsigned int segment,
+                                 const double       t,
+                                 const dem::Vec2    direction,
+                                 const double       stiffness,
+                                 const double       damping,
+                                 const double       reference_displacement,
+                                 const double       reference_velocity,
+                                 const double       position_weight)
+  {
+    frame.add_point_spring(frame_faces[f],
+                           segment,
+                           t,
+                           {{direction.x, direction.y}},
+                           stiffness,
+                           damping,
+                           reference_displacement,
+                           reference_velocity,
+                           parameters.load_interpolation,
+                           position_weight);
+    spring_places.push_back({f, segment, t, direction, stiffness});
+  }
+
+
+
   // The contacts of the last sub-step, each as a spring k and dashpot
   // c = 2ζ sqrt(k m) along its normal n (into the grain), about a reference
   // motion: the face's mean displacement in the previous window advanced by
@@ -48,13 +74,14 @@ namespace coupling
   // approach instead (GrainMotion::ballistic). The frame then feels
   // F̄ − n [k (n·u − ū) + c (n·v − v̄)] at the window's end (doc/design.md §2.8):
   // the previous window's mean force plus its linear change with the gap
-  // between face and grain. k is the wall's summed contact stiffness shared
-  // equally. (About the previous window's mean displacement itself, ū lags
-  // by a window, and k (n·u − ū) ≈ k T n·v acts as a dashpot kT: the
-  // bouncing-gas test lost 6.1 % of its energy with it, 2.3 % with the
-  // face's extrapolation alone (GrainMotion::stationary), 0.28 % with the
-  // ballistic grain. The grain's window-mean velocity of the last window
-  // made it gain 4.2 %, and without the cap on the unloading, 2.4 %.)
+  // between face and grain. k and n are the contact's own (its normal
+  // stiffness and normal; a vertex contact's normal is not the segment's).
+  // (About the previous window's mean displacement itself, ū lags by a window,
+  // and k (n·u − ū) ≈ k T n·v acts as a dashpot kT: the bouncing-gas test
+  // lost 6.1 % of its energy with it, 2.3 % with the face's extrapolation alone
+  // (GrainMotion::stationary), 0.28 % with the ballistic grain. The grain's
+  // window-mean velocity of the last window made it gain 4.2 %, and without the
+  // cap on the unloading, 2.4 %.)
   void
   FrameCoupler::Impl::add_contact_springs(const dem::System &system,
                                           const unsigned int last_sub_steps)
@@ -93,13 +120,14 @@ namespace coupling
     const dem::Vec2 gravity  = system.parameters().gravity;
     for (unsigned int f = 0; f < 4; ++f)
       {
-        const dem::Wall &w = wall(system, f);
-        if (w.contacts.empty() || !(w.contact_stiffness > 0.))
-          continue;
-        const double              k  = w.contact_stiffness / w.contacts.size();
+        const dem::Wall          &w  = wall(system, f);
         const fem::FramePolyline &pl = polylines[f];
         for (const dem::WallContact &c : w.contacts)
           {
+            // The contact's own stiffness and normal (§2.8).
+            const double k = c.stiffness;
+            if (!(k > 0.))
+              continue;
             const std::size_t         i = index[c.particle_id];
             const dem::PairProperties pair =
               dem::make_pair_properties(materials[s.material[i]],
@@ -110,12 +138,9 @@ namespace coupling
             // grain's mass (the face is of infinite mass).
             const double damping = dem::damping_coefficient(
               system.parameters().contact, k, s.mass[i], pair);
-            // The segment's normal on the grain's side (the grain pushes
-            // the face along −n).
-            const dem::Vec2 e = w.points[c.segment + 1] - w.points[c.segment];
-            dem::Vec2       n = (1. / dem::norm(e)) * dem::Vec2{-e.y, e.x};
-            if (dem::dot(n, c.force) > 0.)
-              n = -n;
+            // The contact's normal into the grain (the grain pushes the
+            // face along −n).
+            const dem::Vec2 n = -c.normal;
             // Mean displacement and velocity of the previous window at
             // the contact point, with the face shape functions.
             const NodeWeights nw =
@@ -154,16 +179,15 @@ namespace coupling
                 reference_motion +=
                   (departure - dem::dot(n, reference_motion)) * n;
               }
-            frame.add_point_spring(frame_faces[f],
-                                   c.segment,
-                                   c.t,
-                                   {{n.x, n.y}},
-                                   k,
-                                   damping,
-                                   dem::dot(n, u + reference_motion),
-                                   dem::dot(n, v),
-                                   parameters.load_interpolation,
-                                   lag);
+            add_spring(f,
+                       c.segment,
+                       c.t,
+                       n,
+                       k,
+                       damping,
+                       dem::dot(n, u + reference_motion),
+                       dem::dot(n, v),
+                       lag);
             // A sticking frictional contact: its tangential spring
             // k_t = (k_t/k_n) k and dashpot too (doc/design.md §2.4); a
             // sliding one pulls with μ F_N whatever the face does.
@@ -172,16 +196,15 @@ namespace coupling
             const double    f_t = dem::dot(tangent, c.force);
             if (w.tangential && pair.friction > 0 &&
                 std::abs(f_t) < (1. - 1e-9) * pair.friction * f_n)
-              frame.add_point_spring(frame_faces[f],
-                                     c.segment,
-                                     c.t,
-                                     {{tangent.x, tangent.y}},
-                                     pair.tangential_ratio * k,
-                                     pair.sqrt_tangential_ratio * damping,
-                                     dem::dot(tangent, u + reference_motion),
-                                     dem::dot(tangent, v),
-                                     parameters.load_interpolation,
-                                     lag);
+              add_spring(f,
+                         c.segment,
+                         c.t,
+                         tangent,
+                         pair.tangential_ratio * k,
+                         pair.sqrt_tangential_ratio * damping,
+                         dem::dot(tangent, u + reference_motion),
+                         dem::dot(tangent, v),
+                         lag);
           }
       }
   }
