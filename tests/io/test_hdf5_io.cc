@@ -246,17 +246,17 @@ TEST(Checkpoint, RoundTripKeepsEveryFieldBitForBit)
     std::memcpy(&value, &bits, sizeof(value));
     return value;
   }();
-  io::StateGroup &g   = c.layers.group("values");
-  g.reals["special"]  = {-0.0,
-                         std::numeric_limits<double>::infinity(),
-                         -std::numeric_limits<double>::infinity(),
-                         nan_payload,
-                         std::numeric_limits<double>::denorm_min(),
-                         std::numeric_limits<double>::max(),
-                         0.1};
-  g.reals["empty"]    = {};
-  g.integers["large"] = {std::numeric_limits<std::uint64_t>::max(), 0};
-  g.strings["binary"] = std::string("a\0b\xff\x01", 5);
+  io::StateGroup &g       = c.layers.group("values");
+  g.reals["special"]      = {-0.0,
+                             std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity(),
+                             nan_payload,
+                             std::numeric_limits<double>::denorm_min(),
+                             std::numeric_limits<double>::max(),
+                             0.1};
+  g.reals["empty"]        = {};
+  g.integers["large"]     = {std::numeric_limits<std::uint64_t>::max(), 0};
+  g.strings["binary"]     = std::string("a\0b\xff\x01", 5);
   g.strings["empty text"] = "";
   g.strings["name with spaces, ü"] = "x";
   g.group("empty group");
