@@ -40,30 +40,26 @@ namespace cases
   void
   declare_contact_parameters(ParameterHandler &prm)
   {
+    // The laws, their help texts and their own parameters come from the
+    // registry (dem/include/dem/laws/law_registry.h).
     prm.enter_subsection("contact");
     prm.declare_entry("normal law",
                       "paper",
                       Selection(selection(dem::law_names(dem::NormalLaws{}))),
-                      "Normal force law (doc/design.md 2.3): paper = chord "
-                      "half-width + 2D Hertz (the seed paper), hertz_line = "
-                      "Johnson's cylinder approach inverted exactly, linear = "
-                      "F = k_n delta.");
+                      "Normal force law (doc/design.md 2.3): " +
+                        dem::law_help(dem::NormalLaws{}) + ".");
     prm.declare_entry("damping law",
                       "restitution",
                       Selection(selection(dem::law_names(dem::DampingLaws{}))),
-                      "Normal damping: restitution = viscous, C = 2 zeta "
-                      "sqrt(K m*) from the restitution of the pair.");
+                      "Normal damping (doc/design.md 2.3): " +
+                        dem::law_help(dem::DampingLaws{}) + ".");
     prm.declare_entry("tangential law",
                       "linear_coulomb",
                       Selection(
                         selection(dem::law_names(dem::TangentialLaws{}))),
-                      "Tangential force: linear_coulomb = spring with history, "
-                      "dashpot and Coulomb cap (doc/design.md 2.4).");
-    prm.declare_entry("linear normal stiffness",
-                      "0",
-                      Double(0),
-                      "k_n of the linear law in N/m per m of thickness (Pa); "
-                      "0 means pi E*/4 of each pair. Only for linear.");
+                      "Tangential force (doc/design.md 2.4): " +
+                        dem::law_help(dem::TangentialLaws{}) + ".");
+    declare_law_parameters(prm, dem::registered_law_parameters());
     prm.declare_entry("tangential stiffness ratio",
                       "auto",
                       dealii::Patterns::Anything(),
@@ -78,10 +74,10 @@ namespace cases
   {
     dem::ContactParameters c;
     prm.enter_subsection("contact");
-    c.normal_law              = prm.get("normal law");
-    c.damping_law             = prm.get("damping law");
-    c.tangential_law          = prm.get("tangential law");
-    c.linear_normal_stiffness = prm.get_double("linear normal stiffness");
+    c.normal_law     = prm.get("normal law");
+    c.damping_law    = prm.get("damping law");
+    c.tangential_law = prm.get("tangential law");
+    parse_law_parameters(prm, dem::registered_law_parameters(), c);
     c.tangential_stiffness_ratio =
       parse_auto_or_number(prm.get("tangential stiffness ratio"),
                            "contact/tangential stiffness ratio",
@@ -89,6 +85,31 @@ namespace cases
                            1e6);
     prm.leave_subsection();
     return c;
+  }
+
+
+  void
+  declare_law_parameters(
+    ParameterHandler                               &prm,
+    const std::vector<dem::RegisteredLawParameter> &parameters)
+  {
+    for (const dem::RegisteredLawParameter &p : parameters)
+      prm.declare_entry(p.parameter.name,
+                        number(p.parameter.default_value),
+                        Double(p.parameter.min_value, p.parameter.max_value),
+                        p.parameter.documentation);
+  }
+
+
+  void
+  parse_law_parameters(
+    ParameterHandler                               &prm,
+    const std::vector<dem::RegisteredLawParameter> &parameters,
+    dem::ContactParameters                         &contact)
+  {
+    for (const dem::RegisteredLawParameter &p : parameters)
+      contact.law_parameters[p.parameter.name] =
+        prm.get_double(p.parameter.name);
   }
 
 

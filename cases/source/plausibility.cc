@@ -1,5 +1,6 @@
 #include <cases/plausibility.h>
 #include <cases/run_support.h>
+#include <dem/laws/law_registry.h>
 
 #include <cmath>
 #include <iostream>
@@ -19,7 +20,8 @@ namespace cases
     std::set<unsigned>       grains{p.specimen.disk_material};
     if (p.specimen.ellipse_fraction > 0)
       grains.insert(p.specimen.ellipse_material);
-    const double k_n       = p.system.contact.linear_normal_stiffness;
+    const double k_n =
+      dem::law_values<dem::LinearNormalLaw>(p.system.contact)[0];
     const bool from_spring = p.system.contact.normal_law == "linear" && k_n > 0;
     for (const unsigned k : grains)
       if (pressure > 0 && k < p.materials.size())

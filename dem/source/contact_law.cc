@@ -1,6 +1,9 @@
 #include <dem/contact_law.h>
+#include <dem/laws/law_registry.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <type_traits>
 
 namespace dem
 {
@@ -25,9 +28,17 @@ namespace dem
                                    parameters.tangential_stiffness_ratio :
                                    2.0 * (1.0 - nu) / (2.0 - nu);
     pair.sqrt_tangential_ratio = std::sqrt(pair.tangential_ratio);
-    pair.linear_stiffness      = parameters.linear_normal_stiffness > 0 ?
-                                   parameters.linear_normal_stiffness :
-                                   0.25 * M_PI * pair.effective_modulus;
+    // The selected laws' constants from their own parameters.
+    const auto prepare = [&](auto *law) {
+      prepare_pair<std::remove_pointer_t<decltype(law)>>(parameters, pair);
+    };
+    if (!find_law(parameters.normal_law, NormalLaws{}, prepare) ||
+        !find_law(parameters.damping_law, DampingLaws{}, prepare) ||
+        !find_law(parameters.tangential_law, TangentialLaws{}, prepare))
+      throw std::invalid_argument("contact laws " + parameters.normal_law +
+                                  ", " + parameters.damping_law + ", " +
+                                  parameters.tangential_law +
+                                  ": one of them is unknown");
     return pair;
   }
 } // namespace dem

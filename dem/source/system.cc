@@ -154,16 +154,22 @@ namespace dem
     wall_pair_table.resize(n_materials * wall_list.size());
     for (std::size_t a = 0; a < n_materials; ++a)
       for (std::size_t w = 0; w < wall_list.size(); ++w)
-        {
-          const PairProperties pair =
-            make_pair_properties(material_list[a],
-                                 material_list[wall_list[w].material],
-                                 wall_list[w].rigid,
-                                 params.contact);
-          if (const char *problem = check_function(pair, true))
-            throw Error("wall " + std::to_string(w) + ": " + problem);
-          wall_pair_table[a * wall_list.size() + w] = pair;
-        }
+        wall_pair_table[a * wall_list.size() + w] =
+          make_pair_properties(material_list[a],
+                               material_list[wall_list[w].material],
+                               wall_list[w].rigid,
+                               params.contact);
+    // Every pair type the particles meet, checked by the normal law.
+    std::vector<bool> used(n_materials, false);
+    for (const std::uint32_t m : store.material)
+      used[m] = true;
+    find_law(params.contact.normal_law, NormalLaws{}, [&](auto *normal) {
+      using N = std::remove_pointer_t<decltype(normal)>;
+      const std::string problem =
+        pair_problem<N>(pair_table, used, wall_pair_table, wall_list.size());
+      if (!problem.empty())
+        throw Error(problem);
+    });
 
     compute_time_step_limits();
     if (!(params.time_step_safety > 0 && params.time_step_safety <= 1))
@@ -234,7 +240,6 @@ namespace dem
     find_law(c.normal_law, NormalLaws{}, [&](auto *normal) {
       using N                 = std::remove_pointer_t<decltype(normal)>;
       normal_function         = &N::evaluate;
-      check_function          = &N::check_pair;
       limits.rayleigh_applies = stiffness_from_young_modulus<N>(c);
     });
     // The loops over the laws, each instantiated for every registered

@@ -124,3 +124,26 @@ add_test(NAME GenericBuildGivesTheSameBits
           ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm)
 set_tests_properties(GenericBuildGivesTheSameBits PROPERTIES LABELS case
   RUN_SERIAL TRUE TIMEOUT 1800)
+
+# The sample law of README.md ("Extending"), extracted from the README's code
+# block between its markers, so that the walk-through is compiled and tested
+# (case_test_sample_law).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/README.md)
+file(READ ${PROJECT_SOURCE_DIR}/README.md readme_text)
+set(sample_begin "<!-- sample law: begin -->\n```cpp\n")
+set(sample_end "```\n<!-- sample law: end -->")
+string(FIND "${readme_text}" "${sample_begin}" begin)
+string(FIND "${readme_text}" "${sample_end}" end)
+if(begin EQUAL -1 OR end EQUAL -1 OR end LESS begin)
+  message(FATAL_ERROR "README.md: the sample law's code block between "
+    "'<!-- sample law: begin -->' and '<!-- sample law: end -->' is missing")
+endif()
+string(LENGTH "${sample_begin}" begin_length)
+math(EXPR begin "${begin} + ${begin_length}")
+math(EXPR length "${end} - ${begin}")
+string(SUBSTRING "${readme_text}" ${begin} ${length} sample_law)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/readme/power_normal_law.h
+  CONTENT "${sample_law}" @ONLY)
+target_include_directories(case_test_sample_law PRIVATE
+  ${CMAKE_CURRENT_BINARY_DIR}/readme)

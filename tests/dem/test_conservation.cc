@@ -215,7 +215,7 @@ TEST(TimeStepGuard, LinearLawWithItsOwnStiffnessTakesTheSpringLimit)
   const double          m    = 2800 * M_PI * 1e-4;
   const double          k    = 1e6; // N/m per m: far softer than pi E*/4
   dem::SystemParameters soft = dem_test::parameters("linear");
-  soft.contact.linear_normal_stiffness = k;
+  soft.contact.law_parameters["linear normal stiffness"] = k;
   const dem::System          system(s, {dem_test::glass()}, floor, soft);
   const dem::TimeStepLimits &limits = system.time_step_limits();
   EXPECT_FALSE(limits.rayleigh_applies);

@@ -72,8 +72,8 @@ namespace
   detection_parameters(const unsigned sort_interval)
   {
     dem::SystemParameters p = dem_test::parameters("linear", 1e-7);
-    p.contact.linear_normal_stiffness =
-      1.0; // forces negligible: pure kinematics
+    // Forces negligible: pure kinematics.
+    p.contact.law_parameters["linear normal stiffness"] = 1.0;
     p.stability.max_overlap_fraction = 1e9; // random packings overlap deeply
     p.initial_overlap_tolerance      = 1e9;
     p.stability.max_step_fraction    = 1e9;

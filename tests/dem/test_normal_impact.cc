@@ -277,67 +277,12 @@ TEST(NormalLaws, HertzLineReferenceValues)
               1e-6);
 }
 
-// Tangent stiffness and energy are consistent with the force: K = dF/dδ and
-// dU/dδ = F, checked by central differences for every law and for unlike
-// radii and a flat body.
-TEST(NormalLaws, StiffnessAndEnergyAreDerivatives)
+// The paper law's small-overlap limit: F ≈ (π E*/2) δ. (Stiffness and
+// energy of every law against its force: tests/dem/test_law_registry.cc.)
+TEST(NormalLaws, PaperSmallOverlapLimit)
 {
-  // A flat body enters hertz_line only as a rigid one (its R_g weight is 0).
   dem::PairProperties pair;
   pair.effective_modulus = 2.5e10;
-  pair.linear_stiffness  = 1e10;
-  using Evaluate = std::function<dem::NormalResponse(double, double, double)>;
-  using Energy   = std::function<double(double, double, double)>;
-  struct Law
-  {
-    const char *name;
-    Evaluate    evaluate;
-    Energy      energy;
-  };
-  const std::vector<Law> laws = {
-    {"paper",
-     [&](double d, double a, double b) {
-       return dem::PaperNormalLaw::evaluate(d, a, b, pair);
-     },
-     [&](double d, double a, double b) {
-       return dem::PaperNormalLaw::elastic_energy(d, a, b, pair);
-     }},
-    {"hertz_line",
-     [&](double d, double a, double b) {
-       return dem::HertzLineNormalLaw::evaluate(d, a, b, pair);
-     },
-     [&](double d, double a, double b) {
-       return dem::HertzLineNormalLaw::elastic_energy(d, a, b, pair);
-     }},
-    {"linear",
-     [&](double d, double a, double b) {
-       return dem::LinearNormalLaw::evaluate(d, a, b, pair);
-     },
-     [&](double d, double a, double b) {
-       return dem::LinearNormalLaw::elastic_energy(d, a, b, pair);
-     }}};
-  for (const Law &law : laws)
-    for (const auto &[ra, rb] : std::vector<std::pair<double, double>>{
-           {0.01, 0.01}, {0.002, 0.013}, {0.01, 1e300}})
-      for (const double delta : {1e-7, 1e-5, 1e-4})
-        {
-          const bool flat = rb > 1e100;
-          pair.weight_a   = flat ? 1.0 : 0.3;
-          pair.weight_b   = flat ? 0.0 : 0.7;
-          const double h  = 1e-4 * delta;
-          const double f  = law.evaluate(delta, ra, rb).force;
-          const double dk = (law.evaluate(delta + h, ra, rb).force -
-                             law.evaluate(delta - h, ra, rb).force) /
-                            (2 * h);
-          const double du =
-            (law.energy(delta + h, ra, rb) - law.energy(delta - h, ra, rb)) /
-            (2 * h);
-          EXPECT_NEAR(law.evaluate(delta, ra, rb).stiffness / dk, 1.0, 1e-6)
-            << law.name << " " << ra << " " << rb << " " << delta;
-          EXPECT_NEAR(du / f, 1.0, 1e-6)
-            << law.name << " " << ra << " " << rb << " " << delta;
-        }
-  // The paper law's small-overlap limit: F ≈ (π E*/2) δ.
   EXPECT_NEAR(dem::PaperNormalLaw::evaluate(1e-9, 0.01, 0.02, pair).force /
                 (0.5 * M_PI * 2.5e10 * 1e-9),
               1.0,

@@ -1,6 +1,7 @@
 #ifndef cases_dem_parameters_h
 #define cases_dem_parameters_h
 
+#include <dem/laws/law_registry.h>
 #include <dem/material.h>
 #include <dem/system.h>
 #include <dem/wall.h>
@@ -25,6 +26,20 @@ namespace cases
   declare_contact_parameters(dealii::ParameterHandler &prm);
   dem::ContactParameters
   parse_contact_parameters(dealii::ParameterHandler &prm);
+
+  /// The entries of the laws' own parameters (LawParameter: name, default,
+  /// range, help) in the current subsection; declare_contact_parameters
+  /// declares those of every registered law.
+  void
+  declare_law_parameters(
+    dealii::ParameterHandler                       &prm,
+    const std::vector<dem::RegisteredLawParameter> &parameters);
+  /// Their values into `contact.law_parameters`.
+  void
+  parse_law_parameters(
+    dealii::ParameterHandler                       &prm,
+    const std::vector<dem::RegisteredLawParameter> &parameters,
+    dem::ContactParameters                         &contact);
 
   /// `subsection material <k>` for k = 0 … n−1.
   void

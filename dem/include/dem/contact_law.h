@@ -4,10 +4,10 @@
 #include <dem/material.h>
 #include <dem/portable_math.h>
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <string>
-#include <type_traits>
-#include <utility>
 
 namespace dem
 {
@@ -30,11 +30,39 @@ namespace dem
     /// k_t / k_n, and its square root (the dashpot ratio η_t / C_N).
     double tangential_ratio      = 1;
     double sqrt_tangential_ratio = 1;
-    /// k_n of the `linear` law in N/m per m of thickness.
-    double linear_stiffness = 0;
     /// True if body b is a rigid boundary (infinite E).
     bool b_is_rigid = false;
+    /// Constants of the selected normal, damping and tangential laws for
+    /// this pair, which each law computes from its own parameters in its
+    /// `prepare_pair` (the `linear` law's k_n; README, "Extending").
+    std::array<double, 4> normal_constants{};
+    std::array<double, 4> damping_constants{};
+    std::array<double, 4> tangential_constants{};
   };
+
+  /**
+   * A parameter that a contact law declares next to its formula: an entry
+   * of subsection `contact` (README, "Extending"). The registry declares it
+   * in the parameter file with the range [min_value, max_value] and hands
+   * its value to the law.
+   */
+  struct LawParameter
+  {
+    /// The entry's name in the parameter file, e.g. "linear normal
+    /// stiffness"; unique over all registered laws.
+    const char *name;
+    double      default_value;
+    double      min_value;
+    double      max_value;
+    /// A value away from the default that changes the law's force, for the
+    /// shared law tests.
+    double example_value;
+    /// The entry's help text, with the unit.
+    const char *documentation;
+  };
+
+  /// The values of a law's parameters, in the order the law declares them.
+  using LawValues = std::array<double, 4>;
 
   /// The parameters of the contact model (subsection `contact`).
   struct ContactParameters
@@ -42,47 +70,18 @@ namespace dem
     std::string normal_law     = "paper";
     std::string damping_law    = "restitution";
     std::string tangential_law = "linear_coulomb";
-    /// k_n of the linear law; 0 means π E*/4 of the pair.
-    double linear_normal_stiffness = 0;
     /// k_t/k_n; a value ≤ 0 means 2(1−ν)/(2−ν) with the pair's mean ν.
     double tangential_stiffness_ratio = 0;
+    /// The values of the laws' own parameters (LawParameter) by entry
+    /// name; a parameter not set here takes its default.
+    std::map<std::string, double> law_parameters;
   };
-
-  namespace internal
-  {
-    template <typename Law, typename = void>
-    struct DeclaresStiffnessSource : std::false_type
-    {};
-
-    template <typename Law>
-    struct DeclaresStiffnessSource<
-      Law,
-      std::void_t<decltype(Law::stiffness_from_young_modulus(
-        std::declval<const ContactParameters &>()))>> : std::true_type
-    {};
-  } // namespace internal
-
-  /**
-   * Whether the normal stiffness of a law comes from the materials' E, so
-   * that the Rayleigh step of the grains bounds the time step beside the
-   * spring limit (doc/design.md §2.5). A law whose stiffness is its own
-   * (the linear law with `linear normal stiffness`) says so with a static
-   * `bool stiffness_from_young_modulus(const ContactParameters &)`; a law
-   * without that function takes its stiffness from E.
-   */
-  template <typename Law>
-  bool
-  stiffness_from_young_modulus(const ContactParameters &parameters)
-  {
-    if constexpr (internal::DeclaresStiffnessSource<Law>::value)
-      return Law::stiffness_from_young_modulus(parameters);
-    else
-      return true;
-  }
 
   /**
    * Mixes two materials into the properties of their contact. Restitution
-   * and friction of unlike materials are mixed by the geometric mean.
+   * and friction of unlike materials are mixed by the geometric mean. The
+   * laws that @p parameters select then add their constants (their
+   * `prepare_pair`); an unknown law name throws std::invalid_argument.
    */
   PairProperties
   make_pair_properties(const Material          &a,

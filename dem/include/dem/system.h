@@ -372,7 +372,6 @@ namespace dem
                                               double,
                                               double,
                                               const PairProperties &);
-    using CheckFunction     = const char *(*)(const PairProperties &, bool);
 
     // --- Construction, laws, step, diagnostics (system.cc)
 
@@ -549,7 +548,6 @@ namespace dem
     WallForceFunction wall_force_function = nullptr;
     EnergyFunction    energy_function     = nullptr;
     NormalFunction    normal_function     = nullptr;
-    CheckFunction     check_function      = nullptr;
 
     /// Per pair of particle materials, row-major.
     std::vector<PairProperties> pair_table;

@@ -3,6 +3,9 @@
 
 #include <dem/contact_law.h>
 
+#include <cmath>
+#include <limits>
+
 namespace dem
 {
   /**
@@ -13,7 +16,24 @@ namespace dem
   struct LinearNormalLaw
   {
     static constexpr const char *name        = "linear";
-    static constexpr const char *description = "linear spring F = k_n delta";
+    static constexpr const char *description = "spring F = k_n delta";
+
+    static constexpr LawParameter parameters[] = {
+      {"linear normal stiffness",
+       0,
+       0,
+       std::numeric_limits<double>::max(),
+       1e9,
+       "k_n of the linear law in N/m per m of thickness (Pa); 0 means pi "
+       "E*/4 of each pair. Only for linear."}};
+
+    /// normal_constants[0] = k_n of the pair.
+    static void
+    prepare_pair(const LawValues &values, PairProperties &pair)
+    {
+      pair.normal_constants[0] =
+        values[0] > 0 ? values[0] : 0.25 * M_PI * pair.effective_modulus;
+    }
 
     static NormalResponse
     evaluate(const double overlap,
@@ -21,7 +41,8 @@ namespace dem
              const double /*radius_b*/,
              const PairProperties &pair)
     {
-      return {pair.linear_stiffness * overlap, pair.linear_stiffness};
+      const double k_n = pair.normal_constants[0];
+      return {k_n * overlap, k_n};
     }
 
     static double
@@ -30,7 +51,7 @@ namespace dem
                    const double /*radius_b*/,
                    const PairProperties &pair)
     {
-      return 0.5 * pair.linear_stiffness * overlap * overlap;
+      return 0.5 * pair.normal_constants[0] * overlap * overlap;
     }
 
     static const char *
@@ -41,9 +62,9 @@ namespace dem
 
     // A k_n of its own does not come from E: no Rayleigh limit then.
     static bool
-    stiffness_from_young_modulus(const ContactParameters &parameters)
+    stiffness_from_young_modulus(const LawValues &values)
     {
-      return !(parameters.linear_normal_stiffness > 0);
+      return !(values[0] > 0);
     }
   };
 } // namespace dem
