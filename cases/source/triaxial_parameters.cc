@@ -272,10 +272,13 @@ namespace cases
                         "s0 in m (> 0) of demfem run: top displacement "
                         "s(t) = s0 (1 + sin(omega t + phi0)), downward.");
       prm.declare_entry("amplitudes",
-                        "",
+                        "2e-5, 5e-5, 1e-4, 2e-4, 4e-4, 8e-4",
                         Patterns::Anything(),
                         "The s0 in m of demfem sweep, comma-separated "
-                        "(at least one).");
+                        "(at least one); the default is that of "
+                        "cases/lattice-backbone.prm, so that an empty file "
+                        "sweeps the default lattice from its linear range "
+                        "to its collapse.");
       prm.declare_entry("frequency",
                         "10",
                         Patterns::Double(),
