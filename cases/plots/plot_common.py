@@ -468,6 +468,7 @@ def draw_points(ax, x, y, colour, label, xerr=None, yerr=None, resolved=None):
                 "o",
                 color=colour,
                 markerfacecolor="white",
+                zorder=3,  # above the markers of errorbar
             )
 
 
