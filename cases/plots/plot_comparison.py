@@ -106,7 +106,7 @@ def plot_loops(rigid, elastic, path):
     figure, axes = plt.subplots(
         rows,
         columns,
-        figsize=(5 * columns, 3.8 * rows + 0.3),
+        figsize=(5 * columns, 3.8 * rows),
         constrained_layout=True,
         squeeze=False,
     )
@@ -143,6 +143,51 @@ def resolved_at(comparison, quantity, backbone):
     return np.asarray(marks, dtype=bool)
 
 
+def comparison_figure(sweeps, comparison):
+    """The three panels of comparison.png. `sweeps`: (label, colour,
+    backbone, model, ensemble or None) of each sweep; `comparison`: what
+    read_comparison gives (None: no marking)."""
+    counts = {e.n_specimens for *_, e in sweeps if e is not None}
+    figure, axes = plt.subplots(
+        1, 3, figsize=(17, 7 if counts else 5.2), constrained_layout=True
+    )
+    marked = [False, False, False]
+    for label, colour, backbone, model, ensemble in sweeps:
+        for j, (draw, quantity) in enumerate(
+            (
+                (draw_backbone, "stress_amplitude"),
+                (draw_modulus_reduction, None),
+                (draw_damping, "damping_ratio"),
+            )
+        ):
+            resolved = resolved_at(comparison, quantity, backbone) if quantity else None
+            marked[j] = marked[j] or resolved is not None
+            draw(axes[j], backbone, model, colour, label, ensemble, resolved)
+    for ax, title, mark in zip(
+        axes, ("Backbone curve", "Modulus reduction", "Damping"), marked
+    ):
+        if mark:
+            note_resolved(ax)
+        elif any(marked):
+            ax.plot([], [], " ", label="not marked: comparison.csv has no $G$ row")
+        ax.set_title(title)
+        if counts:
+            # Below the panel: with error bars the data fill the axes.
+            ax.legend(
+                fontsize="x-small", loc="upper center", bbox_to_anchor=(0.5, -0.13)
+            )
+        else:
+            ax.legend(fontsize="x-small")
+    title = "Rigid against elastic boundaries"
+    if counts:
+        title += (
+            f": mean of {'/'.join(str(k) for k in sorted(counts))} specimens, "
+            "error bars the 95 % CI of the mean"
+        )
+    figure.suptitle(title)
+    return figure
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("rigid", metavar="RIGID_SWEEP_DIR")
@@ -170,39 +215,7 @@ def main():
     comparison = read_comparison(comparison_path)
     directory = output_directory(args.output_dir)
 
-    figure, axes = plt.subplots(1, 3, figsize=(17, 7), constrained_layout=True)
-    marked = [False, False, False]
-    for label, colour, backbone, model, ensemble in sweeps:
-        for j, (draw, quantity) in enumerate(
-            (
-                (draw_backbone, "stress_amplitude"),
-                (draw_modulus_reduction, None),
-                (draw_damping, "damping_ratio"),
-            )
-        ):
-            resolved = resolved_at(comparison, quantity, backbone) if quantity else None
-            marked[j] = marked[j] or resolved is not None
-            draw(axes[j], backbone, model, colour, label, ensemble, resolved)
-    for ax, title, mark in zip(
-        axes, ("Backbone curve", "Modulus reduction", "Damping"), marked
-    ):
-        if mark:
-            note_resolved(ax)
-        elif any(marked):
-            ax.plot([], [], " ", label="not marked: comparison.csv has no $G$ row")
-        ax.set_title(title)
-        # Below the panel: with error bars the data fill the axes.
-        ax.legend(
-            fontsize="x-small", loc="upper center", bbox_to_anchor=(0.5, -0.13)
-        )
-    title = "Rigid against elastic boundaries"
-    counts = {e.n_specimens for *_, e in sweeps if e is not None}
-    if counts:
-        title += (
-            f": mean of {'/'.join(str(k) for k in sorted(counts))} specimens, "
-            "error bars the 95 % CI of the mean"
-        )
-    figure.suptitle(title)
+    figure = comparison_figure(sweeps, comparison)
     save(figure, os.path.join(directory, "comparison.png"))
     plot_loops(args.rigid, args.elastic, os.path.join(directory, "comparison_loops.png"))
 

@@ -23,6 +23,19 @@ add_test(NAME PlotSpecimenWithTheFrame
   COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_specimen.py)
 set_tests_properties(PlotSpecimenWithTheFrame PROPERTIES LABELS case)
 
+# Ensembles (K > 1 specimens): the backbone, G/G_max and D points with the
+# error bars of backbone_ensemble.csv's 95 % intervals, the volumetric
+# strain where the file has it, K = 1 without bars, bad files refused.
+add_test(NAME PlotBackboneEnsembleErrorBars
+  COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_ensemble.py)
+set_tests_properties(PlotBackboneEnsembleErrorBars PROPERTIES LABELS case)
+
+# The comparison of ensembles: both sides' error bars, hollow points where
+# comparison.csv does not resolve the difference, the loops of specimen_01.
+add_test(NAME PlotComparisonEnsembleErrorBars
+  COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_comparison_ensemble.py)
+set_tests_properties(PlotComparisonEnsembleErrorBars PROPERTIES LABELS case)
+
 # A sweep on 2 MPI ranks gives the serial sweep's results bitwise.
 add_test(NAME MpiSweepMatchesSerial
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh $<TARGET_FILE:demfem>
