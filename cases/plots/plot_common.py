@@ -305,7 +305,12 @@ def read_ensemble(path):
                 "does not contain the mean"
             )
     counts = data["n_specimens"]
-    if not np.all(counts == counts[0]) or counts[0] < 2 or counts[0] != int(counts[0]):
+    if (
+        not np.all(counts == counts[0])
+        or not math.isfinite(counts[0])
+        or counts[0] < 2
+        or counts[0] != int(counts[0])
+    ):
         raise InputError(
             f"'{path}': column 'n_specimens' is not one whole number of at least 2"
         )
