@@ -24,6 +24,7 @@
 #include <numeric>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace cases
 {
@@ -69,6 +70,28 @@ namespace cases
     {
       const auto [lo, hi] = std::minmax_element(values, values + n);
       return 0.5 * (*hi - *lo);
+    }
+
+    // Drift x_last − x_first of n values at times t, and the single
+    // amplitude of x less the chord from (t_first, x_first) to
+    // (t_last, x_last).
+    void
+    detrended_amplitude(const double *x,
+                        const double *t,
+                        std::size_t   n,
+                        double       &amplitude,
+                        double       &drift)
+    {
+      drift                 = x[n - 1] - x[0];
+      const double duration = t[n - 1] - t[0];
+      double       lo = 0.0, hi = 0.0;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const double y = x[i] - x[0] - drift * ((t[i] - t[0]) / duration);
+          lo             = std::min(lo, y);
+          hi             = std::max(hi, y);
+        }
+      amplitude = 0.5 * (hi - lo);
     }
 
     void
@@ -204,6 +227,17 @@ namespace cases
     check_finite(series.axial_strain, "axial_strain");
     check_finite(series.deviator_stress, "deviator_stress");
     check_finite(series.lateral_strain, "lateral_strain");
+    for (const auto &[name, column] :
+         {std::pair<const char *, const std::vector<double> *>{
+            "volumetric_strain", &series.volumetric_strain},
+          {"grain_deviator_stress", &series.grain_deviator_stress}})
+      {
+        if (!column->empty() && column->size() != n)
+          throw dem::Error("cyclic series: " + std::string(name) + " has " +
+                           std::to_string(column->size()) + " values, time " +
+                           std::to_string(n) + " (it may also be empty)");
+        check_finite(*column, name);
+      }
     for (std::size_t i = 0; i + 1 < n; ++i)
       if (!(t[i + 1] > t[i]))
         throw dem::Error("cyclic series: time is not strictly increasing at "
@@ -226,6 +260,16 @@ namespace cases
     std::vector<double> shear_strain(n);
     for (std::size_t i = 0; i < n; ++i)
       shear_strain[i] = series.axial_strain[i] - series.lateral_strain[i];
+    // ε_v, and the grains' deviator (§2.6 item 6); without them in the
+    // series, 1 − (1 − ε1)(1 − ε3) and the loops' deviator.
+    std::vector<double> volumetric = series.volumetric_strain;
+    if (volumetric.empty())
+      for (std::size_t i = 0; i < n; ++i)
+        volumetric.push_back(1.0 - (1.0 - series.axial_strain[i]) *
+                                     (1.0 - series.lateral_strain[i]));
+    const std::vector<double> &grain_deviator =
+      series.grain_deviator_stress.empty() ? series.deviator_stress :
+                                             series.grain_deviator_stress;
 
     std::vector<LoopResult> loops;
     for (unsigned int k = 1;; ++k)
@@ -290,6 +334,21 @@ namespace cases
           std::sqrt(std::max(0.0,
                              loop.secant_modulus * loop.secant_modulus -
                                loop.loss_modulus * loop.loss_modulus));
+
+        // Volumetric and lateral strain: drift end − start, amplitude of
+        // the values less the chord between them.
+        detrended_amplitude(volumetric.data() + first,
+                            t.data() + first,
+                            m,
+                            loop.volumetric_strain_amplitude,
+                            loop.volumetric_strain_drift);
+        detrended_amplitude(series.lateral_strain.data() + first,
+                            t.data() + first,
+                            m,
+                            loop.lateral_strain_amplitude,
+                            loop.lateral_strain_drift);
+        loop.grain_stress_amplitude =
+          single_amplitude(grain_deviator.data() + first, m);
         loops.push_back(loop);
       }
     if (loops.empty())
@@ -330,11 +389,62 @@ namespace cases
         point.damping_ratio += loops[i].damping_ratio / used;
         point.shear_strain_amplitude_assumed +=
           loops[i].shear_strain_amplitude_assumed / used;
+        point.volumetric_strain_amplitude +=
+          loops[i].volumetric_strain_amplitude / used;
+        point.volumetric_strain_drift +=
+          loops[i].volumetric_strain_drift / used;
+        point.lateral_strain_amplitude +=
+          loops[i].lateral_strain_amplitude / used;
+        point.lateral_strain_drift += loops[i].lateral_strain_drift / used;
+        point.grain_stress_amplitude += loops[i].grain_stress_amplitude / used;
       }
     point.secant_modulus = point.stress_amplitude / point.strain_amplitude;
     point.shear_modulus =
       point.shear_stress_amplitude / point.shear_strain_amplitude;
     return point;
+  }
+
+
+
+  std::vector<unsigned int>
+  representative_cycles(const std::vector<LoopResult> &loops,
+                        RepresentativeLoop             choice)
+  {
+    const std::size_t         n    = loops.size();
+    const std::size_t         used = choice == RepresentativeLoop::last_cycle ?
+                                       std::min<std::size_t>(n, 1) :
+                                       (n + 1) / 2;
+    std::vector<unsigned int> cycles;
+    for (std::size_t i = n - used; i < n; ++i)
+      cycles.push_back(loops[i].cycle);
+    return cycles;
+  }
+
+
+
+  double
+  stress_amplitude_drift_per_cycle(const std::vector<LoopResult> &loops,
+                                   RepresentativeLoop             choice)
+  {
+    const std::size_t n    = loops.size();
+    const std::size_t used = representative_cycles(loops, choice).size();
+    if (used < 2)
+      return 0.0;
+    // Least-squares slope Σ(k − k̄)(σ − σ̄)/Σ(k − k̄)².
+    double k_mean = 0.0, s_mean = 0.0;
+    for (std::size_t i = n - used; i < n; ++i)
+      {
+        k_mean += static_cast<double>(loops[i].cycle) / used;
+        s_mean += loops[i].stress_amplitude / used;
+      }
+    double covariance = 0.0, variance = 0.0;
+    for (std::size_t i = n - used; i < n; ++i)
+      {
+        const double dk = loops[i].cycle - k_mean;
+        covariance += dk * (loops[i].stress_amplitude - s_mean);
+        variance += dk * dk;
+      }
+    return covariance / variance;
   }
 
 
@@ -691,22 +801,47 @@ namespace cases
 
 
 
+  std::string
+  axial_stress_column(const std::string &axial_stress)
+  {
+    if (axial_stress == "load_cell")
+      return "axial_stress";
+    if (axial_stress == "grains")
+      return "bottom_grain_stress";
+    if (axial_stress == "weight_corrected")
+      return "weight_corrected_bottom_stress";
+    throw dem::Error("axial stress '" + axial_stress +
+                     "' is none of load_cell, grains, weight_corrected");
+  }
+
+
+
   CyclicSeries
   cyclic_series(const CsvTable &history, const std::string &axial_stress)
   {
-    if (axial_stress != "load_cell" && axial_stress != "grains")
-      throw dem::Error("axial stress '" + axial_stress +
-                       "' is neither load_cell nor grains");
-    const bool  grains = axial_stress == "grains";
-    const auto &phase  = history.text_column("phase");
-    const auto &time   = history.column("time");
-    const auto &strain = history.column("axial_strain");
-    // The load cell's deviator, or the grains' on the bottom platen.
-    const auto &stress =
-      history.column(grains ? "bottom_grain_stress" : "deviator_stress");
+    const std::string column = axial_stress_column(axial_stress);
+    const bool        grains = axial_stress != "load_cell";
+    const auto       &phase  = history.text_column("phase");
+    const auto       &time   = history.column("time");
+    const auto       &strain = history.column("axial_strain");
+    // The load cell's deviator, or the grains' on the bottom platen (less
+    // their weight with weight_corrected).
+    const auto &stress = history.column(grains ? column : "deviator_stress");
     const std::vector<double> *confining =
       grains ? &history.column("confining_stress") : nullptr;
     const auto &lateral = history.column("lateral_strain");
+    // ε_v and the grains' deviator, when the table has them (older
+    // histories may not).
+    const std::vector<double> *volumetric =
+      history.has_column("volumetric_strain") ?
+        &history.column("volumetric_strain") :
+        nullptr;
+    const bool has_grains = history.has_column("bottom_grain_stress") &&
+                            history.has_column("confining_stress");
+    const std::vector<double> *bottom =
+      has_grains ? &history.column("bottom_grain_stress") : nullptr;
+    const std::vector<double> *lateral_confining =
+      has_grains ? &history.column("confining_stress") : nullptr;
 
     CyclicSeries series;
     for (std::size_t i = 0; i < history.n_rows(); ++i)
@@ -717,6 +852,11 @@ namespace cases
           series.deviator_stress.push_back(
             confining ? stress[i] - (*confining)[i] : stress[i]);
           series.lateral_strain.push_back(lateral[i]);
+          if (volumetric)
+            series.volumetric_strain.push_back((*volumetric)[i]);
+          if (bottom)
+            series.grain_deviator_stress.push_back((*bottom)[i] -
+                                                   (*lateral_confining)[i]);
         }
     if (series.time.empty())
       throw dem::Error("'" + history.source() +

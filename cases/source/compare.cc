@@ -121,6 +121,30 @@ namespace cases
             row(name, nan, get(*fit_rigid), get(*fit_elastic), r_s, e_s);
           }
       }
+    // The volumetric, lateral and grain-stress quantities (doc/design.md
+    // §2.6 item 6), after the rows above: every amplitude in turn.
+    const std::vector<std::pair<const char *, std::size_t>> later = {
+      {"volumetric_strain_amplitude", 8},
+      {"volumetric_strain_drift", 9},
+      {"lateral_strain_amplitude", 10},
+      {"lateral_strain_drift", 11},
+      {"grain_stress_amplitude", 12}};
+    for (std::size_t k = 0; k < r_mean.size(); ++k)
+      for (const auto &[name, q] : later)
+        {
+          std::vector<double> r_s, e_s;
+          for (std::size_t s = 0; s < rigid.size(); ++s)
+            {
+              r_s.push_back(backbone_quantity(rigid[s][k], q));
+              e_s.push_back(backbone_quantity(elastic[s][k], q));
+            }
+          row(name,
+              r_mean[k].amplitude,
+              backbone_quantity(r_mean[k], q),
+              backbone_quantity(e_mean[k], q),
+              r_s,
+              e_s);
+        }
     return rows;
   }
 

@@ -270,11 +270,16 @@ namespace cases
                                           "secant_modulus",
                                           "damping_ratio",
                                           "shear_strain_amplitude_assumed",
-                                          "shear_modulus"}};
+                                          "shear_modulus",
+                                          "volumetric_strain_amplitude",
+                                          "volumetric_strain_drift",
+                                          "lateral_strain_amplitude",
+                                          "lateral_strain_drift",
+                                          "grain_stress_amplitude"}};
 
   const std::array<const char *, EnsembleBackbonePoint::n_quantities>
     EnsembleBackbonePoint::units = {
-      {"1", "Pa", "1", "Pa", "Pa", "1", "1", "Pa"}};
+      {"1", "Pa", "1", "Pa", "Pa", "1", "1", "Pa", "1", "1", "1", "1", "Pa"}};
 
 
   const std::vector<std::string> &
@@ -312,6 +317,16 @@ namespace cases
           return p.shear_strain_amplitude_assumed;
         case 7:
           return p.shear_modulus;
+        case 8:
+          return p.volumetric_strain_amplitude;
+        case 9:
+          return p.volumetric_strain_drift;
+        case 10:
+          return p.lateral_strain_amplitude;
+        case 11:
+          return p.lateral_strain_drift;
+        case 12:
+          return p.grain_stress_amplitude;
       }
     throw dem::Error("backbone_quantity: no quantity " + std::to_string(q));
   }
@@ -345,6 +360,11 @@ namespace cases
             m.shear_strain_amplitude_assumed +=
               p.shear_strain_amplitude_assumed;
             m.shear_modulus += p.shear_modulus;
+            m.volumetric_strain_amplitude += p.volumetric_strain_amplitude;
+            m.volumetric_strain_drift += p.volumetric_strain_drift;
+            m.lateral_strain_amplitude += p.lateral_strain_amplitude;
+            m.lateral_strain_drift += p.lateral_strain_drift;
+            m.grain_stress_amplitude += p.grain_stress_amplitude;
           }
         const double n = static_cast<double>(chosen.size());
         m.strain_amplitude /= n;
@@ -355,6 +375,11 @@ namespace cases
         m.damping_ratio /= n;
         m.shear_strain_amplitude_assumed /= n;
         m.shear_modulus /= n;
+        m.volumetric_strain_amplitude /= n;
+        m.volumetric_strain_drift /= n;
+        m.lateral_strain_amplitude /= n;
+        m.lateral_strain_drift /= n;
+        m.grain_stress_amplitude /= n;
       }
     return mean;
   }

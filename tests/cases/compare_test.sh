@@ -35,7 +35,9 @@ n = len(sweeps["rigid"])
 assert n == 3 and len(sweeps["elastic"]) == n, "three amplitudes in each backbone"
 quantities = ["strain_amplitude", "stress_amplitude", "secant_modulus", "damping_ratio"]
 fits = ["E_max", "sigma_ult", "G_max", "gamma_r", "D_max", "r_squared"]
-assert len(table) == 4 * n + len(fits), f"{len(table)} rows"
+later = ["volumetric_strain_amplitude", "volumetric_strain_drift", "lateral_strain_amplitude",
+         "lateral_strain_drift", "grain_stress_amplitude"]
+assert len(table) == 4 * n + len(fits) + len(later) * n, f"{len(table)} rows"
 def check(row, rigid, elastic):
     r, e = float(row["rigid"]), float(row["elastic"])
     assert (r, e) == (rigid, elastic), (row, rigid, elastic)
@@ -60,6 +62,13 @@ for j, name in enumerate(fits):
     row = table[4 * n + j]
     assert row["quantity"] == name and row["amplitude"] == "", row
     check(row, models["rigid"][name], models["elastic"][name])
+for k in range(n):
+    rb, eb = sweeps["rigid"][k], sweeps["elastic"][k]
+    for q, name in enumerate(later):
+        row = table[4 * n + len(fits) + len(later) * k + q]
+        assert row["quantity"] == name and float(row["amplitude"]) == float(rb["amplitude"]), row
+        r, e = float(rb[name]), float(eb[name])
+        assert (float(row["rigid"]), float(row["elastic"])) == (r, e), row
 print(f"comparison.csv: {len(table)} rows as the two sweeps wrote them")
 PY
 # Bad input on 2 ranks: one message naming the entry, a non-zero status,

@@ -50,15 +50,17 @@ with open(f"{d}/comparison.csv") as f:
 assert header == ("quantity,amplitude,rigid,elastic,difference,relative_difference,"
                   "n_specimens,relative_difference_ci_low,relative_difference_ci_high,resolved"), header
 table = rows(f"{d}/comparison.csv")
-assert len(table) == 8, f"{len(table)} rows (two amplitudes, no fit with two points)"
+assert len(table) == 18, f"{len(table)} rows (two amplitudes, no fit with two points)"
 quantities = ["strain_amplitude", "stress_amplitude", "secant_modulus", "damping_ratio"]
+later = ["volumetric_strain_amplitude", "volumetric_strain_drift", "lateral_strain_amplitude",
+         "lateral_strain_drift", "grain_stress_amplitude"]
 spec = {b: [rows(f"{d}/{b}/specimen_0{s}/backbone.csv") for s in (1, 2)] for b in ("rigid", "elastic")}
 top = {b: rows(f"{d}/{b}/backbone.csv") for b in ("rigid", "elastic")}
 ens = {b: rows(f"{d}/{b}/backbone_ensemble.csv") for b in ("rigid", "elastic")}
 for b in ("rigid", "elastic"):
     assert len(top[b]) == 2 and len(ens[b]) == 2
     for k in range(2):
-        for name in quantities:
+        for name in quantities + later:
             x = [float(spec[b][s][k][name]) for s in range(2)]
             mean = (0.0 + x[0] + x[1]) / 2
             assert float(top[b][k][name]) == mean, (b, k, name)
@@ -82,6 +84,14 @@ for k in range(2):
         lo, hi = float(row["relative_difference_ci_low"]), float(row["relative_difference_ci_high"])
         assert lo <= float(row["relative_difference"]) <= hi, row
         assert row["resolved"] == ("true" if lo > 0 or hi < 0 else "false"), row
+for k in range(2):
+    for q, name in enumerate(later):
+        row = table[8 + 5 * k + q]
+        assert row["quantity"] == name and row["n_specimens"] in ("1", "2"), row
+        r = [float(spec["rigid"][s][k][name]) for s in range(2)]
+        e = [float(spec["elastic"][s][k][name]) for s in range(2)]
+        assert float(row["rigid"]) == (0.0 + r[0] + r[1]) / 2, row
+        assert float(row["elastic"]) == (0.0 + e[0] + e[1]) / 2, row
 print("ensemble: comparison.csv, backbone.csv and backbone_ensemble.csv from the specimens' files")
 PY
 [[ $status -eq 0 ]] && echo "ensemble compare: 2 ranks = serial, bitwise; specimen_02 = the single run with seed 2; statistics checked"

@@ -579,7 +579,10 @@ TEST(Writers, RoundTrip)
             "cycle,strain_amplitude,stress_amplitude,secant_modulus,"
             "dissipated_energy,damping_ratio,shear_strain_amplitude,"
             "shear_stress_amplitude,shear_strain_amplitude_assumed,"
-            "shear_modulus,storage_modulus,loss_modulus");
+            "shear_modulus,storage_modulus,loss_modulus,"
+            "volumetric_strain_amplitude,volumetric_strain_drift,"
+            "lateral_strain_amplitude,lateral_strain_drift,"
+            "grain_stress_amplitude");
   EXPECT_FALSE(std::filesystem::exists(directory / "loops.csv.part"));
   const auto table = cases::read_csv_table((directory / "loops.csv").string());
   ASSERT_EQ(table.n_rows(), loops.size());
@@ -601,19 +604,31 @@ TEST(Writers, RoundTrip)
       EXPECT_EQ(table.column("shear_modulus")[i], loops[i].shear_modulus);
       EXPECT_EQ(table.column("storage_modulus")[i], loops[i].storage_modulus);
       EXPECT_EQ(table.column("loss_modulus")[i], loops[i].loss_modulus);
+      EXPECT_EQ(table.column("volumetric_strain_amplitude")[i],
+                loops[i].volumetric_strain_amplitude);
+      EXPECT_EQ(table.column("volumetric_strain_drift")[i],
+                loops[i].volumetric_strain_drift);
+      EXPECT_EQ(table.column("lateral_strain_amplitude")[i],
+                loops[i].lateral_strain_amplitude);
+      EXPECT_EQ(table.column("lateral_strain_drift")[i],
+                loops[i].lateral_strain_drift);
+      EXPECT_EQ(table.column("grain_stress_amplitude")[i],
+                loops[i].grain_stress_amplitude);
     }
 
   std::vector<cases::BackbonePoint> points;
   for (int i = 1; i <= 4; ++i)
     {
       cases::BackbonePoint p;
-      p.amplitude              = 1e-4 * i / 3.0;
-      p.strain_amplitude       = p.amplitude / 0.07;
-      p.stress_amplitude       = p.strain_amplitude / (1e-8 + 3e-6 * i);
-      p.shear_strain_amplitude = 1.3 * p.strain_amplitude;
-      p.shear_stress_amplitude = p.stress_amplitude / 2;
-      p.damping_ratio          = 0.01 * std::sqrt(i);
-      p.n_loops                = i;
+      p.amplitude               = 1e-4 * i / 3.0;
+      p.strain_amplitude        = p.amplitude / 0.07;
+      p.stress_amplitude        = p.strain_amplitude / (1e-8 + 3e-6 * i);
+      p.shear_strain_amplitude  = 1.3 * p.strain_amplitude;
+      p.shear_stress_amplitude  = p.stress_amplitude / 2;
+      p.damping_ratio           = 0.01 * std::sqrt(i);
+      p.n_loops                 = i;
+      p.volumetric_strain_drift = -1e-5 / i;
+      p.grain_stress_amplitude  = 0.9 * p.stress_amplitude;
       points.push_back(p);
     }
   const auto backbone = directory / "backbone.csv";
@@ -622,7 +637,9 @@ TEST(Writers, RoundTrip)
             "amplitude,strain_amplitude,stress_amplitude,"
             "shear_strain_amplitude,shear_stress_amplitude,secant_modulus,"
             "damping_ratio,shear_strain_amplitude_assumed,shear_modulus,"
-            "n_loops");
+            "n_loops,volumetric_strain_amplitude,volumetric_strain_drift,"
+            "lateral_strain_amplitude,lateral_strain_drift,"
+            "grain_stress_amplitude");
   const auto back = cases::read_csv_table(backbone.string());
   ASSERT_EQ(back.n_rows(), points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
@@ -636,6 +653,10 @@ TEST(Writers, RoundTrip)
                 points[i].shear_stress_amplitude);
       EXPECT_EQ(back.column("damping_ratio")[i], points[i].damping_ratio);
       EXPECT_EQ(back.column("n_loops")[i], points[i].n_loops);
+      EXPECT_EQ(back.column("volumetric_strain_drift")[i],
+                points[i].volumetric_strain_drift);
+      EXPECT_EQ(back.column("grain_stress_amplitude")[i],
+                points[i].grain_stress_amplitude);
     }
 
   const auto model = cases::fit_hardin_drnevich(points);
@@ -749,7 +770,8 @@ TEST(CsvReader, GrainStressSeries)
   EXPECT_EQ(grains.deviator_stress, (std::vector<double>{1.5e3, 3.5e3}));
   EXPECT_EQ(grains.time, (std::vector<double>{0.5, 1.0}));
   expect_error([&] { cases::cyclic_series(table, "membrane"); },
-               "axial stress 'membrane' is neither load_cell nor grains");
+               "axial stress 'membrane' is none of load_cell, grains, "
+               "weight_corrected");
 
   write_text(path,
              "time,phase,axial_strain,deviator_stress,lateral_strain\n"
@@ -798,4 +820,141 @@ TEST(CsvReader, Errors)
   write_text(path, "time,phase,axial_strain\n0,cyclic,0\n");
   expect_error([&] { cases::cyclic_series(cases::read_csv_table(path)); },
                "no numeric column 'deviator_stress'");
+}
+
+
+
+// Volumetric and lateral strain per loop (doc/design.md §2.6 item 6):
+// ε_v = a sin ωτ + b τ and ε3 = c sin ωτ + d τ (τ = t − t0) give the
+// amplitudes a, c and the drifts b T, d T per cycle; the grains' deviator
+// 0.7 σ gives 0.7 σ_a. With 64 samples per cycle the samples hit the peaks
+// of sin and both cycle ends, so only round-off remains (the values are
+// O(1e-3) and pass through a few operations: 1e-12 relative). With 30
+// samples the sampled peak of sin lies within π/30 of the true one:
+// a cos(π/30) ≤ amplitude ≤ a.
+TEST(Loops, VolumetricAndLateralStrain)
+{
+  const double T = 0.2, omega = 2 * pi / T, t0 = 0.5;
+  const double a = 1e-3, b = 2e-3, c = 4e-4, d = -1e-3;
+  for (const unsigned int samples : {64u, 30u})
+    {
+      cases::CyclicSeries series =
+        viscoelastic_series(1e7, 0, omega, 1e-3, t0, samples, 3, 0);
+      series.lateral_strain.clear();
+      for (std::size_t i = 0; i < series.time.size(); ++i)
+        {
+          const double tau = series.time[i] - t0;
+          series.volumetric_strain.push_back(a * std::sin(omega * tau) +
+                                             b * tau);
+          series.lateral_strain.push_back(c * std::sin(omega * tau) + d * tau);
+          series.grain_deviator_stress.push_back(0.7 *
+                                                 series.deviator_stress[i]);
+        }
+      cases::LoopParameters parameters;
+      parameters.period     = T;
+      parameters.start_time = t0;
+      const auto loops      = cases::compute_loops(series, parameters);
+      ASSERT_EQ(loops.size(), 3u);
+      const double low =
+        (samples == 64 ? 1.0 : std::cos(pi / samples)) * (1 - 1e-12);
+      for (const auto &loop : loops)
+        {
+          EXPECT_LT(relative_error(loop.volumetric_strain_drift, b * T), 1e-12);
+          EXPECT_LT(relative_error(loop.lateral_strain_drift, d * T), 1e-12);
+          EXPECT_GE(loop.volumetric_strain_amplitude, low * a);
+          EXPECT_LE(loop.volumetric_strain_amplitude, (1 + 1e-12) * a);
+          EXPECT_GE(loop.lateral_strain_amplitude, low * c);
+          EXPECT_LE(loop.lateral_strain_amplitude, (1 + 1e-12) * c);
+          EXPECT_LT(relative_error(loop.grain_stress_amplitude,
+                                   0.7 * loop.stress_amplitude),
+                    1e-14);
+        }
+      // Without the optional columns: ε_v = 1 − (1 − ε1)(1 − ε3) and the
+      // loops' own deviator.
+      series.volumetric_strain.clear();
+      series.grain_deviator_stress.clear();
+      const auto plain = cases::compute_loops(series, parameters);
+      EXPECT_EQ(plain[0].grain_stress_amplitude, plain[0].stress_amplitude);
+      EXPECT_GT(plain[0].volumetric_strain_amplitude, 0);
+      series.volumetric_strain = {0.0};
+      expect_error([&] { cases::compute_loops(series, parameters); },
+                   "volumetric_strain has 1 values");
+    }
+}
+
+
+
+// The representative loops of run.json (`loops_used`) and the drift of the
+// stress amplitude over them: σ_a = 100 + 5 k Pa has slope 5 Pa per cycle
+// (exact in binary: 1e-12 for the sums); the backbone means the new
+// quantities over the same loops.
+TEST(Backbone, LoopsUsedAndStressDrift)
+{
+  std::vector<cases::LoopResult> loops;
+  for (unsigned int k = 1; k <= 5; ++k)
+    {
+      cases::LoopResult loop;
+      loop.cycle                       = k;
+      loop.strain_amplitude            = 1e-4;
+      loop.stress_amplitude            = 100 + 5.0 * k;
+      loop.shear_strain_amplitude      = 1e-4;
+      loop.shear_stress_amplitude      = loop.stress_amplitude / 2;
+      loop.volumetric_strain_amplitude = 1e-5 * k;
+      loop.volumetric_strain_drift     = -2e-6 * k;
+      loop.lateral_strain_amplitude    = 3e-5;
+      loop.lateral_strain_drift        = 1e-6;
+      loop.grain_stress_amplitude      = 90 + 5.0 * k;
+      loops.push_back(loop);
+    }
+  using cases::RepresentativeLoop;
+  EXPECT_EQ(cases::representative_cycles(loops),
+            (std::vector<unsigned int>{3, 4, 5}));
+  EXPECT_EQ(cases::representative_cycles(loops, RepresentativeLoop::last_cycle),
+            (std::vector<unsigned int>{5}));
+  EXPECT_NEAR(cases::stress_amplitude_drift_per_cycle(loops), 5.0, 1e-12);
+  EXPECT_EQ(cases::stress_amplitude_drift_per_cycle(
+              loops, RepresentativeLoop::last_cycle),
+            0.0);
+  const std::vector<cases::LoopResult> four(loops.begin(), loops.begin() + 4);
+  EXPECT_EQ(cases::representative_cycles(four),
+            (std::vector<unsigned int>{3, 4}));
+  EXPECT_NEAR(cases::stress_amplitude_drift_per_cycle(four), 5.0, 1e-12);
+
+  const cases::BackbonePoint p = cases::backbone_point(1e-5, loops);
+  EXPECT_NEAR(p.volumetric_strain_amplitude, 4e-5, 1e-18);
+  EXPECT_NEAR(p.volumetric_strain_drift, -8e-6, 1e-18);
+  EXPECT_NEAR(p.lateral_strain_amplitude, 3e-5, 1e-18);
+  EXPECT_NEAR(p.lateral_strain_drift, 1e-6, 1e-18);
+  EXPECT_NEAR(p.grain_stress_amplitude, 110, 1e-12);
+}
+
+
+
+// The series of a history with volumetric_strain and the grains' stress:
+// both read, whatever stress the loops use.
+TEST(CsvReader, VolumetricAndGrainColumns)
+{
+  const auto directory = scratch_directory();
+  const auto path      = (directory / "history.csv").string();
+  write_text(path,
+             "time,phase,axial_strain,deviator_stress,lateral_strain,"
+             "volumetric_strain,bottom_grain_stress,confining_stress,"
+             "weight_corrected_bottom_stress\n"
+             "0,consolidate,0,0,0,0,1e5,1e5,99000\n"
+             "0.5,cyclic,1e-3,2.5e3,-1e-4,9e-4,101500,1e5,100500\n"
+             "1.0,cyclic,2e-3,5e3,-2e-4,1.8e-3,104000,100500,103000\n");
+  const auto table  = cases::read_csv_table(path);
+  const auto series = cases::cyclic_series(table);
+  EXPECT_EQ(series.volumetric_strain, (std::vector<double>{9e-4, 1.8e-3}));
+  EXPECT_EQ(series.grain_deviator_stress, (std::vector<double>{1.5e3, 3.5e3}));
+  EXPECT_EQ(series.deviator_stress, (std::vector<double>{2.5e3, 5e3}));
+  // axial stress = weight_corrected: the paper's stress less the confining
+  // stress; the grains' deviator stays the grains'.
+  const auto paper = cases::cyclic_series(table, "weight_corrected");
+  EXPECT_EQ(paper.deviator_stress, (std::vector<double>{500, 2500}));
+  EXPECT_EQ(paper.grain_deviator_stress, series.grain_deviator_stress);
+  EXPECT_EQ(cases::axial_stress_column("load_cell"), "axial_stress");
+  EXPECT_EQ(cases::axial_stress_column("grains"), "bottom_grain_stress");
+  EXPECT_EQ(cases::axial_stress_column("weight_corrected"),
+            "weight_corrected_bottom_stress");
 }

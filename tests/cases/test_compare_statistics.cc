@@ -43,6 +43,13 @@ namespace
           p.secant_modulus = p.stress_amplitude / p.strain_amplitude;
           p.damping_ratio  = 0.05 * (1 + 0.1 * uniform(spread));
           p.n_loops        = 1;
+          // The later quantities: strains as the strain amplitude (the
+          // same in both variants), the grains' stress as the stress.
+          p.volumetric_strain_amplitude = 0.3 * p.strain_amplitude;
+          p.volumetric_strain_drift     = -1e-2 * p.strain_amplitude;
+          p.lateral_strain_amplitude    = 0.2 * p.strain_amplitude;
+          p.lateral_strain_drift        = 1e-3 * p.strain_amplitude;
+          p.grain_stress_amplitude      = 0.9 * p.stress_amplitude;
           s.push_back(p);
         }
     return specimens;
@@ -65,18 +72,24 @@ TEST(CompareStatistics, InjectedDifferenceResolvedIdenticalNot)
   const auto                       rigid   = ensemble(5, 1.0, 0.0, 1);
   const auto                       elastic = ensemble(5, 1.1, 0.02, 2);
   const std::vector<ComparisonRow> rows    = compare_ensembles(rigid, elastic);
-  ASSERT_EQ(rows.size(), 8u); // two amplitudes, too few points for a fit
+  // Two amplitudes, too few points for a fit: 4 quantities per amplitude,
+  // then the 5 later ones per amplitude.
+  ASSERT_EQ(rows.size(), 18u);
+  EXPECT_EQ(rows[7].quantity, "damping_ratio");
+  EXPECT_EQ(rows[8].quantity, "volumetric_strain_amplitude");
+  EXPECT_EQ(rows[17].quantity, "grain_stress_amplitude");
   for (const ComparisonRow &row : rows)
     {
       EXPECT_EQ(row.paired.relative.n, 5u);
       if (row.quantity == "stress_amplitude" ||
-          row.quantity == "secant_modulus")
+          row.quantity == "secant_modulus" ||
+          row.quantity == "grain_stress_amplitude")
         {
           EXPECT_TRUE(row.paired.resolved) << row.quantity;
           EXPECT_NEAR(row.paired.relative.mean, 0.1, 0.02);
           EXPECT_GT(row.paired.relative.ci_low, 0.05);
         }
-      else // strain amplitude and damping: the same in both
+      else // strains and damping: the same in both
         EXPECT_FALSE(row.paired.resolved) << row.quantity;
     }
   for (const ComparisonRow &row : compare_ensembles(rigid, rigid))
@@ -102,7 +115,7 @@ TEST(CompareStatistics, OneSpecimenWritesNoInterval)
   write_comparison_csv(path.string(), compare_backbones(rigid[0], elastic[0]));
   const std::vector<std::string> table = lines(path.string());
   std::filesystem::remove(path);
-  ASSERT_EQ(table.size(), 9u);
+  ASSERT_EQ(table.size(), 19u);
   EXPECT_EQ(table[0],
             "quantity,amplitude,rigid,elastic,difference,relative_difference,"
             "n_specimens,relative_difference_ci_low,"

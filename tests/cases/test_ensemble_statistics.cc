@@ -252,8 +252,22 @@ TEST(EnsembleStatistics, EnsembleBackboneMeansAndColumns)
   EXPECT_EQ(names.front(), "amplitude");
   EXPECT_EQ(names[1], "strain_amplitude_mean");
   EXPECT_EQ(names[5], "strain_amplitude_ci_high");
-  EXPECT_EQ(names.back(), "n_specimens");
+  // n_specimens after the first eight quantities; the later ones (the
+  // volumetric, lateral and grain-stress quantities) after it.
+  EXPECT_EQ(names[1 + 5 * EnsembleBackbonePoint::n_first_quantities],
+            "n_specimens");
+  EXPECT_EQ(names[2 + 5 * EnsembleBackbonePoint::n_first_quantities],
+            "volumetric_strain_amplitude_mean");
+  EXPECT_EQ(names.back(), "grain_stress_amplitude_ci_high");
   EXPECT_EQ(names.size(), 2 + 5 * EnsembleBackbonePoint::n_quantities);
+  // The later quantities are summarized like the first ones.
+  for (std::size_t s = 0; s < 3; ++s)
+    for (std::size_t k = 0; k < 2; ++k)
+      specimens[s][k].volumetric_strain_drift = -1e-5 * (s + 1);
+  const EnsembleBackbone later = ensemble_backbone(specimens);
+  EXPECT_DOUBLE_EQ(later.mean[0].volumetric_strain_drift, -2e-5);
+  EXPECT_DOUBLE_EQ(later.summary[0].values[9][0], -2e-5);
+  EXPECT_DOUBLE_EQ(later.summary[0].values[9][1], 1e-5); // sd
 }
 
 

@@ -56,6 +56,14 @@ namespace cases
     std::vector<double> deviator_stress;
     /// ε3 = −ΔL/L.
     std::vector<double> lateral_strain;
+    /// ε_v = 1 − L h/(L0 h0) (history column volumetric_strain). Empty:
+    /// compute_loops() takes 1 − (1 − ε1)(1 − ε3) (exact for a fixed
+    /// bottom face).
+    std::vector<double> volumetric_strain;
+    /// σ_grains − σ_confining, the grains' force on the bottom face / L less
+    /// the confining stress (Pa), whatever deviator_stress is (cyclic
+    /// loading/axial stress). Empty: compute_loops() takes deviator_stress.
+    std::vector<double> grain_deviator_stress;
   };
 
   /**
@@ -114,6 +122,24 @@ namespace cases
     double storage_modulus = 0.0;
     /// See storage_modulus (Pa).
     double loss_modulus = 0.0;
+    /**
+     * Volumetric and lateral strain of the cycle (doc/design.md §2.6 item 6):
+     * the drift is the value at the cycle's end less that at its start
+     * (dilatancy or compaction per cycle: ratcheting); the amplitude is
+     * (max − min)/2 of the value less the chord from start to end, so that
+     * the drift does not enter it (ε = a sin ωt + b t gives a and b T).
+     */
+    double volumetric_strain_amplitude = 0.0;
+    /// See volumetric_strain_amplitude.
+    double volumetric_strain_drift = 0.0;
+    /// The same for ε3.
+    double lateral_strain_amplitude = 0.0;
+    /// See lateral_strain_amplitude.
+    double lateral_strain_drift = 0.0;
+    /// (max − min)/2 of σ_grains − σ_confining (Pa), the grains' value
+    /// whatever stress the loop uses: with the elastic boundary,
+    /// stress_amplitude − grain_stress_amplitude is the membrane's share.
+    double grain_stress_amplitude = 0.0;
 
     /// The field table (name, member, unit; io/fields.h): the columns of
     /// loops.csv, in this order (n_samples and stored_energy are not
@@ -136,6 +162,13 @@ namespace cases
       visit("shear_modulus", self.shear_modulus, "Pa");
       visit("storage_modulus", self.storage_modulus, "Pa");
       visit("loss_modulus", self.loss_modulus, "Pa");
+      visit("volumetric_strain_amplitude",
+            self.volumetric_strain_amplitude,
+            "1");
+      visit("volumetric_strain_drift", self.volumetric_strain_drift, "1");
+      visit("lateral_strain_amplitude", self.lateral_strain_amplitude, "1");
+      visit("lateral_strain_drift", self.lateral_strain_drift, "1");
+      visit("grain_stress_amplitude", self.grain_stress_amplitude, "Pa");
     }
   };
 
@@ -189,6 +222,13 @@ namespace cases
     double shear_modulus = 0.0;
     /// How many loops were averaged.
     unsigned int n_loops = 0;
+    /// The means over the representative loops of the LoopResult fields of
+    /// the same names.
+    double volumetric_strain_amplitude = 0.0;
+    double volumetric_strain_drift     = 0.0;
+    double lateral_strain_amplitude    = 0.0;
+    double lateral_strain_drift        = 0.0;
+    double grain_stress_amplitude      = 0.0;
 
     /// The field table (name, member, unit; io/fields.h): the columns of
     /// backbone.csv, in this order, and what a sweep's ranks exchange.
@@ -208,6 +248,13 @@ namespace cases
             "1");
       visit("shear_modulus", self.shear_modulus, "Pa");
       visit("n_loops", self.n_loops, "");
+      visit("volumetric_strain_amplitude",
+            self.volumetric_strain_amplitude,
+            "1");
+      visit("volumetric_strain_drift", self.volumetric_strain_drift, "1");
+      visit("lateral_strain_amplitude", self.lateral_strain_amplitude, "1");
+      visit("lateral_strain_drift", self.lateral_strain_drift, "1");
+      visit("grain_stress_amplitude", self.grain_stress_amplitude, "Pa");
     }
   };
 
@@ -219,6 +266,24 @@ namespace cases
   BackbonePoint
   backbone_point(
     double                         amplitude,
+    const std::vector<LoopResult> &loops,
+    RepresentativeLoop choice = RepresentativeLoop::mean_of_last_half);
+
+  /// The cycle numbers of the loops backbone_point() averages (run.json
+  /// `loops_used`), in cycle order.
+  std::vector<unsigned int>
+  representative_cycles(
+    const std::vector<LoopResult> &loops,
+    RepresentativeLoop choice = RepresentativeLoop::mean_of_last_half);
+
+  /**
+   * The least-squares slope dσ_a/dk of stress_amplitude against the cycle
+   * number k over the representative loops (run.json
+   * `stress_amplitude_drift_per_cycle`, Pa per cycle): how far the loops
+   * averaged for the backbone are from a steady state. 0 with one loop.
+   */
+  double
+  stress_amplitude_drift_per_cycle(
     const std::vector<LoopResult> &loops,
     RepresentativeLoop choice = RepresentativeLoop::mean_of_last_half);
 
@@ -338,7 +403,9 @@ namespace cases
    * Writes `loops.csv`: the header
    * `cycle,strain_amplitude,stress_amplitude,secant_modulus,dissipated_energy,
    * damping_ratio,shear_strain_amplitude,shear_stress_amplitude,
-   * shear_strain_amplitude_assumed,shear_modulus,storage_modulus,loss_modulus`
+   * shear_strain_amplitude_assumed,shear_modulus,storage_modulus,loss_modulus,
+   * volumetric_strain_amplitude,volumetric_strain_drift,
+   * lateral_strain_amplitude,lateral_strain_drift,grain_stress_amplitude`
    * (one line) and a row per loop, 17 significant digits, through AtomicFile.
    */
   void
@@ -349,8 +416,10 @@ namespace cases
    * Writes `backbone.csv`: the header
    * `amplitude,strain_amplitude,stress_amplitude,shear_strain_amplitude,
    * shear_stress_amplitude,secant_modulus,damping_ratio,
-   * shear_strain_amplitude_assumed,shear_modulus,n_loops` (one line) and a
-   * row per point.
+   * shear_strain_amplitude_assumed,shear_modulus,n_loops,
+   * volumetric_strain_amplitude,volumetric_strain_drift,
+   * lateral_strain_amplitude,lateral_strain_drift,grain_stress_amplitude`
+   * (one line) and a row per point.
    */
   void
   write_backbone_csv(const std::string                &path,
@@ -432,15 +501,28 @@ namespace cases
 
   /**
    * The rows of a history table whose `phase` is `cyclic`, as a series
-   * (columns time, axial_strain, deviator_stress, lateral_strain). With
-   * @p axial_stress `grains` (cyclic loading/axial stress) the deviator is
-   * bottom_grain_stress − confining_stress instead. Throws dem::Error if a
-   * column is missing, there is no cyclic row, or @p axial_stress is
-   * neither `load_cell` nor `grains`.
+   * (columns time, axial_strain, deviator_stress, lateral_strain, and
+   * volumetric_strain and bottom_grain_stress − confining_stress when the
+   * table has them). With @p axial_stress `grains` (cyclic loading/axial
+   * stress) the deviator is bottom_grain_stress − confining_stress instead,
+   * with `weight_corrected` weight_corrected_bottom_stress −
+   * confining_stress. Throws dem::Error if a column is missing, there is no
+   * cyclic row, or @p axial_stress is none of `load_cell`, `grains`,
+   * `weight_corrected`.
    */
   CyclicSeries
   cyclic_series(const CsvTable    &history,
                 const std::string &axial_stress = "load_cell");
+
+  /**
+   * The history column whose value less confining_stress is the deviator
+   * of the loops for a choice of `cyclic loading/axial stress` (run.json
+   * `axial_stress_column`): load_cell → axial_stress, grains →
+   * bottom_grain_stress, weight_corrected → weight_corrected_bottom_stress.
+   * Throws dem::Error for another choice.
+   */
+  std::string
+  axial_stress_column(const std::string &axial_stress);
 } // namespace cases
 
 #endif

@@ -32,7 +32,9 @@ namespace cases
    * the secant modulus and the damping ratio; then the Hardin–Drnevich
    * parameters (E_max, sigma_ult, G_max, gamma_r, D_max, r_squared) fitted
    * to the mean backbones, where both could be fitted, their paired
-   * differences from the specimens whose two sweeps could be fitted.
+   * differences from the specimens whose two sweeps could be fitted; then
+   * per amplitude the volumetric and lateral strain amplitudes and drifts
+   * and the grains' stress amplitude (doc/design.md §2.6 item 6).
    */
   std::vector<ComparisonRow>
   compare_ensembles(const std::vector<std::vector<BackbonePoint>> &rigid,

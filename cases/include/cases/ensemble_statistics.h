@@ -157,8 +157,11 @@ namespace cases
    */
   struct EnsembleBackbonePoint
   {
-    /// The quantities of BackbonePoint that are summarized, in column order.
-    static constexpr std::size_t                        n_quantities = 8;
+    /// The quantities of BackbonePoint that are summarized, in column order:
+    /// the first n_first_quantities before n_specimens, the others (the
+    /// volumetric, lateral and grain-stress quantities) after it.
+    static constexpr std::size_t                        n_quantities       = 13;
+    static constexpr std::size_t                        n_first_quantities = 8;
     static const std::array<const char *, n_quantities> quantities;
     static const std::array<const char *, n_quantities> units;
 
@@ -169,18 +172,22 @@ namespace cases
     unsigned int                                    n_specimens = 0;
 
     /// The field table (io/fields.h): the columns of backbone_ensemble.csv,
-    /// amplitude, then `<quantity>_mean,_sd,_se,_ci_low,_ci_high` for every
-    /// quantity, then n_specimens.
+    /// amplitude, then `<quantity>_mean,_sd,_se,_ci_low,_ci_high` for the
+    /// first n_first_quantities, then n_specimens, then the same for the
+    /// others (new columns go at the end).
     template <typename Self, typename Visit>
     static void
     for_each_field(Self &self, Visit &&visit)
     {
       visit("amplitude", self.amplitude, "m");
       const std::vector<std::string> &names = column_names();
-      for (std::size_t q = 0; q < n_quantities; ++q)
+      for (std::size_t q = 0; q < n_first_quantities; ++q)
         for (std::size_t j = 0; j < 5; ++j)
           visit(names[5 * q + j].c_str(), self.values[q][j], units[q]);
       visit("n_specimens", self.n_specimens, "");
+      for (std::size_t q = n_first_quantities; q < n_quantities; ++q)
+        for (std::size_t j = 0; j < 5; ++j)
+          visit(names[5 * q + j].c_str(), self.values[q][j], units[q]);
     }
 
     /// `<quantity>_<statistic>` for every quantity and statistic.
