@@ -95,6 +95,60 @@ namespace cases
   }
 
 
+  InertialNumber
+  inertial_number(const dem::ParticleStore         &particles,
+                  const std::vector<dem::Material> &materials,
+                  const double                      strain_amplitude,
+                  const double                      frequency,
+                  const double                      pressure)
+  {
+    // §2.6.1: I = ε̇ d sqrt(ρ/p), d the number mean of 2 sqrt(a b), ρ the
+    // mass-weighted mean.
+    InertialNumber result;
+    double         diameters = 0, mass = 0, mass_density = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      {
+        diameters +=
+          2 * std::sqrt(particles.semi_major[i] * particles.semi_minor[i]);
+        mass += particles.mass[i];
+        mass_density +=
+          particles.mass[i] * materials.at(particles.material[i]).density;
+      }
+    const double n     = static_cast<double>(particles.size());
+    result.diameter    = n > 0 ? diameters / n : 0;
+    result.density     = mass > 0 ? mass_density / mass : 0;
+    result.pressure    = pressure;
+    result.strain_rate = 2 * M_PI * frequency * strain_amplitude;
+    result.value       = pressure > 0 ? result.strain_rate * result.diameter *
+                                    std::sqrt(result.density / pressure) :
+                                        std::nan("");
+    return result;
+  }
+
+
+  std::vector<std::string>
+  inertial_number_warnings(const InertialNumber &inertial)
+  {
+    using namespace plausibility;
+    std::vector<std::string> warnings;
+    if (inertial.value > max_inertial_number)
+      warnings.push_back(
+        "inertial number I = strain rate * d * sqrt(rho/p) = " +
+        short_number(inertial.value) + " (peak strain rate " +
+        short_number(inertial.strain_rate) +
+        " 1/s, d = " + short_number(inertial.diameter) +
+        " m, rho = " + short_number(inertial.density) +
+        " kg/m^3, p = " + short_number(inertial.pressure) + " Pa) exceeds " +
+        short_number(max_inertial_number) +
+        ": the loading is not quasi-static, the loops carry inertia; "
+        "plausible: cyclic loading/frequency below " +
+        short_number(max_inertial_number / inertial.value) +
+        " times the present one (I is proportional to it; doc/design.md "
+        "§2.6.1)");
+    return warnings;
+  }
+
+
   void
   report_warnings(const std::vector<std::string> &warnings)
   {

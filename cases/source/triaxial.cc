@@ -24,6 +24,7 @@
 #include <exception>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -61,6 +62,8 @@ namespace cases
     , input_work(other.input_work)
     , initial_energy(other.initial_energy)
     , consolidation_time(other.consolidation_time)
+    , consolidated_widths(other.consolidated_widths)
+    , peak_widths(other.peak_widths)
   {}
 
 
@@ -69,19 +72,77 @@ namespace cases
   {
     if (this != &other)
       {
-        cursor             = other.cursor;
-        after_step         = other.after_step;
-        system             = other.system;
-        boundary           = other.boundary->clone();
-        history            = other.history;
-        reference_width    = other.reference_width;
-        reference_height   = other.reference_height;
-        reference_top      = other.reference_top;
-        input_work         = other.input_work;
-        initial_energy     = other.initial_energy;
-        consolidation_time = other.consolidation_time;
+        cursor              = other.cursor;
+        after_step          = other.after_step;
+        system              = other.system;
+        boundary            = other.boundary->clone();
+        history             = other.history;
+        reference_width     = other.reference_width;
+        reference_height    = other.reference_height;
+        reference_top       = other.reference_top;
+        input_work          = other.input_work;
+        initial_energy      = other.initial_energy;
+        consolidation_time  = other.consolidation_time;
+        consolidated_widths = other.consolidated_widths;
+        peak_widths         = other.peak_widths;
       }
     return *this;
+  }
+
+
+  std::vector<double>
+  grain_width_profile(const dem::ParticleStore &g,
+                      const double              bottom,
+                      const double              top)
+  {
+    // §2.6 item 8: per bin of height, the grains' extent across.
+    const unsigned int  n = lateral_profile_bins;
+    std::vector<double> low(n, std::numeric_limits<double>::infinity());
+    std::vector<double> high(n, -std::numeric_limits<double>::infinity());
+    const double        height = top - bottom;
+    for (std::size_t i = 0; i < g.size(); ++i)
+      {
+        const double z = (g.y[i] - bottom) / height;
+        const int    k = std::clamp(static_cast<int>(std::floor(z * n)),
+                                 0,
+                                 static_cast<int>(n) - 1);
+        double       e = g.radius[i];
+        if (g.shape[i] == dem::Shape::ellipse)
+          {
+            const double a = g.semi_major[i], b = g.semi_minor[i];
+            const double c = g.axis_x[i], s = g.axis_y[i];
+            e = std::sqrt(a * a * c * c + b * b * s * s);
+          }
+        low[k]  = std::min(low[k], g.x[i] - e);
+        high[k] = std::max(high[k], g.x[i] + e);
+      }
+    std::vector<double> widths(n, 0.0);
+    for (unsigned int k = 0; k < n; ++k)
+      if (high[k] > low[k])
+        widths[k] = high[k] - low[k];
+    return widths;
+  }
+
+
+  void
+  write_lateral_profile_csv(const std::string         &path,
+                            const std::vector<double> &consolidated,
+                            const std::vector<double> &peak)
+  {
+    io::AtomicFile file(path);
+    std::ostream  &out = file.stream();
+    out << std::setprecision(17)
+        << "z_over_height,width_consolidated,width_peak,lateral_strain_peak\n";
+    const std::size_t n = consolidated.size();
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        const double strain = consolidated[k] > 0 ?
+                                -(peak[k] - consolidated[k]) / consolidated[k] :
+                                std::numeric_limits<double>::quiet_NaN();
+        out << (k + 0.5) / n << ',' << consolidated[k] << ',' << peak[k] << ','
+            << strain << '\n';
+      }
+    file.commit();
   }
 
 
@@ -222,6 +283,13 @@ namespace cases
     r.axial_stress        = m.load_cell_force / r.width;
     r.top_axial_stress    = m.top_force / r.width;
     r.bottom_grain_stress = m.bottom_force / r.width;
+    // §2.6 item 4: the weight of the grains along the axis (gravity points
+    // down: −g_y > 0).
+    double weight = 0;
+    for (const double mass : system.particles().mass)
+      weight += mass;
+    weight *= -system.parameters().gravity.y;
+    r.weight_corrected_bottom_stress = (m.bottom_force - weight) / r.width;
     r.lateral_strain =
       -(r.width - state.reference_width) / state.reference_width;
     r.volumetric_strain =
@@ -502,7 +570,9 @@ namespace cases
         state.reference_height      = m.height();
         state.reference_top         = m.top;
         state.consolidation_time    = system.time();
-        cursor.done                 = true;
+        state.consolidated_widths =
+          grain_width_profile(system.particles(), m.bottom, m.top);
+        cursor.done = true;
         if (p.snapshots && !directory.empty())
           {
             picture(system,
@@ -593,7 +663,10 @@ namespace cases
         if (!cursor.peak_taken &&
             system.time() >= t_peak - 0.5 * system.time_step())
           {
-            cursor.peak_taken = true;
+            cursor.peak_taken           = true;
+            const BoundaryMeasurement m = state.boundary->measure(system);
+            state.peak_widths =
+              grain_width_profile(system.particles(), m.bottom, m.top);
             if (p.snapshots)
               {
                 picture(system,
@@ -615,10 +688,14 @@ namespace cases
     // state at t0 on.
     // The deviator of the load cell, or of the grains on the bottom platen
     // (cyclic loading/axial stress).
-    const bool grain_stress = p.cyclic.axial_stress == "grains";
-    const auto deviator     = [grain_stress](const HistoryRow &r) {
-      return grain_stress ? r.bottom_grain_stress - r.confining_stress :
-                                r.deviator_stress;
+    // (or the weight-corrected bottom stress).
+    const std::string &choice_name = p.cyclic.axial_stress;
+    const auto         deviator    = [&choice_name](const HistoryRow &r) {
+      if (choice_name == "grains")
+        return r.bottom_grain_stress - r.confining_stress;
+      if (choice_name == "weight_corrected")
+        return r.weight_corrected_bottom_stress - r.confining_stress;
+      return r.deviator_stress;
     };
     CyclicSeries      series;
     const HistoryRow *start = nullptr;
@@ -629,6 +706,9 @@ namespace cases
     series.axial_strain.push_back(0);
     series.deviator_stress.push_back(start ? deviator(*start) : 0);
     series.lateral_strain.push_back(0);
+    series.volumetric_strain.push_back(0);
+    series.grain_deviator_stress.push_back(
+      start ? start->bottom_grain_stress - start->confining_stress : 0);
     for (const HistoryRow &r : state.history)
       if (r.phase == Phase::cyclic)
         {
@@ -636,6 +716,9 @@ namespace cases
           series.axial_strain.push_back(r.axial_strain);
           series.deviator_stress.push_back(deviator(r));
           series.lateral_strain.push_back(r.lateral_strain);
+          series.volumetric_strain.push_back(r.volumetric_strain);
+          series.grain_deviator_stress.push_back(r.bottom_grain_stress -
+                                                 r.confining_stress);
         }
     LoopParameters loop_parameters;
     loop_parameters.period        = period;
@@ -644,18 +727,20 @@ namespace cases
     CyclicResult result;
     result.amplitude = amplitude;
     result.loops     = compute_loops(series, loop_parameters);
-    result.backbone =
-      backbone_point(amplitude,
-                     result.loops,
-                     p.cyclic.representative_loop == "last_cycle" ?
-                       RepresentativeLoop::last_cycle :
-                       RepresentativeLoop::mean_of_last_half);
+    const RepresentativeLoop choice =
+      p.cyclic.representative_loop == "last_cycle" ?
+        RepresentativeLoop::last_cycle :
+        RepresentativeLoop::mean_of_last_half;
+    result.backbone     = backbone_point(amplitude, result.loops, choice);
     result.wall_seconds = std::chrono::duration<double>(
                             std::chrono::steady_clock::now() - wall_start)
                             .count();
 
     write_history(directory + "/history.csv", state.history);
     write_loops_csv(directory + "/loops.csv", result.loops);
+    write_lateral_profile_csv(directory + "/lateral_profile.csv",
+                              state.consolidated_widths,
+                              state.peak_widths);
     write_parameters(directory, p);
     {
       std::vector<std::string> warnings =
@@ -663,11 +748,24 @@ namespace cases
       for (const std::string &w : amplitude_warnings(p, amplitude))
         warnings.push_back(w);
       const BackbonePoint &b = result.backbone;
-      io::AtomicFile       file(directory + "/run.json");
-      io::JsonWriter       json(file.stream());
+      // §2.6.1: how quasi-static the loading was.
+      const InertialNumber inertial =
+        inertial_number(system.particles(),
+                        p.materials,
+                        b.strain_amplitude,
+                        p.cyclic.frequency,
+                        p.consolidation.confining_pressure);
+      const std::vector<std::string> inertia_warnings =
+        inertial_number_warnings(inertial);
+      report_warnings(inertia_warnings);
+      for (const std::string &w : inertia_warnings)
+        warnings.push_back(w);
+      io::AtomicFile file(directory + "/run.json");
+      io::JsonWriter json(file.stream());
       json.number("amplitude", amplitude)
         .text("boundary", state.boundary->name())
         .text("axial_stress", p.cyclic.axial_stress)
+        .text("axial_stress_column", axial_stress_column(p.cyclic.axial_stress))
         .number("strain_amplitude", b.strain_amplitude)
         .number("stress_amplitude", b.stress_amplitude)
         .number("secant_modulus", b.secant_modulus)
@@ -679,6 +777,20 @@ namespace cases
         .text("time_step_limit", system.time_step_limits().binding())
         .texts("warnings", warnings)
         .number("wall_seconds", result.wall_seconds);
+      // Which loops stand for the run, and how steady they are (§2.6
+      // item 7).
+      std::vector<double> used;
+      for (const unsigned int k : representative_cycles(result.loops, choice))
+        used.push_back(k);
+      json.numbers("loops_used", used)
+        .number("stress_amplitude_drift_per_cycle",
+                stress_amplitude_drift_per_cycle(result.loops, choice))
+        .number("inertial_number", inertial.value)
+        .number("peak_strain_rate", inertial.strain_rate)
+        .number("mean_grain_diameter", inertial.diameter)
+        .number("grain_density", inertial.density)
+        .number("confining_pressure", inertial.pressure)
+        .number("frequency", p.cyclic.frequency);
       json.inline_object("boundary_seconds");
       for (const auto &[part, seconds] : state.boundary->timings())
         json.number(part, seconds);

@@ -162,6 +162,7 @@ namespace cases
                                  {"history.csv",
                                   "history.h5",
                                   "loops.csv",
+                                  "lateral_profile.csv",
                                   "run.json",
                                   "parameters.prm",
                                   "loops.png",

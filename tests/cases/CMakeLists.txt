@@ -38,6 +38,16 @@ add_test(NAME OutputClosingLineNamesWrittenFiles
           ${CMAKE_CURRENT_BINARY_DIR}/closing_lines)
 set_tests_properties(OutputClosingLineNamesWrittenFiles PROPERTIES LABELS case)
 
+# What demfem run writes besides the loops: the inertial number of run.json
+# recomputed, the loops used, loops.csv's volumetric and lateral columns,
+# lateral_profile.csv against history.csv at the peak, the closing line.
+add_test(NAME RunOutputsInertialNumberAndLateralProfile
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_outputs_test.sh $<TARGET_FILE:demfem>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/small-sweep.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/run_outputs ${DEMFEM_PYTHON})
+set_tests_properties(RunOutputsInertialNumberAndLateralProfile PROPERTIES
+  LABELS case)
+
 # SIGKILL at random moments, restart, bitwise identical results (rigid).
 add_test(NAME RestartAfterKillRigid
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:demfem>

@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -124,6 +125,24 @@ end
   EXPECT_NEAR(m.left_force / m.height(), 1e5, 1e3);
   EXPECT_NEAR(m.right_force / m.height(), 1e5, 1e3);
   EXPECT_GT(weight, 0.005 * m.bottom_force); // gravity matters here
+  // history.csv's weight_corrected_bottom_stress (doc/design.md §2.6 item
+  // 4), the paper's stress, is the top stress at rest: the same balance, to
+  // the same 1 % of the bottom stress.
+  const cases::HistoryRow row =
+    cases::measure(state, cases::Phase::consolidate);
+  EXPECT_NEAR(row.weight_corrected_bottom_stress,
+              row.bottom_grain_stress - weight / row.width,
+              1e-9 * row.bottom_grain_stress);
+  EXPECT_NEAR(row.weight_corrected_bottom_stress,
+              row.top_axial_stress,
+              0.01 * row.bottom_grain_stress);
+  std::cout << "weight-corrected bottom stress "
+            << row.weight_corrected_bottom_stress << " Pa, top stress "
+            << row.top_axial_stress << " Pa: "
+            << std::abs(row.weight_corrected_bottom_stress -
+                        row.top_axial_stress) /
+                 row.bottom_grain_stress
+            << " of the bottom stress\n";
 }
 
 // The side servos hold the confining pressure within 2% while the top
@@ -421,4 +440,52 @@ TEST(Triaxial, BadInputStopsBeforeAnythingRuns)
     }
   // A good file passes.
   EXPECT_EQ(Case("").error(), "");
+}
+
+
+// The inertial number of run.json (doc/design.md §2.6.1): a disk (r = 1 mm,
+// ρ = 2000) and an ellipse of the same area (a = 2 mm, b = 0.5 mm, ρ =
+// 3000, so 1.5 times the mass) have d = 2 sqrt(a b) = 2 mm each and the
+// mass-weighted ρ = (2000 + 1.5 · 3000)/2.5 = 2600 kg/m³; I = 2π f ε_a d
+// sqrt(ρ/p) to round-off (1e-12). Above 10⁻³ a warning says so.
+TEST(Plausibility, InertialNumber)
+{
+  dem::ParticleStore g;
+  g.add_disk({0, 0}, 1e-3, 2000, 0);
+  g.add_ellipse({0.01, 0}, 2e-3, 0.5e-3, 0.3, 3000, 1);
+  std::vector<dem::Material> materials(2);
+  materials[0].density = 2000;
+  materials[1].density = 3000;
+  const cases::InertialNumber i =
+    cases::inertial_number(g, materials, 1e-3, 10, 1e5);
+  const double expected = 2 * M_PI * 10 * 1e-3 * 2e-3 * std::sqrt(2600 / 1e5);
+  EXPECT_NEAR(i.diameter, 2e-3, 1e-15);
+  EXPECT_NEAR(i.density, 2600, 1e-9);
+  EXPECT_NEAR(i.value, expected, 1e-12 * expected);
+  EXPECT_TRUE(cases::inertial_number_warnings(i).empty());
+  const cases::InertialNumber fast =
+    cases::inertial_number(g, materials, 1e-3, 1e4, 1e5);
+  ASSERT_GT(fast.value, 1e-3);
+  const std::vector<std::string> w = cases::inertial_number_warnings(fast);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("inertial number I"), std::string::npos) << w[0];
+  EXPECT_TRUE(
+    std::isnan(cases::inertial_number(g, materials, 1e-3, 10, 0).value));
+}
+
+
+// lateral_profile.csv's widths (doc/design.md §2.6 item 8): per bin of
+// height the extent of the grains across, a disk by its radius, an ellipse
+// by its horizontal half-extent sqrt(a² cos²θ + b² sin²θ); an empty bin 0.
+TEST(LateralProfile, GrainWidths)
+{
+  dem::ParticleStore g;
+  g.add_disk({0, 0.05}, 1e-3, 2000, 0);
+  g.add_ellipse({0.01, 0.05}, 2e-3, 1e-3, 0, 2000, 0);
+  g.add_ellipse({0.02, 0.95}, 2e-3, 1e-3, M_PI / 2, 2000, 0);
+  const std::vector<double> w = cases::grain_width_profile(g, 0, 1);
+  ASSERT_EQ(w.size(), cases::lateral_profile_bins);
+  EXPECT_NEAR(w[0], 0.01 + 2e-3 + 1e-3, 1e-15);
+  EXPECT_NEAR(w[9], 2e-3, 1e-15);
+  EXPECT_EQ(w[5], 0.0);
 }

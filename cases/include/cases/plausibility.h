@@ -2,6 +2,8 @@
 #define cases_plausibility_h
 
 #include <cases/triaxial_parameters.h>
+#include <dem/material.h>
+#include <dem/particle_store.h>
 
 #include <string>
 #include <vector>
@@ -32,7 +34,37 @@ namespace cases
     /// Time steps per loading cycle.
     constexpr double min_steps_per_cycle = 100;
     constexpr double max_steps_per_cycle = 1e7;
+    /// The inertial number I of the cyclic loading (doc/design.md §2.6.1):
+    /// quasi-static below it.
+    constexpr double max_inertial_number = 1e-3;
   } // namespace plausibility
+
+  /**
+   * The inertial number I = ε̇ d sqrt(ρ/p) of a cyclic run (doc/design.md
+   * §2.6.1), with ε̇ = 2π f ε_a the peak strain rate of the measured strain
+   * amplitude ε_a, d the mean equivalent-area grain diameter 2 sqrt(a b),
+   * ρ the mass-weighted mean grain density and p the confining pressure.
+   * value is NaN when p ≤ 0.
+   */
+  struct InertialNumber
+  {
+    double value       = 0;
+    double strain_rate = 0;
+    double diameter    = 0;
+    double density     = 0;
+    double pressure    = 0;
+  };
+
+  InertialNumber
+  inertial_number(const dem::ParticleStore         &particles,
+                  const std::vector<dem::Material> &materials,
+                  double                            strain_amplitude,
+                  double                            frequency,
+                  double                            pressure);
+
+  /// The warning when I exceeds plausibility::max_inertial_number.
+  std::vector<std::string>
+  inertial_number_warnings(const InertialNumber &inertial);
 
   /// The warnings on the materials against p and on the time step against
   /// the loading period (time_step: the step the system runs with).

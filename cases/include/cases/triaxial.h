@@ -53,6 +53,11 @@ namespace cases
     double unbalanced_force_ratio = 0;
     double width                  = 0;
     double height                 = 0;
+    /// (grain force on the bottom face − the grains' weight Σ m_i (−g_y))
+    /// / L(t), in Pa: the seed paper's axial stress, the bottom boundary
+    /// force corrected for the weight of the grains above it (doc/design.md
+    /// §2.6 item 4).
+    double weight_corrected_bottom_stress = 0;
 
     /// The field table (name, member, unit; io/fields.h): the columns of
     /// history.csv and history.h5 and the history of a checkpoint, in this
@@ -84,6 +89,9 @@ namespace cases
       visit("unbalanced_force_ratio", self.unbalanced_force_ratio, "1");
       visit("width", self.width, "m");
       visit("height", self.height, "m");
+      visit("weight_corrected_bottom_stress",
+            self.weight_corrected_bottom_stress,
+            "Pa");
     }
   };
 
@@ -139,6 +147,32 @@ namespace cases
     }
   };
 
+  /// Equal bins of lateral_profile.csv over the specimen height.
+  constexpr unsigned int lateral_profile_bins = 10;
+
+  /**
+   * The extent of the grains across the specimen in `lateral_profile_bins`
+   * equal bins of height between `bottom` and `top` (doc/design.md §2.6
+   * item 8): in each bin, by the grains' centres, max(x + e) − min(x − e)
+   * with e the grain's horizontal half-extent (r for a disk,
+   * sqrt(a² cos²θ + b² sin²θ) for an ellipse); 0 for an empty bin.
+   */
+  std::vector<double>
+  grain_width_profile(const dem::ParticleStore &particles,
+                      double                    bottom,
+                      double                    top);
+
+  /**
+   * Writes `lateral_profile.csv`: the header
+   * `z_over_height,width_consolidated,width_peak,lateral_strain_peak` and a
+   * row per bin (its centre z/h), lateral_strain_peak = −(w_peak −
+   * w_consolidated)/w_consolidated (NaN for an empty bin).
+   */
+  void
+  write_lateral_profile_csv(const std::string         &path,
+                            const std::vector<double> &consolidated,
+                            const std::vector<double> &peak);
+
   struct SpecimenState
   {
     SpecimenState(dem::System system, std::unique_ptr<SpecimenBoundary> b);
@@ -161,6 +195,12 @@ namespace cases
     double initial_energy = 0;
     /// Consolidation end (the start of the cyclic phase).
     double consolidation_time = 0;
+    /// grain_width_profile() of the consolidated specimen and at the peak
+    /// of the last cycle's compression (lateral_profile.csv).
+    std::vector<double> consolidated_widths =
+      std::vector<double>(lateral_profile_bins, 0.0);
+    std::vector<double> peak_widths =
+      std::vector<double>(lateral_profile_bins, 0.0);
 
     /// What a checkpoint keeps of the run besides the DEM state and the
     /// boundary (io/fields.h).
@@ -176,6 +216,8 @@ namespace cases
       visit("input_work", self.input_work, "J/m");
       visit("initial_energy", self.initial_energy, "J/m");
       visit("consolidation_time", self.consolidation_time, "s");
+      visit("consolidated_widths", self.consolidated_widths, "m");
+      visit("peak_widths", self.peak_widths, "m");
     }
   };
 
