@@ -8,7 +8,9 @@ deviator_stress, ...) and plots deviator stress against axial strain over the
 cyclic phase, one colour per run, labelled with the amplitude s0 of
 RUN_DIR/run.json (key "amplitude", m) if present, else the directory name.
 With "axial_stress": "grains" in run.json the deviator is
-bottom_grain_stress - confining_stress (the stress of the run's loops).
+bottom_grain_stress - confining_stress, with "weight_corrected"
+weight_corrected_bottom_stress - confining_stress (the stress of the run's
+loops).
 """
 
 import argparse
@@ -16,6 +18,15 @@ import math
 import os
 
 from plot_common import InputError, np, plt, read_csv, read_json, run, save
+
+
+# The history column of the axial stress for each choice of cyclic
+# loading/axial stress (load_cell: the deviator_stress column itself).
+COLUMNS = {
+    "load_cell": None,
+    "grains": "bottom_grain_stress",
+    "weight_corrected": "weight_corrected_bottom_stress",
+}
 
 
 def load_run(directory):
@@ -39,26 +50,23 @@ def load_run(directory):
                 raise InputError(f"'{run_json}': \"amplitude\" is not a number")
             amplitude = float(value)
         axial_stress = summary.get("axial_stress", "load_cell")
-        if axial_stress not in ("load_cell", "grains"):
+        if axial_stress not in COLUMNS:
             raise InputError(
                 f"'{run_json}': \"axial_stress\" is '{axial_stress}' "
-                "(allowed: load_cell, grains)"
+                "(allowed: load_cell, grains, weight_corrected)"
             )
 
     path = os.path.join(directory, "history.csv")
-    columns = (
-        ("bottom_grain_stress", "confining_stress")
-        if axial_stress == "grains"
-        else ("deviator_stress",)
-    )
+    column = COLUMNS[axial_stress]
+    columns = (column, "confining_stress") if column else ("deviator_stress",)
     history = read_csv(
         path, numeric=("time", "axial_strain") + columns, text=("phase",)
     )
     cyclic = np.array([phase == "cyclic" for phase in history["phase"]], dtype=bool)
     if not np.any(cyclic):
         raise InputError(f"'{path}' has no row in phase 'cyclic'")
-    if axial_stress == "grains":
-        deviator = history["bottom_grain_stress"] - history["confining_stress"]
+    if column:
+        deviator = history[column] - history["confining_stress"]
     else:
         deviator = history["deviator_stress"]
 

@@ -300,14 +300,18 @@ namespace cases
                         "of the last ceil(n/2) cycles, or the last one.");
       prm.declare_entry("axial stress",
                         "load_cell",
-                        Patterns::Selection("load_cell|grains"),
+                        Patterns::Selection(
+                          "load_cell|grains|weight_corrected"),
                         "The axial stress of the loops and the backbone: "
                         "load_cell = the reaction under the bottom platen "
                         "(history.csv axial_stress; with the elastic frame it "
                         "holds the force the membranes carry, as a laboratory "
                         "load cell), grains = the grains' force on the bottom "
                         "platen's inner face (bottom_grain_stress: the "
-                        "membrane correction). The same for rigid walls.");
+                        "membrane correction), weight_corrected = that force "
+                        "less the grains' weight "
+                        "(weight_corrected_bottom_stress: the seed paper's "
+                        "stress). The same for rigid walls.");
       prm.declare_entry("parallel runs",
                         "0",
                         Patterns::Integer(0, 4096),

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """plot_loops.py draws the loops of the stress the run's analysis used: the
 deviator_stress column, or bottom_grain_stress - confining_stress when
-run.json says "axial_stress": "grains"; another value stops with a message
+run.json says "axial_stress": "grains", weight_corrected_bottom_stress -
+confining_stress with "weight_corrected"; another value stops with a message
 naming run.json and the allowed values. Exit status 1 with a message
 otherwise.
 
@@ -23,10 +24,11 @@ failures = []
 work = tempfile.mkdtemp()
 with open(os.path.join(work, "history.csv"), "w") as f:
     f.write(
-        "time,phase,axial_strain,deviator_stress,bottom_grain_stress,confining_stress\n"
-        "0.0,consolidate,0,5,105,100\n"
-        "0.1,cyclic,0.001,40,130,100\n"
-        "0.2,cyclic,0.002,70,150,101\n"
+        "time,phase,axial_strain,deviator_stress,bottom_grain_stress,confining_stress,"
+        "weight_corrected_bottom_stress\n"
+        "0.0,consolidate,0,5,105,100,104\n"
+        "0.1,cyclic,0.001,40,130,100,129\n"
+        "0.2,cyclic,0.002,70,150,101,149\n"
     )
 
 
@@ -36,7 +38,8 @@ def summary(**entries):
 
 
 for entries, expected in (({}, [40, 70]), ({"axial_stress": "load_cell"}, [40, 70]),
-                          ({"axial_stress": "grains"}, [30, 49])):
+                          ({"axial_stress": "grains"}, [30, 49]),
+                          ({"axial_stress": "weight_corrected"}, [29, 48])):
     summary(**entries)
     _, amplitude, strain, stress = load_run(work)
     if amplitude != 1e-4 or list(strain) != [0.001, 0.002] or not np.array_equal(stress, expected):

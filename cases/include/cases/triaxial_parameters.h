@@ -90,10 +90,12 @@ namespace cases
     /// `mean_of_last_half` or `last_cycle`: the loop of a run that goes into
     /// the backbone.
     std::string representative_loop = "mean_of_last_half";
-    /// `load_cell` or `grains`: the axial stress of the loops and the
-    /// backbone, the bottom platen's reaction (history.csv `axial_stress`)
-    /// or the grains' force on its inner face (`bottom_grain_stress`, the
-    /// membrane correction of an elastic run; the same for rigid walls).
+    /// `load_cell`, `grains` or `weight_corrected`: the axial stress of the
+    /// loops and the backbone, the bottom platen's reaction (history.csv
+    /// `axial_stress`), the grains' force on its inner face
+    /// (`bottom_grain_stress`, the membrane correction of an elastic run;
+    /// the same for rigid walls) or that force less the grains' weight
+    /// (`weight_corrected_bottom_stress`, the seed paper's stress).
     std::string axial_stress = "load_cell";
     /// Parallel runs of a sweep (0: one per core).
     unsigned parallel_runs = 0;
