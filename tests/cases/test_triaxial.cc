@@ -185,14 +185,19 @@ TEST(Triaxial, ServoHoldsConfiningPressureDuringCycles)
 // so `axial stress = grains` gives the same loops, bit for bit.
 TEST(Triaxial, RigidWallsGiveTheSameLoopsForEitherAxialStress)
 {
-  const Case c_load_cell(random_specimen);
-  const Case c_grains(random_specimen + R"(
+  const Case                c_load_cell(random_specimen);
+  const Case                c_grains(random_specimen + R"(
 subsection cyclic loading
   set axial stress = grains
 end
 )");
-  c_load_cell.run_cyclic();
+  const cases::CyclicResult r = c_load_cell.run_cyclic();
   c_grains.run_cyclic();
+  // The grains' stress amplitude is the load cell's (doc/design.md §2.6
+  // item 6): with rigid walls the two are the same force.
+  for (const cases::LoopResult &loop : r.loops)
+    EXPECT_EQ(loop.grain_stress_amplitude, loop.stress_amplitude);
+  EXPECT_EQ(r.backbone.grain_stress_amplitude, r.backbone.stress_amplitude);
   const auto text = [](const std::filesystem::path &path) {
     std::ifstream      in(path);
     std::ostringstream out;

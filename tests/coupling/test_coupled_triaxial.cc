@@ -526,6 +526,17 @@ TEST(CoupledTriaxial, GrainStressLeavesOutTheMembranesShare)
             << b.backbone.strain_amplitude << ")" << std::endl;
   EXPECT_EQ(a.backbone.strain_amplitude, b.backbone.strain_amplitude);
   EXPECT_NEAR(measured / share, 1.0, 0.3);
+  // The load-cell run reports the grains' amplitude beside its own
+  // (grain_stress_amplitude, doc/design.md §2.6 item 6): the grains run's
+  // stress amplitude, bit for bit, so one run shows the membranes' share.
+  ASSERT_EQ(a.loops.size(), b.loops.size());
+  for (std::size_t k = 0; k < a.loops.size(); ++k)
+    {
+      EXPECT_EQ(a.loops[k].grain_stress_amplitude, b.loops[k].stress_amplitude);
+      EXPECT_EQ(b.loops[k].grain_stress_amplitude, b.loops[k].stress_amplitude);
+    }
+  EXPECT_EQ(a.backbone.grain_stress_amplitude, b.backbone.stress_amplitude);
+  EXPECT_GT(a.backbone.stress_amplitude, a.backbone.grain_stress_amplitude);
 }
 
 
