@@ -43,7 +43,7 @@ namespace io
     // Checkpoints.
 
     constexpr const char   *checkpoint_format  = "demfem checkpoint";
-    constexpr std::int64_t  checkpoint_version = 2;
+    constexpr std::int64_t  checkpoint_version = 3;
     constexpr std::size_t   header_size        = 512;
     constexpr std::uint64_t fnv_offset         = 14695981039346656037ull;
     constexpr std::uint64_t fnv_prime          = 1099511628211ull;

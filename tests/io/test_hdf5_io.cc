@@ -467,7 +467,7 @@ TEST(Checkpoint, ForeignFilesAreRefused)
     char header[512] = {};
     std::snprintf(header,
                   sizeof(header),
-                  "demfem checkpoint 2\nbytes %zu\nfnv1a64 %016llx\n",
+                  "demfem checkpoint 3\nbytes %zu\nfnv1a64 %016llx\n",
                   body.size() + 512,
                   static_cast<unsigned long long>(hash));
     std::vector<char> file(header, header + 512);
@@ -495,6 +495,13 @@ TEST(Checkpoint, ForeignFilesAreRefused)
   EXPECT_NE(read_error(dir / "future.h5").find("format version 9"),
             std::string::npos)
     << read_error(dir / "future.h5");
+  // So is an earlier one (version 2 had fewer history fields).
+  bytes[18] = '2';
+  put_bytes(dir / "earlier.h5", bytes);
+  EXPECT_NE(read_error(dir / "earlier.h5")
+              .find("format version 2; this demfem reads 3"),
+            std::string::npos)
+    << read_error(dir / "earlier.h5");
 }
 
 

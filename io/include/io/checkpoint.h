@@ -46,8 +46,9 @@ namespace io
    * as n×2, lists of point lists as `counts` + `points`), and the groups of
    * `layers` at the root, each an HDF5 group with its datasets (reals as
    * float64, integers as uint64, strings as uint8) and sub-groups by name.
-   * (Format version 2; checkpoints of version 1 are refused with a message
-   * that says so.)
+   * (Format version 3, whose history rows and specimen state have the
+   * volumetric, lateral-profile and weight-corrected fields; checkpoints
+   * of earlier versions are refused with a message that says so.)
    *
    * Throws dem::Error if a name is not allowed, the state is inconsistent or
    * the file cannot be written (then nothing on disk has changed).
