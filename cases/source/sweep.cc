@@ -148,7 +148,8 @@ namespace cases
                          "model.json",
                          "backbone.png",
                          "modulus_reduction.png",
-                         "damping.png"}) +
+                         "damping.png",
+                         "volumetric_strain.png"}) +
           "; each specimen in specimen_NN/");
     }
   } // namespace
