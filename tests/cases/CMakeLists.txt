@@ -170,3 +170,9 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/readme/power_normal_law.h
   CONTENT "${sample_law}" @ONLY)
 target_include_directories(case_test_sample_law PRIVATE
   ${CMAKE_CURRENT_BINARY_DIR}/readme)
+
+# The summaries of the rate and size studies (cases/studies) on synthetic
+# ensemble sweeps.
+add_test(NAME StudySummaries
+  COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_study_summary.py)
+set_tests_properties(StudySummaries PROPERTIES LABELS case)
