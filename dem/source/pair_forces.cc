@@ -274,50 +274,115 @@ namespace dem
     // the contact point at the arm a_i = R_i − δ/2 from i (a_j = R_j − δ/2
     // from j): r_i = a_i n and r_j = −a_j n. Every pair runs the same
     // arithmetic, touching or not, and selects the result (pair_response):
-    // no branch, so the loop vectorises. With one material the properties are
-    // the same for every pair and need no per-pair gather from the table.
-    const PairArrays  a       = pair_arrays();
-    const std::size_t n_pairs = n_disk_pairs; // the first block
-    // One pair; always inlined, or the loop stays scalar.
-    const auto pair =
-      [a, dt_spring](const std::size_t p) __attribute__((always_inline))
+    // no branch, so the loops vectorise. With one material the properties
+    // are the same for every pair and need no per-pair gather from the table.
+    //
+    // The pairs go in blocks of disk_block, each in two vectorised loops: the
+    // geometry, which gathers the two particles' data, into arrays of the
+    // block (in L1), then the laws over those arrays. One loop doing both,
+    // with the byte store of the contact flag, was vectorised 32 pairs wide
+    // and spent about half of its time moving values to and from the stack
+    // (tests/bench/notes/dem-kernel.md, "AVX2 profile"). The arithmetic of a pair is
+    // the same expressions in the same order, so the results are the same
+    // bits (and the same for any thread count: each pair writes its own
+    // slots).
+    const PairArrays  a        = pair_arrays();
+    const std::size_t n_pairs  = n_disk_pairs; // the first block
+    const std::size_t n_blocks = (n_pairs + disk_block - 1) / disk_block;
+    // One block; always inlined, or the loops stay scalar.
+    const auto block = [a, dt_spring, n_pairs](const std::size_t b)
+      __attribute__((always_inline))
     {
-      const std::uint32_t i   = a.pi[p];
-      const std::uint32_t j   = a.pj[p];
-      const double        dx  = a.x[j] - a.x[i];
-      const double        dy  = a.y[j] - a.y[i];
-      const double        sum = a.radius[i] + a.radius[j];
-      const double        d   = std::sqrt(dx * dx + dy * dy);
-      const bool          on  = d < sum;
-      // A pair apart evaluates the law at a harmless overlap.
-      const double       overlap = on ? sum - d : 0.5 * sum;
-      const double       inv_d   = 1.0 / d;
-      const double       nx      = dx * inv_d;
-      const double       ny      = dy * inv_d;
-      const double       arm_i   = a.radius[i] - 0.5 * overlap;
-      const double       arm_j   = a.radius[j] - 0.5 * overlap;
-      const PairResponse r =
-        a.template respond<Normal, Damping, Tangential, one_material>(
-          i,
-          j,
-          on,
-          overlap,
-          a.radius[i],
-          a.radius[j],
-          nx,
-          ny,
-          arm_i * nx,
-          arm_i * ny,
-          -arm_j * nx,
-          -arm_j * ny,
-          dt_spring,
-          a.displacement[p]);
-      a.store(p, r, a.x[i] + arm_i * nx, a.y[i] + arm_i * ny, on);
-      const double fraction =
-        on ? overlap / std::min(a.radius[i], a.radius[j]) : 0.0;
-      return fraction;
+      const std::size_t begin = b * disk_block;
+      const std::size_t m     = std::min(disk_block, n_pairs - begin);
+      alignas(64) double on_[disk_block], overlap_[disk_block];
+      alignas(64) double ri_[disk_block], rj_[disk_block];
+      alignas(64) double nx_[disk_block], ny_[disk_block];
+      alignas(64) double arm_i_[disk_block], arm_j_[disk_block];
+      alignas(64) double dvx_[disk_block], dvy_[disk_block];
+      alignas(64) double wi_[disk_block], wj_[disk_block];
+      alignas(64) double mass_[disk_block];
+      double             largest = 0;
+      // 1. Geometry: the gathers and the pair's kinematics.
+#pragma omp simd reduction(max : largest)
+      for (std::size_t k = 0; k < m; ++k)
+        {
+          const std::size_t   p   = begin + k;
+          const std::uint32_t i   = a.pi[p];
+          const std::uint32_t j   = a.pj[p];
+          const double        dx  = a.x[j] - a.x[i];
+          const double        dy  = a.y[j] - a.y[i];
+          const double        sum = a.radius[i] + a.radius[j];
+          const double        d   = std::sqrt(dx * dx + dy * dy);
+          const bool          on  = d < sum;
+          // A pair apart evaluates the law at a harmless overlap.
+          const double overlap = on ? sum - d : 0.5 * sum;
+          const double inv_d   = 1.0 / d;
+          const double nx      = dx * inv_d;
+          const double ny      = dy * inv_d;
+          const double arm_i   = a.radius[i] - 0.5 * overlap;
+          const double arm_j   = a.radius[j] - 0.5 * overlap;
+          on_[k]               = on ? 1.0 : 0.0;
+          overlap_[k]          = overlap;
+          ri_[k]               = a.radius[i];
+          rj_[k]               = a.radius[j];
+          nx_[k]               = nx;
+          ny_[k]               = ny;
+          arm_i_[k]            = arm_i;
+          arm_j_[k]            = arm_j;
+          dvx_[k]              = a.vx[j] - a.vx[i];
+          dvy_[k]              = a.vy[j] - a.vy[i];
+          wi_[k]               = a.omega[i];
+          wj_[k]               = a.omega[j];
+          mass_[k]             = 1.0 / (a.inv_mass[i] + a.inv_mass[j]);
+          a.point[p].x         = a.x[i] + arm_i * nx;
+          a.point[p].y         = a.y[i] + arm_i * ny;
+          const double fraction =
+            on ? overlap / std::min(a.radius[i], a.radius[j]) : 0.0;
+          largest = std::max(largest, fraction);
+        }
+      // 2. The laws over the block's arrays.
+#pragma omp simd
+      for (std::size_t k = 0; k < m; ++k)
+        {
+          const std::size_t  p     = begin + k;
+          const double       nx    = nx_[k];
+          const double       ny    = ny_[k];
+          const double       arm_i = arm_i_[k];
+          const double       arm_j = arm_j_[k];
+          const PairResponse r =
+            pair_response<Normal, Damping, Tangential>(
+              on_[k] != 0.0,
+              overlap_[k],
+              ri_[k],
+              rj_[k],
+              nx,
+              ny,
+              arm_i * nx,
+              arm_i * ny,
+              -arm_j * nx,
+              -arm_j * ny,
+              dvx_[k],
+              dvy_[k],
+              wi_[k],
+              wj_[k],
+              mass_[k],
+              a.template properties<one_material>(a.pi[p], a.pj[p]),
+              dt_spring,
+              a.displacement[p]);
+          a.fx[p]       = r.fx;
+          a.fy[p]       = r.fy;
+          a.torque_i[p] = r.torque_i;
+          a.torque_j[p] = r.torque_j;
+        }
+      // 3. The contact flags: a byte store in loop 1 or 2 would make GCC
+      // vectorise that loop 32 pairs wide (the width of a byte vector), and
+      // its doubles would then take 8 registers each.
+      for (std::size_t k = 0; k < m; ++k)
+        a.touching[begin + k] = on_[k] != 0.0 ? 1 : 0;
+      return largest;
     };
-    return simd_max_over(n_pairs, n_pairs > parallel_threshold, pair);
+    return max_over(n_blocks, n_pairs > parallel_threshold, block);
   }
 
 

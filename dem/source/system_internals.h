@@ -148,6 +148,9 @@ namespace dem
     inline constexpr double infinity = std::numeric_limits<double>::infinity();
     /// Loops shorter than this run on one thread (fork/join costs more).
     inline constexpr std::size_t parallel_threshold = 4096;
+    /// Disk pairs per block of the disk pair kernel (disk_pair_loop): its
+    /// per-block arrays, 13 doubles a pair, stay in the L1 cache.
+    inline constexpr std::size_t disk_block = 128;
     /// Particle–wall candidates (heavier than a particle's update) that
     /// make the wall contact loop worth threads.
     inline constexpr std::size_t wall_parallel_threshold = 1024;
