@@ -282,9 +282,9 @@ namespace dem
     // block (in L1), then the laws over those arrays. One loop doing both,
     // with the byte store of the contact flag, was vectorised 32 pairs wide
     // and spent about half of its time moving values to and from the stack
-    // (tests/bench/notes/dem-kernel.md, "AVX2 profile"). The arithmetic of a pair is
-    // the same expressions in the same order, so the results are the same
-    // bits (and the same for any thread count: each pair writes its own
+    // (tests/bench/notes/dem-kernel.md, "AVX2 profile"). The arithmetic of a
+    // pair is the same expressions in the same order, so the results are the
+    // same bits (and the same for any thread count: each pair writes its own
     // slots).
     const PairArrays  a        = pair_arrays();
     const std::size_t n_pairs  = n_disk_pairs; // the first block
@@ -293,8 +293,8 @@ namespace dem
     const auto block = [a, dt_spring, n_pairs](const std::size_t b)
       __attribute__((always_inline))
     {
-      const std::size_t begin = b * disk_block;
-      const std::size_t m     = std::min(disk_block, n_pairs - begin);
+      const std::size_t  begin = b * disk_block;
+      const std::size_t  m     = std::min(disk_block, n_pairs - begin);
       alignas(64) double on_[disk_block], overlap_[disk_block];
       alignas(64) double ri_[disk_block], rj_[disk_block];
       alignas(64) double nx_[disk_block], ny_[disk_block];
@@ -341,7 +341,7 @@ namespace dem
             on ? overlap / std::min(a.radius[i], a.radius[j]) : 0.0;
           largest = std::max(largest, fraction);
         }
-      // 2. The laws over the block's arrays.
+        // 2. The laws over the block's arrays.
 #pragma omp simd
       for (std::size_t k = 0; k < m; ++k)
         {
@@ -350,26 +350,25 @@ namespace dem
           const double       ny    = ny_[k];
           const double       arm_i = arm_i_[k];
           const double       arm_j = arm_j_[k];
-          const PairResponse r =
-            pair_response<Normal, Damping, Tangential>(
-              on_[k] != 0.0,
-              overlap_[k],
-              ri_[k],
-              rj_[k],
-              nx,
-              ny,
-              arm_i * nx,
-              arm_i * ny,
-              -arm_j * nx,
-              -arm_j * ny,
-              dvx_[k],
-              dvy_[k],
-              wi_[k],
-              wj_[k],
-              mass_[k],
-              a.template properties<one_material>(a.pi[p], a.pj[p]),
-              dt_spring,
-              a.displacement[p]);
+          const PairResponse r     = pair_response<Normal, Damping, Tangential>(
+            on_[k] != 0.0,
+            overlap_[k],
+            ri_[k],
+            rj_[k],
+            nx,
+            ny,
+            arm_i * nx,
+            arm_i * ny,
+            -arm_j * nx,
+            -arm_j * ny,
+            dvx_[k],
+            dvy_[k],
+            wi_[k],
+            wj_[k],
+            mass_[k],
+            a.template properties<one_material>(a.pi[p], a.pj[p]),
+            dt_spring,
+            a.displacement[p]);
           a.fx[p]       = r.fx;
           a.fy[p]       = r.fy;
           a.torque_i[p] = r.torque_i;
