@@ -64,22 +64,27 @@ namespace cases
       {"stress_amplitude", 1},
       {"secant_modulus", 4},
       {"damping_ratio", 5}};
-    for (std::size_t k = 0; k < r_mean.size(); ++k)
-      for (const auto &[name, q] : quantities)
-        {
-          std::vector<double> r_s, e_s;
-          for (std::size_t s = 0; s < rigid.size(); ++s)
+    // Every amplitude in turn, the quantities of the list at each.
+    const auto amplitude_rows =
+      [&](const std::vector<std::pair<const char *, std::size_t>> &list) {
+        for (std::size_t k = 0; k < r_mean.size(); ++k)
+          for (const auto &[name, q] : list)
             {
-              r_s.push_back(backbone_quantity(rigid[s][k], q));
-              e_s.push_back(backbone_quantity(elastic[s][k], q));
+              std::vector<double> r_s, e_s;
+              for (std::size_t s = 0; s < rigid.size(); ++s)
+                {
+                  r_s.push_back(backbone_quantity(rigid[s][k], q));
+                  e_s.push_back(backbone_quantity(elastic[s][k], q));
+                }
+              row(name,
+                  r_mean[k].amplitude,
+                  backbone_quantity(r_mean[k], q),
+                  backbone_quantity(e_mean[k], q),
+                  r_s,
+                  e_s);
             }
-          row(name,
-              r_mean[k].amplitude,
-              backbone_quantity(r_mean[k], q),
-              backbone_quantity(e_mean[k], q),
-              r_s,
-              e_s);
-        }
+      };
+    amplitude_rows(quantities);
     const auto fit_rigid = try_fit(r_mean), fit_elastic = try_fit(e_mean);
     if (fit_rigid && fit_elastic)
       {
@@ -122,29 +127,14 @@ namespace cases
           }
       }
     // The volumetric, lateral and grain-stress quantities (doc/design.md
-    // §2.6 item 6), after the rows above: every amplitude in turn.
+    // §2.6 item 6), after the rows above.
     const std::vector<std::pair<const char *, std::size_t>> later = {
       {"volumetric_strain_amplitude", 8},
       {"volumetric_strain_drift", 9},
       {"lateral_strain_amplitude", 10},
       {"lateral_strain_drift", 11},
       {"grain_stress_amplitude", 12}};
-    for (std::size_t k = 0; k < r_mean.size(); ++k)
-      for (const auto &[name, q] : later)
-        {
-          std::vector<double> r_s, e_s;
-          for (std::size_t s = 0; s < rigid.size(); ++s)
-            {
-              r_s.push_back(backbone_quantity(rigid[s][k], q));
-              e_s.push_back(backbone_quantity(elastic[s][k], q));
-            }
-          row(name,
-              r_mean[k].amplitude,
-              backbone_quantity(r_mean[k], q),
-              backbone_quantity(e_mean[k], q),
-              r_s,
-              e_s);
-        }
+    amplitude_rows(later);
     return rows;
   }
 
