@@ -193,14 +193,14 @@ namespace cases
       s << std::fixed << std::setprecision(2) << 100 * x << " %";
       return s.str();
     };
-    out << "  " << std::left << std::setw(18) << "quantity" << std::setw(12)
+    out << "  " << std::left << std::setw(29) << "quantity" << std::setw(12)
         << "amplitude" << std::setw(12) << "difference" << std::setw(26)
         << "95 % interval" << std::setw(16) << "verdict"
         << "specimens for +-3 %\n";
     for (const ComparisonRow &row : rows)
       {
         const Summary &d = row.paired.relative;
-        out << "  " << std::left << std::setw(18) << row.quantity
+        out << "  " << std::left << std::setw(29) << row.quantity
             << std::setw(12)
             << (std::isfinite(row.amplitude) ? short_number(row.amplitude) :
                                                std::string("fit"))
