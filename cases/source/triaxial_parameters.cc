@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 namespace cases
@@ -359,6 +360,14 @@ namespace cases
                         Patterns::Integer(0, 100000),
                         "HDF5 particle snapshots (particles.xdmf for ParaView) "
                         "and FE fields per loading cycle; 0: none.");
+      prm.declare_entry("snapshot specimens",
+                        "all",
+                        Patterns::Anything(),
+                        "With specimens > 1: how many specimens, from the "
+                        "first, write the snapshots per cycle (the others "
+                        "write none, and the same results); 'all' or a whole "
+                        "number >= 0. An ensemble's snapshots take about "
+                        "10 MB per run of 400 grains.");
       prm.declare_entry("checkpoint interval",
                         "0",
                         Patterns::Double(0),
@@ -433,6 +442,27 @@ namespace cases
     {
       throw dem::Error("entry '" + entry + "' = " + number(value) + ": " +
                        allowed);
+    }
+
+    /// output/snapshot specimens: 'all' (every specimen) or a whole number
+    /// >= 0.
+    unsigned int
+    parse_snapshot_specimens(const std::string &text)
+    {
+      const std::size_t first = text.find_first_not_of(" \t");
+      const std::string t =
+        first == std::string::npos ?
+          "" :
+          text.substr(first, text.find_last_not_of(" \t") - first + 1);
+      if (t == "all")
+        return std::numeric_limits<unsigned int>::max();
+      char        *end   = nullptr;
+      const double value = std::strtod(t.c_str(), &end);
+      if (t.empty() || *end != '\0' || !(value >= 0) || value > 1e9 ||
+          value != std::floor(value))
+        throw dem::Error("entry 'output/snapshot specimens' = '" + t +
+                         "': expected 'all' or a whole number >= 0");
+      return static_cast<unsigned int>(value);
     }
 
     /// A number of DEM steps per FE step (entry @p name of subsection
@@ -662,6 +692,8 @@ namespace cases
     p.snapshots = prm.get_bool("snapshots");
     p.snapshots_per_cycle =
       static_cast<unsigned>(prm.get_integer("snapshots per cycle"));
+    p.snapshot_specimens =
+      parse_snapshot_specimens(prm.get("snapshot specimens"));
     p.checkpoint_interval      = prm.get_double("checkpoint interval");
     p.checkpoint_wall_interval = prm.get_double("checkpoint wall interval");
     p.stop_time                = prm.get_double("stop time");
@@ -686,10 +718,22 @@ namespace cases
         for (unsigned int s = 0; s < sp.specimens; ++s)
           {
             prm.set("seed", static_cast<long int>(sp.seed + s));
+            // Beyond the snapshot specimens: none per cycle, as its file says.
+            prm.leave_subsection();
+            prm.enter_subsection("output");
+            prm.set("snapshots per cycle",
+                    static_cast<long int>(
+                      s < p.snapshot_specimens ? p.snapshots_per_cycle : 0));
+            prm.leave_subsection();
+            prm.enter_subsection("specimen");
             p.specimen_parameters_text.push_back(parameters_as_text(prm));
           }
         prm.set("seed", static_cast<long int>(sp.seed));
         prm.set("specimens", specimens_text);
+        prm.leave_subsection();
+        prm.enter_subsection("output");
+        prm.set("snapshots per cycle",
+                static_cast<long int>(p.snapshots_per_cycle));
         prm.leave_subsection();
       }
     return p;
@@ -730,7 +774,9 @@ namespace cases
     TriaxialParameters one = p;
     one.specimen.seed      = p.specimen.seed + s;
     one.specimen.specimens = 1;
-    one.parameters_text    = p.specimen_parameters_text.at(s);
+    if (s >= p.snapshot_specimens)
+      one.snapshots_per_cycle = 0;
+    one.parameters_text = p.specimen_parameters_text.at(s);
     one.specimen_parameters_text.clear();
     return one;
   }
@@ -739,15 +785,17 @@ namespace cases
   unsigned int
   max_specimens(const SpecimenParameters &sp)
   {
-    // Grains of one specimen: the lattice sites, or the region over the
-    // area of the smallest disk. Bytes per grain: the particle store, the
-    // neighbour and contact lists and the copies of a sweep's threads,
-    // generously (a 50-grain specimen of the tests takes about 2 MB).
-    const double r_min =
-      sp.arrangement == "lattice" ? 1.0 : sp.min_radius_ratio;
+    // Grains of one specimen, at most: the lattice sites, or the cells of
+    // the random packing's grid (doc/design.md §2.1: one grain per cell of
+    // (1 + g) times the largest bounding diameter, g = 0.1, at least the
+    // largest disk's, so at most width × height / 1.1² cells with width
+    // and height in diameters). Bytes per grain: the particle store, the
+    // neighbour and contact lists, the history and the copies of a sweep's
+    // threads, generously (a 50-grain specimen of the tests takes about
+    // 2 MB).
     const double grains          = sp.arrangement == "lattice" ?
                                      sp.width * sp.height :
-                                     sp.width * sp.height * 4 / (M_PI * r_min * r_min);
+                                     sp.width * sp.height / (1.1 * 1.1);
     const double bytes_per_grain = 64.0 * 1024;
     const long   pages           = sysconf(_SC_PHYS_PAGES);
     const long   page_size       = sysconf(_SC_PAGE_SIZE);

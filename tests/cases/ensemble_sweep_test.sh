@@ -2,7 +2,8 @@
 # demfem sweep of three specimens (doc/design.md §2.11): 2 MPI ranks give
 # the serial files bitwise, model.json of the mean backbone carries the
 # bootstrap intervals over specimens (every existing key kept), backbone.csv
-# holds the means of the specimens' backbone.csv.
+# holds the means of the specimens' backbone.csv; `snapshot specimens = 1`
+# leaves the snapshots to the first specimen and the results unchanged.
 #   ensemble_sweep_test.sh DEMFEM MPIEXEC PRM WORKDIR PYTHON
 set -euo pipefail
 demfem=$1 mpiexec=$2 prm=$3 work=$4 python=$5
@@ -11,8 +12,25 @@ mkdir -p "$(dirname "$work")"
 export DEMFEM_NO_PLOTS=1
 sed 's/^subsection specimen$/subsection specimen\n  set specimens = 3/' "$prm" > "$work.prm"
 "$demfem" sweep "$work.prm" --output "$work/serial" > "$work.serial.log" 2>&1 || { cat "$work.serial.log"; exit 1; }
-"$mpiexec" --allow-run-as-root --oversubscribe -x DEMFEM_NO_PLOTS -np 2 "$demfem" sweep "$work.prm" --output "$work/ranks" > "$work.ranks.log" 2>&1 || { cat "$work.ranks.log"; exit 1; }
+# On the ranks only the first specimen writes its snapshots per cycle: the
+# same results.
+sed 's/^subsection output$/subsection output\n  set snapshot specimens = 1/' "$work.prm" > "$work.ranks.prm"
+"$mpiexec" --allow-run-as-root --oversubscribe -x DEMFEM_NO_PLOTS -np 2 "$demfem" sweep "$work.ranks.prm" --output "$work/ranks" > "$work.ranks.log" 2>&1 || { cat "$work.ranks.log"; exit 1; }
 status=0
+per_cycle=$(grep -h '^ *set snapshots per cycle' "$work/serial/specimen_01/amplitude_01/parameters.prm" | sed 's/.*= *//')
+[[ "$per_cycle" -gt 0 ]] || { echo "the test needs snapshots per cycle > 0 (got '$per_cycle')"; status=1; }
+for s in 01 02 03; do
+  [[ -e "$work/serial/specimen_$s/amplitude_01/particles.xdmf" ]] ||
+    { echo "snapshot specimens = all: specimen_$s wrote no snapshots"; status=1; }
+done
+[[ -e "$work/ranks/specimen_01/amplitude_01/particles.xdmf" ]] ||
+  { echo "snapshot specimens = 1: specimen_01 wrote no snapshots"; status=1; }
+for s in 02 03; do
+  ! ls "$work/ranks/specimen_$s/amplitude_01/" | grep -q '^particles' ||
+    { echo "snapshot specimens = 1: specimen_$s wrote snapshots"; status=1; }
+  grep -q '^ *set snapshots per cycle *= 0$' "$work/ranks/specimen_$s/amplitude_01/parameters.prm" ||
+    { echo "specimen_$s's parameters.prm does not say snapshots per cycle = 0"; status=1; }
+done
 files=$(cd "$work/serial" && find . \( -name '*.csv' -o -name 'model.json' \) | sort)
 for f in $files; do
   cmp -s "$work/serial/$f" "$work/ranks/$f" || { echo "2 ranks differ from serial: $f"; status=1; }
@@ -45,5 +63,5 @@ for k, point in enumerate(top):
         assert float(point[name]) == (0.0 + x[0] + x[1] + x[2]) / 3, (k, name)
 print("ensemble sweep: model.json with bootstrap intervals, backbone.csv of the means")
 PY
-[[ $status -eq 0 ]] && { echo "ensemble sweep: 2 ranks = serial, bitwise; intervals and means checked"; rm -rf "$work" "$work".*; }
+[[ $status -eq 0 ]] && { echo "ensemble sweep: 2 ranks = serial, bitwise (snapshots of the first specimen only); intervals and means checked"; rm -rf "$work" "$work".*; }
 exit $status

@@ -427,6 +427,9 @@ TEST(Triaxial, BadInputStopsBeforeAnythingRuns)
      "'elastic frame/consolidation sub steps'",
      false},
     {"elastic frame", "consolidation sub steps", "2.5", "whole number", false},
+    {"output", "snapshot specimens", "-1", "'output/snapshot specimens'", true},
+    {"output", "snapshot specimens", "1.5", "'all' or a whole number", true},
+    {"output", "snapshot specimens", "first", "'all' or a whole number", true},
     // (with an amplitude for the sweep, which needs one first)
     {"output",
      "stop time",

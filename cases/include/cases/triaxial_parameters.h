@@ -5,6 +5,7 @@
 #include <dem/servo.h>
 #include <dem/system.h>
 
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -153,6 +154,9 @@ namespace cases
     /// HDF5 particle snapshots (and FE fields) per cycle of the cyclic
     /// phase (0: none).
     unsigned snapshots_per_cycle = 10;
+    /// With specimens > 1: the specimens 0 .. snapshot_specimens − 1 write
+    /// the snapshots per cycle, the others none (all: the largest value).
+    unsigned snapshot_specimens = std::numeric_limits<unsigned>::max();
     /// Checkpoint every this much simulated time (s; 0: never) and every
     /// this much wall time (s; 0: never).
     double checkpoint_interval      = 0;
