@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -49,11 +51,17 @@ TEST(ShippedCases, EveryTriaxialFileReads)
 
 
 // The shipped cases' values are plausible (plausibility.h): no warning on
-// their stiffness number, time step or amplitudes.
+// their stiffness number, time step or amplitudes, and their loading is
+// quasi-static at every amplitude (doc/design.md §2.6.1): the inertial
+// number with the strain amplitude bounded by s0 over 3/4 of the built
+// height (a settled and consolidated specimen keeps more: the default's
+// 68 of 80 mm) stays below the warning's 10⁻³.
 TEST(ShippedCases, NoPlausibilityWarnings)
 {
-  for (const std::string name :
-       {"coupled-backbone.prm", "rigid-backbone.prm", "lattice-backbone.prm"})
+  for (const std::string name : {"coupled-backbone.prm",
+                                 "resolved-comparison.prm",
+                                 "rigid-backbone.prm",
+                                 "lattice-backbone.prm"})
     {
       SCOPED_TRACE(name);
       const cases::TriaxialParameters p     = read_case(name);
@@ -61,9 +69,29 @@ TEST(ShippedCases, NoPlausibilityWarnings)
       for (const std::string &w :
            cases::specimen_warnings(p, state.system.time_step()))
         ADD_FAILURE() << w;
+      const dem::ParticleStore &grains = state.system.particles();
+      ASSERT_GT(grains.size(), 0u);
+      double bottom = grains.y[0], top = grains.y[0];
+      for (std::size_t i = 0; i < grains.size(); ++i)
+        {
+          bottom = std::min(bottom, grains.y[i] - grains.radius[i]);
+          top    = std::max(top, grains.y[i] + grains.radius[i]);
+        }
+      ASSERT_GT(top, bottom);
       for (const double s0 : p.cyclic.amplitudes)
-        for (const std::string &w : cases::amplitude_warnings(p, s0))
-          ADD_FAILURE() << w;
+        {
+          for (const std::string &w : cases::amplitude_warnings(p, s0))
+            ADD_FAILURE() << w;
+          const cases::InertialNumber inertia =
+            cases::inertial_number(grains,
+                                   p.materials,
+                                   s0 / (0.75 * (top - bottom)),
+                                   p.cyclic.frequency,
+                                   p.consolidation.confining_pressure);
+          EXPECT_GT(inertia.value, 0.0);
+          for (const std::string &w : cases::inertial_number_warnings(inertia))
+            ADD_FAILURE() << "s0 = " << s0 << ": " << w;
+        }
     }
 }
 
@@ -111,9 +139,39 @@ TEST(ShippedCases, CoupledDefaultIsTheRigidExperimentsSpecimen)
     }
   EXPECT_EQ(coupled.consolidation.confining_pressure,
             rigid.consolidation.confining_pressure);
+  // The frequency is the comparison's own, 30 Hz against the experiment's
+  // 10 Hz (cases/README.md, "The default comparison"); both quasi-static
+  // (NoPlausibilityWarnings).
   EXPECT_EQ(coupled.cyclic.amplitudes, rigid.cyclic.amplitudes);
-  EXPECT_EQ(coupled.cyclic.frequency, rigid.cyclic.frequency);
+  EXPECT_GE(coupled.cyclic.frequency, rigid.cyclic.frequency);
   EXPECT_EQ(coupled.cyclic.cycles, rigid.cyclic.cycles);
   EXPECT_EQ(coupled.system.time_step, rigid.system.time_step);
   EXPECT_EQ(coupled.system.time_step_safety, rigid.system.time_step_safety);
+}
+
+
+// resolved-comparison.prm is the default comparison with more specimens:
+// every entry the same but the number of specimens and the output
+// directory, so that its intervals are those of the default case's
+// specimens, more of them.
+TEST(ShippedCases, ResolvedComparisonIsTheDefaultWithMoreSpecimens)
+{
+  const cases::TriaxialParameters coupled = read_case("coupled-backbone.prm");
+  const cases::TriaxialParameters resolved =
+    read_case("resolved-comparison.prm");
+  EXPECT_GT(resolved.specimen.specimens, coupled.specimen.specimens);
+  EXPECT_GT(coupled.specimen.specimens, 1u);
+  const auto entries = [](const std::string &text) {
+    std::istringstream       in(text);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);)
+      if (line.find("set specimens ") == std::string::npos &&
+          line.find("set output directory ") == std::string::npos)
+        lines.push_back(line);
+    return lines;
+  };
+  const std::vector<std::string> a = entries(coupled.parameters_text);
+  const std::vector<std::string> b = entries(resolved.parameters_text);
+  ASSERT_GT(a.size(), 50u);
+  EXPECT_EQ(a, b);
 }
