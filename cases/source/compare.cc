@@ -181,7 +181,8 @@ namespace cases
 
   void
   print_comparison_verdict(std::ostream                     &out,
-                           const std::vector<ComparisonRow> &rows)
+                           const std::vector<ComparisonRow> &rows,
+                           const double                      half_width)
   {
     const unsigned int n = rows.empty() ? 0 : rows[0].paired.relative.n;
     out << "compare: elastic - rigid, mean paired relative difference over "
@@ -196,7 +197,7 @@ namespace cases
     out << "  " << std::left << std::setw(29) << "quantity" << std::setw(12)
         << "amplitude" << std::setw(12) << "difference" << std::setw(26)
         << "95 % interval" << std::setw(16) << "verdict"
-        << "specimens for +-3 %\n";
+        << "specimens for +-" << 100 * half_width << " %\n";
     for (const ComparisonRow &row : rows)
       {
         const Summary &d = row.paired.relative;
@@ -211,7 +212,7 @@ namespace cases
                   std::string("-"))
             << std::setw(16)
             << (row.paired.resolved ? "resolved" : "not resolved");
-        const unsigned int needed = specimens_for_half_width(d, 0.03);
+        const unsigned int needed = specimens_for_half_width(d, half_width);
         if (needed > 0)
           out << needed;
         else
@@ -260,7 +261,7 @@ namespace cases
     const std::vector<ComparisonRow> rows =
       compare_ensembles(backbones[0].specimens, backbones[1].specimens);
     write_comparison_csv(dir + "/comparison.csv", rows);
-    print_comparison_verdict(std::cout, rows);
+    print_comparison_verdict(std::cout, rows, p.specimen.target_half_width);
     run_plot("plot_comparison.py",
              {dir + "/rigid", dir + "/elastic", "--output-dir", dir});
     // The grains in the deformed frame at the peak of the largest

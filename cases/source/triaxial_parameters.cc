@@ -85,6 +85,13 @@ namespace cases
                         "memory holds). With K > 1 each specimen has its "
                         "folder specimen_01, ... and the results are "
                         "ensemble statistics.");
+      prm.declare_entry("target half width",
+                        "0.03",
+                        Patterns::Double(1e-6, 10),
+                        "demfem compare: the half-width of the 95 % interval "
+                        "of a paired relative difference (0.03: +-3 % of the "
+                        "rigid value) for which the verdict table gives the "
+                        "specimens needed, from the measured spread.");
       prm.declare_entry("disk material",
                         "0",
                         Patterns::Integer(0),
@@ -514,6 +521,7 @@ namespace cases
     sp.aspect_ratio              = prm.get_double("aspect ratio");
     sp.seed = static_cast<unsigned>(prm.get_integer("seed"));
     const std::string specimens_text = prm.get("specimens");
+    sp.target_half_width             = prm.get_double("target half width");
     sp.disk_material = static_cast<unsigned>(prm.get_integer("disk material"));
     sp.ellipse_material =
       static_cast<unsigned>(prm.get_integer("ellipse material"));

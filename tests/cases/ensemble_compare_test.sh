@@ -38,7 +38,7 @@ for b in rigid elastic; do
   [[ ! -e "$work/single/$b/specimen_01" ]] || { echo "one specimen wrote specimen folders"; status=1; }
   [[ ! -e "$work/serial/$b/amplitude_01" ]] || { echo "an ensemble wrote amplitude folders at the top"; status=1; }
 done
-grep -q "specimens for +-3 %" "$work.serial.log" || { echo "no verdict table on stdout"; status=1; }
+grep -q "specimens for +-5 %" "$work.serial.log" || { echo "no verdict table for the file's target half width (0.05) on stdout"; status=1; }
 "$python" - "$work/serial" <<'PY' || status=1
 import csv, sys
 d = sys.argv[1]

@@ -2,6 +2,7 @@
 // differences of synthetic ensembles, a known difference resolved, identical
 // boundaries not, one specimen without an interval.
 #include <cases/compare.h>
+#include <cases/ensemble_statistics.h>
 
 #include <gtest/gtest.h>
 
@@ -102,6 +103,34 @@ TEST(CompareStatistics, InjectedDifferenceResolvedIdenticalNot)
   EXPECT_NE(verdict.str().find("not resolved"), std::string::npos);
   EXPECT_NE(verdict.str().find("  stress_amplitude"), std::string::npos);
   EXPECT_NE(verdict.str().find("specimens for +-3 %"), std::string::npos);
+  // Another half-width: its header, and the stress amplitude's count is
+  // specimens_for_half_width's at that width (fewer than at ±3 %).
+  std::ostringstream wider;
+  print_comparison_verdict(wider, rows, 0.05);
+  EXPECT_NE(wider.str().find("specimens for +-5 %"), std::string::npos);
+  for (const ComparisonRow &row : rows)
+    if (row.quantity == "stress_amplitude")
+      {
+        const unsigned int at_5 =
+          cases::specimens_for_half_width(row.paired.relative, 0.05);
+        const unsigned int at_3 =
+          cases::specimens_for_half_width(row.paired.relative, 0.03);
+        EXPECT_GE(at_5, 2u);
+        EXPECT_LT(at_5, at_3);
+        std::istringstream lines(wider.str());
+        bool               found = false;
+        for (std::string line; std::getline(lines, line);)
+          if (line.rfind("  stress_amplitude ", 0) == 0)
+            {
+              EXPECT_EQ(line.substr(line.find_last_of(' ') + 1),
+                        std::to_string(at_5))
+                << line;
+              found = true;
+              break;
+            }
+        EXPECT_TRUE(found) << wider.str();
+        break;
+      }
 }
 
 

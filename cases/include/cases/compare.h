@@ -58,10 +58,12 @@ namespace cases
                        const std::vector<ComparisonRow> &rows);
 
   /// The verdict table of `demfem compare`: per row the mean difference, its
-  /// interval, resolved or not, and the specimens a ±3 % interval needs.
+  /// interval, resolved or not, and the specimens a 95 % interval of
+  /// ±@p half_width (a relative difference; 0.03: ±3 %) needs.
   void
   print_comparison_verdict(std::ostream                     &out,
-                           const std::vector<ComparisonRow> &rows);
+                           const std::vector<ComparisonRow> &rows,
+                           double                            half_width = 0.03);
 
   /**
    * `demfem compare`: the sweep of the file with rigid servo-controlled walls

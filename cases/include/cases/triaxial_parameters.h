@@ -33,9 +33,12 @@ namespace cases
     unsigned seed         = 1;
     /// Independent specimens of a sweep or comparison, seeds seed,
     /// seed + 1, … (doc/design.md §2.11).
-    unsigned specimens        = 1;
-    unsigned disk_material    = 0;
-    unsigned ellipse_material = 1;
+    unsigned specimens = 1;
+    /// demfem compare's verdict table: the specimens a 95 % interval of
+    /// this half-width (a relative difference) needs.
+    double   target_half_width = 0.03;
+    unsigned disk_material     = 0;
+    unsigned ellipse_material  = 1;
   };
 
   /// The boundary model and the walls (doc/design.md §2.7).
