@@ -409,84 +409,155 @@ namespace dem
     // its result; a pair that needs the full solve is flagged in
     // `shape_slow` and left to shape_pair_loop (its history and normal
     // untouched here). A disk takes part as an ellipse with a = b = r.
+    //
+    // As in disk_pair_loop, the pairs go in blocks of tracked_block, each in
+    // three loops: the geometry (the gathers and the tracking step) into
+    // arrays of the block, the laws over those arrays, then the byte stores
+    // of the flags. One loop with the byte stores was vectorised 32 pairs
+    // wide on AVX2, and more than half of its instructions went to the stack
+    // (tests/bench/notes/dem-kernel.md, "The tracked pairs in blocks"). The
+    // arithmetic of a pair is the same expressions in the same order, so the
+    // results are the same bits.
     const PairArrays  a           = pair_arrays();
     const std::size_t first_shape = n_disk_pairs;
     const std::size_t n_shape     = pair_i.size() - first_shape;
-    std::uint8_t     *slow        = shape_slow.data();
-    // One pair; always inlined, or the loop stays scalar.
-    const auto pair = [a, slow, first_shape, dt_spring](const std::size_t q)
-      __attribute__((always_inline))
+    const std::size_t n_blocks = (n_shape + tracked_block - 1) / tracked_block;
+    std::uint8_t     *slow     = shape_slow.data();
+    // One block; always inlined, or the loops stay scalar.
+    const auto block =
+      [a, slow, first_shape, n_shape, dt_spring](const std::size_t b)
+        __attribute__((always_inline))
     {
-      const std::size_t   p     = first_shape + q;
-      const std::uint32_t i     = a.pi[p];
-      const std::uint32_t j     = a.pj[p];
-      const double        dx    = a.x[j] - a.x[i];
-      const double        dy    = a.y[j] - a.y[i];
-      const double        reach = a.radius[i] + a.radius[j];
-      const bool          apart = dx * dx + dy * dy >= reach * reach;
-      // The warm normal: zero for a new contact, of length 2 a separating
-      // axis from a cold start (pair_geometry's conventions).
-      const double        warm_x    = a.normal[p].x;
-      const double        warm_y    = a.normal[p].y;
-      const double        length_sq = warm_x * warm_x + warm_y * warm_y;
-      const bool          has_warm  = length_sq > 0.0;
-      const bool          axis_only = length_sq > 2.0;
-      const double        scale     = axis_only ? 0.5 : 1.0;
-      const double        nx0       = has_warm ? scale * warm_x : 1.0;
-      const double        ny0       = has_warm ? scale * warm_y : 0.0;
-      const TrackedNormal tn        = track_warm_normal(
-        nx0,
-        ny0,
-        dx,
-        dy,
-        {a.semi_major[i], a.semi_minor[i], a.axis_x[i], a.axis_y[i]},
-        {a.semi_major[j], a.semi_minor[j], a.axis_x[j], a.axis_y[j]});
-      const double smaller_minor = std::min(a.semi_minor[i], a.semi_minor[j]);
-      const double smallest_axis =
-        std::min(smaller_minor, std::min(a.semi_major[i], a.semi_major[j]));
-      // Two circles take disk_disk_contact in the full solve, exactly.
-      // (`&` and `|`: the comparisons all run, as in track_warm_normal.)
-      const bool round = (a.semi_major[i] == a.semi_minor[i]) &
-                         (a.semi_major[j] == a.semi_minor[j]);
-      const bool solvable  = !apart & !round & has_warm;
-      const bool separated = solvable & tn.separated;
-      const bool shallow   = tn.overlap <= max_relative_overlap * smallest_axis;
-      const bool tracked   = solvable & !axis_only & tn.tracked & shallow;
-      const bool fast      = apart | separated | tracked;
-      const bool on        = tracked & (tn.overlap > 0.0);
-      // A pair not in contact evaluates the laws at harmless values.
-      const double       overlap      = on ? tn.overlap : 0.5 * smaller_minor;
-      const double       nx           = on ? tn.normal_x : 1.0;
-      const double       ny           = on ? tn.normal_y : 0.0;
-      const double       rix          = on ? tn.offset_x : 0.0;
-      const double       riy          = on ? tn.offset_y : 0.0;
-      double             displacement = a.displacement[p];
-      const PairResponse r =
-        a.template respond<Normal, Damping, Tangential, one_material>(
-          i,
-          j,
-          on,
-          overlap,
-          tn.radius_a,
-          tn.radius_b,
-          nx,
-          ny,
-          rix,
-          riy,
-          rix - dx,
-          riy - dy,
-          dt_spring,
-          displacement);
-      a.store(p, r, a.x[i] + rix, a.y[i] + riy, on);
-      a.displacement[p] = fast ? displacement : a.displacement[p];
-      // Kept: apart (the warm normal stays); separated (the unit normal);
-      // tracked (the turned normal); slow (untouched here).
-      a.normal[p].x = tracked ? tn.normal_x : separated ? nx0 : warm_x;
-      a.normal[p].y = tracked ? tn.normal_y : separated ? ny0 : warm_y;
-      slow[q]       = fast ? 0 : 1;
-      return on ? tn.overlap / smaller_minor : 0.0;
+      const std::size_t  begin = b * tracked_block;
+      const std::size_t  m     = std::min(tracked_block, n_shape - begin);
+      alignas(64) double on_[tracked_block], fast_[tracked_block];
+      alignas(64) double overlap_[tracked_block];
+      alignas(64) double ra_[tracked_block], rb_[tracked_block];
+      alignas(64) double nx_[tracked_block], ny_[tracked_block];
+      alignas(64) double rix_[tracked_block], riy_[tracked_block];
+      alignas(64) double rjx_[tracked_block], rjy_[tracked_block];
+      alignas(64) double dvx_[tracked_block], dvy_[tracked_block];
+      alignas(64) double wi_[tracked_block], wj_[tracked_block];
+      alignas(64) double mass_[tracked_block];
+      double             largest = 0;
+      // 1. Geometry: the gathers, the tracking step, the flags, the contact
+      // point and the kept normal.
+#pragma omp simd reduction(max : largest)
+      for (std::size_t k = 0; k < m; ++k)
+        {
+          const std::size_t   q     = begin + k;
+          const std::size_t   p     = first_shape + q;
+          const std::uint32_t i     = a.pi[p];
+          const std::uint32_t j     = a.pj[p];
+          const double        dx    = a.x[j] - a.x[i];
+          const double        dy    = a.y[j] - a.y[i];
+          const double        reach = a.radius[i] + a.radius[j];
+          const bool          apart = dx * dx + dy * dy >= reach * reach;
+          // The warm normal: zero for a new contact, of length 2 a separating
+          // axis from a cold start (pair_geometry's conventions).
+          const double warm_x    = a.normal[p].x;
+          const double warm_y    = a.normal[p].y;
+          const double length_sq = warm_x * warm_x + warm_y * warm_y;
+          const bool   has_warm  = length_sq > 0.0;
+          const bool   axis_only = length_sq > 2.0;
+          const double scale     = axis_only ? 0.5 : 1.0;
+          const double nx0       = has_warm ? scale * warm_x : 1.0;
+          const double ny0       = has_warm ? scale * warm_y : 0.0;
+          // The semi-axes in locals: std::min of two loads through the
+          // pointers is a conditional load, which keeps the loop scalar.
+          const double        major_i = a.semi_major[i];
+          const double        minor_i = a.semi_minor[i];
+          const double        major_j = a.semi_major[j];
+          const double        minor_j = a.semi_minor[j];
+          const TrackedNormal tn =
+            track_warm_normal(nx0,
+                              ny0,
+                              dx,
+                              dy,
+                              {major_i, minor_i, a.axis_x[i], a.axis_y[i]},
+                              {major_j, minor_j, a.axis_x[j], a.axis_y[j]});
+          const double smaller_minor = std::min(minor_i, minor_j);
+          const double smallest_axis =
+            std::min(smaller_minor, std::min(major_i, major_j));
+          // Two circles take disk_disk_contact in the full solve, exactly.
+          // (`&` and `|`: the comparisons all run, as in track_warm_normal.)
+          const bool round     = (major_i == minor_i) & (major_j == minor_j);
+          const bool solvable  = !apart & !round & has_warm;
+          const bool separated = solvable & tn.separated;
+          const bool shallow =
+            tn.overlap <= max_relative_overlap * smallest_axis;
+          const bool tracked = solvable & !axis_only & tn.tracked & shallow;
+          const bool fast    = apart | separated | tracked;
+          const bool on      = tracked & (tn.overlap > 0.0);
+          // A pair not in contact evaluates the laws at harmless values.
+          const double rix = on ? tn.offset_x : 0.0;
+          const double riy = on ? tn.offset_y : 0.0;
+          on_[k]           = on ? 1.0 : 0.0;
+          fast_[k]         = fast ? 1.0 : 0.0;
+          overlap_[k]      = on ? tn.overlap : 0.5 * smaller_minor;
+          ra_[k]           = tn.radius_a;
+          rb_[k]           = tn.radius_b;
+          nx_[k]           = on ? tn.normal_x : 1.0;
+          ny_[k]           = on ? tn.normal_y : 0.0;
+          rix_[k]          = rix;
+          riy_[k]          = riy;
+          rjx_[k]          = rix - dx;
+          rjy_[k]          = riy - dy;
+          dvx_[k]          = a.vx[j] - a.vx[i];
+          dvy_[k]          = a.vy[j] - a.vy[i];
+          wi_[k]           = a.omega[i];
+          wj_[k]           = a.omega[j];
+          mass_[k]         = 1.0 / (a.inv_mass[i] + a.inv_mass[j]);
+          a.point[p].x     = a.x[i] + rix;
+          a.point[p].y     = a.y[i] + riy;
+          // Kept: apart (the warm normal stays); separated (the unit normal);
+          // tracked (the turned normal); slow (untouched here).
+          a.normal[p].x = tracked ? tn.normal_x : separated ? nx0 : warm_x;
+          a.normal[p].y = tracked ? tn.normal_y : separated ? ny0 : warm_y;
+          largest = std::max(largest, on ? tn.overlap / smaller_minor : 0.0);
+        }
+        // 2. The laws over the block's arrays; a slow pair's history stays.
+#pragma omp simd
+      for (std::size_t k = 0; k < m; ++k)
+        {
+          const std::size_t  p            = first_shape + begin + k;
+          double             displacement = a.displacement[p];
+          const PairResponse r = pair_response<Normal, Damping, Tangential>(
+            on_[k] != 0.0,
+            overlap_[k],
+            ra_[k],
+            rb_[k],
+            nx_[k],
+            ny_[k],
+            rix_[k],
+            riy_[k],
+            rjx_[k],
+            rjy_[k],
+            dvx_[k],
+            dvy_[k],
+            wi_[k],
+            wj_[k],
+            mass_[k],
+            a.template properties<one_material>(a.pi[p], a.pj[p]),
+            dt_spring,
+            displacement);
+          a.fx[p]       = r.fx;
+          a.fy[p]       = r.fy;
+          a.torque_i[p] = r.torque_i;
+          a.torque_j[p] = r.torque_j;
+          a.displacement[p] =
+            fast_[k] != 0.0 ? displacement : a.displacement[p];
+        }
+      // 3. The flags: a byte store in loop 1 or 2 would make GCC vectorise
+      // that loop 32 pairs wide.
+      for (std::size_t k = 0; k < m; ++k)
+        {
+          a.touching[first_shape + begin + k] = on_[k] != 0.0 ? 1 : 0;
+          slow[begin + k]                     = fast_[k] != 0.0 ? 0 : 1;
+        }
+      return largest;
     };
-    return simd_max_over(n_shape, n_shape > parallel_threshold, pair);
+    return max_over(n_blocks, n_shape > parallel_threshold, block);
   }
 
 

@@ -151,6 +151,9 @@ namespace dem
     /// Disk pairs per block of the disk pair kernel (disk_pair_loop): its
     /// per-block arrays, 13 doubles a pair, stay in the L1 cache.
     inline constexpr std::size_t disk_block = 128;
+    /// Pairs per block of the tracked pair kernel (tracked_pair_loop): its
+    /// per-block arrays, 16 doubles a pair, stay in the L1 cache.
+    inline constexpr std::size_t tracked_block = 128;
     /// Particle–wall candidates (heavier than a particle's update) that
     /// make the wall contact loop worth threads.
     inline constexpr std::size_t wall_parallel_threshold = 1024;
