@@ -5,6 +5,7 @@ invocation, and prints particle-steps per second of both and their ratio.
 
   tests/bench/compare_lammps.py [--build build] [--n 1000,10000,100000]
                                 [--threads 1,2] [--steps 2000] [--repeat 5]
+                                [--packings DIR]
 
 The first line names the instruction set (x86-64 level) and flags demfem was
 built with and the CPU's vector extensions. An AVX2 build on any x86-64 CPU
@@ -15,7 +16,10 @@ bench_dem settles the packing once per N (40000 steps on all threads) and
 writes it as a LAMMPS data file; every timed run of either code then starts
 from exactly that state (positions, radii, velocities, no contact history)
 with the same N, radii, density, friction, time step, gravity, walls,
-neighbour skin and step count.
+neighbour skin and step count. With --packings DIR the packings are kept in
+DIR (packing_N.data and its .vars) and a packing already there is used
+instead of settling it again: every build gives the same bits, so one
+packing serves the invocations of every build.
 Both codes time only the stepping loop (LAMMPS: "Loop time"). The stiffness of
 the LAMMPS laws is matched to the tangent stiffness of the `paper` law at the
 typical overlap of the packing (see stiffness() below). Threads: demfem uses
@@ -136,6 +140,9 @@ def main():
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--demfem-only", default="1000000",
                         help="sizes run in demfem only (comma-separated, '' for none)")
+    parser.add_argument("--packings", default="",
+                        help="folder that keeps the settled packings between invocations "
+                             "(one already there is used as it is)")
     args = parser.parse_args()
     if shutil.which("lmp") is None:
         sys.exit("compare_lammps.py: error: LAMMPS (lmp) not found; run cases/install-dependencies --bench")
@@ -146,7 +153,16 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes + extra:
             data = os.path.join(tmp, f"packing_{n}.data")
-            settle_packing(args.build, n, data)
+            if args.packings:
+                kept = os.path.join(args.packings, f"packing_{n}.data")
+                if not (os.path.exists(kept) and os.path.exists(kept + ".vars")):
+                    os.makedirs(args.packings, exist_ok=True)
+                    settle_packing(args.build, n, kept)
+                # The runs write their inputs and logs beside the data file.
+                shutil.copy(kept, data)
+                shutil.copy(kept + ".vars", data + ".vars")
+            else:
+                settle_packing(args.build, n, data)
             for threads in [int(t) for t in args.threads.split(",")]:
                 ours, hooke, hertz, ratio_hooke, ratio_hertz, z = [], [], [], [], [], 0
                 for k in range(args.repeat):
