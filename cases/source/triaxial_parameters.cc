@@ -720,28 +720,28 @@ namespace cases
     p.parameters_text = parameters_as_text(prm);
     if (sp.specimens > 1)
       {
-        // Each specimen's own file: a single-specimen run with its seed.
-        prm.enter_subsection("specimen");
-        prm.set("specimens", "1");
+        // Each specimen's own file: a single-specimen run with its seed,
+        // and none of the snapshots per cycle beyond the snapshot specimens.
+        const auto set_entry = [&prm](const std::string &section,
+                                      const std::string &entry,
+                                      const long int     value) {
+          prm.enter_subsection(section);
+          prm.set(entry, value);
+          prm.leave_subsection();
+        };
+        set_entry("specimen", "specimens", 1);
         for (unsigned int s = 0; s < sp.specimens; ++s)
           {
-            prm.set("seed", static_cast<long int>(sp.seed + s));
-            // Beyond the snapshot specimens: none per cycle, as its file says.
-            prm.leave_subsection();
-            prm.enter_subsection("output");
-            prm.set("snapshots per cycle",
-                    static_cast<long int>(
-                      s < p.snapshot_specimens ? p.snapshots_per_cycle : 0));
-            prm.leave_subsection();
-            prm.enter_subsection("specimen");
+            set_entry("specimen", "seed", sp.seed + s);
+            set_entry("output",
+                      "snapshots per cycle",
+                      s < p.snapshot_specimens ? p.snapshots_per_cycle : 0);
             p.specimen_parameters_text.push_back(parameters_as_text(prm));
           }
-        prm.set("seed", static_cast<long int>(sp.seed));
+        set_entry("specimen", "seed", sp.seed);
+        set_entry("output", "snapshots per cycle", p.snapshots_per_cycle);
+        prm.enter_subsection("specimen");
         prm.set("specimens", specimens_text);
-        prm.leave_subsection();
-        prm.enter_subsection("output");
-        prm.set("snapshots per cycle",
-                static_cast<long int>(p.snapshots_per_cycle));
         prm.leave_subsection();
       }
     return p;
