@@ -38,3 +38,17 @@ run_sweep() {
     { tail -20 "$out.log"; echo "study: demfem sweep $prm failed (log $out.log)" >&2; exit 1; }
   echo "study: $out in $(( $(date +%s) - start )) s"
 }
+
+# run_compare DEMFEM FILE OUT: one `demfem compare`, on DEMFEM_RANKS MPI
+# ranks (default 2; 1 runs without mpirun), its log in OUT.log; stops the
+# study with the log if it fails.
+run_compare() {
+  local demfem=$1 prm=$2 out=$3 ranks=${DEMFEM_RANKS:-2}
+  local start=$(date +%s) launch=("$demfem")
+  if [[ $ranks -gt 1 ]] && command -v mpirun > /dev/null; then
+    launch=(mpirun --allow-run-as-root --oversubscribe --bind-to none -np "$ranks" "$demfem")
+  fi
+  DEMFEM_NO_PLOTS=1 "${launch[@]}" compare "$prm" --output "$out" > "$out.log" 2>&1 ||
+    { tail -20 "$out.log"; echo "study: demfem compare $prm failed (log $out.log)" >&2; exit 1; }
+  echo "study: $out in $(( $(date +%s) - start )) s"
+}

@@ -4,6 +4,7 @@ sweeps' backbone_ensemble.csv and run.json files.
 
   summarize_study.py rate OUT DIR:FREQUENCY ...
   summarize_study.py size OUT DIR:WxH ...
+  summarize_study.py mesh OUT DIR:ELEMENT_LENGTH ...   (DIR: a compare's output)
 """
 import csv
 import glob
@@ -67,26 +68,30 @@ def write(path, header, rows):
     print(f"wrote {path}")
 
 
-def rate(out, items):
-    """Per frequency and amplitude the ensemble's means and intervals, the
-    largest inertial number, and the paired relative difference to the first
-    frequency (the same seeds give the same consolidated specimens)."""
+def paired_study(out, items, key, table, unit, directory_of, extra=None):
+    """Per setting (items DIR:VALUE) and amplitude the ensemble's means and
+    intervals, the largest inertial number, and the paired relative
+    difference to the first setting (the same seeds give the same
+    consolidated specimens). directory_of(DIR) is the ensemble's folder;
+    extra(DIR), if given, one more column (name, value) per setting."""
     paired = ("stress_amplitude", "damping_ratio")
-    header = ["frequency", "amplitude", "n_specimens"]
+    header = [key, "amplitude", "n_specimens"]
     for q in ("stress_amplitude", "secant_modulus", "damping_ratio"):
         header += [f"{q}_mean", f"{q}_ci_low", f"{q}_ci_high"]
     header += ["inertial_number_max"]
     for q in paired:
         header += [f"{q}_paired_difference_mean", f"{q}_paired_difference_ci_low",
                    f"{q}_paired_difference_ci_high"]
+    if extra:
+        header.append(extra(items[0].split(":")[0])[0])
     rows = []
-    reference = specimen_backbones(os.path.join(out, items[0].split(":")[0]))
+    reference = specimen_backbones(directory_of(items[0].split(":")[0]))
     for item in items:
-        directory, frequency = item.split(":")
-        path = os.path.join(out, directory)
+        directory, value = item.split(":")
+        path = directory_of(directory)
         specimens = specimen_backbones(path)
         for k, row in enumerate(ensemble(path), 1):
-            values = [frequency, row["amplitude"], row["n_specimens"]]
+            values = [value, row["amplitude"], row["n_specimens"]]
             for q in ("stress_amplitude", "secant_modulus", "damping_ratio"):
                 values += [row[f"{q}_mean"], row[f"{q}_ci_low"], row[f"{q}_ci_high"]]
             inertial = [r.get("inertial_number", math.nan) for r in runs(path, k)]
@@ -98,20 +103,52 @@ def rate(out, items):
                 d = [float(s[k - 1][q]) / float(r[k - 1][q]) - 1
                      for s, r in zip(specimens, reference)]
                 values += [repr(v) for v in mean_interval(d)]
+            if extra:
+                values.append(extra(directory)[1])
             rows.append(values)
-    write(os.path.join(out, "rate_study.csv"), header, rows)
-    print(f"{'f (Hz)':>7} {'s0 (m)':>8} {'K':>3} {'sigma_a (kPa), 95 % CI':>28}"
-          f" {'D (%), 95 % CI':>22} {'I max':>9}   paired to {items[0].split(':')[1]} Hz:"
+    write(os.path.join(out, table), header, rows)
+    print(f"{key:>14} {'s0 (m)':>8} {'K':>3} {'sigma_a (kPa), 95 % CI':>28}"
+          f" {'D (%), 95 % CI':>22} {'I max':>9}   paired to {items[0].split(':')[1]}{unit}:"
           f" d sigma_a (%), d D (%)")
     for r in rows:
-        line = (f"{r[0]:>7} {float(r[1]):8.2g} {r[2]:>3} "
+        line = (f"{r[0]:>14} {float(r[1]):8.2g} {r[2]:>3} "
                 f"{float(r[3])/1e3:8.2f} [{float(r[4])/1e3:7.2f}, {float(r[5])/1e3:7.2f}] "
                 f"{100*float(r[9]):6.2f} [{100*float(r[10]):6.2f}, {100*float(r[11]):6.2f}] "
                 f"{float(r[12]):9.2e}")
         if r[13]:
             line += (f"   {100*float(r[13]):+6.2f} [{100*float(r[14]):+6.2f}, {100*float(r[15]):+6.2f}]"
                      f" {100*float(r[16]):+6.2f} [{100*float(r[17]):+6.2f}, {100*float(r[18]):+6.2f}]")
+        if extra:
+            line += f"   {header[-1]} {float(r[-1]):.3f}"
         print(line)
+    return rows
+
+
+def rate(out, items):
+    """The rate study: the rigid ensemble sweeps OUT/DIR at each frequency."""
+    paired_study(out, items, "frequency", "rate_study.csv", " Hz",
+                 lambda d: os.path.join(out, d))
+
+
+def cost_ratio(compare):
+    """The elastic runs' cyclic phases over the rigid ones' (run.json
+    wall_seconds, summed over specimens and amplitudes) of one compare."""
+    seconds = {}
+    for boundary in ("rigid", "elastic"):
+        pattern = os.path.join(compare, boundary, "specimen_*", "amplitude_*", "run.json")
+        seconds[boundary] = sum(json.load(open(p))["wall_seconds"]
+                                for p in glob.glob(pattern))
+    return seconds["elastic"] / seconds["rigid"] if seconds["rigid"] > 0 else math.nan
+
+
+def mesh(out, items):
+    """The mesh study: the elastic ensembles of the compares OUT/DIR, one
+    per element length, paired to the first, and each compare's elastic
+    over rigid cost."""
+    paired_study(out, items, "element_length", "mesh_study.csv", " m",
+                 lambda d: os.path.join(out, d, "elastic"),
+                 lambda d: ("elastic_over_rigid_seconds",
+                            repr(cost_ratio(os.path.join(out, d)))))
 
 
 def size(out, items):
@@ -153,6 +190,6 @@ def size(out, items):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 4 or sys.argv[1] not in ("rate", "size"):
+    if len(sys.argv) < 4 or sys.argv[1] not in ("rate", "size", "mesh"):
         sys.exit(__doc__)
-    {"rate": rate, "size": size}[sys.argv[1]](sys.argv[2], sys.argv[3:])
+    {"rate": rate, "size": size, "mesh": mesh}[sys.argv[1]](sys.argv[2], sys.argv[3:])

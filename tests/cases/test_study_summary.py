@@ -3,7 +3,9 @@
 synthetic ensemble sweeps: the rate table carries the ensemble's means and
 intervals and the largest inertial number of the specimens; the size table
 the coefficients of variation, and the fitted exponent of cv ~ N^b is -1/2
-for a spread made to fall as N^-1/2."""
+for a spread made to fall as N^-1/2; the mesh table the elastic ensembles
+paired to the first element length and each compare's elastic over rigid
+cost."""
 import csv
 import json
 import math
@@ -17,9 +19,10 @@ script = os.path.join(root, "cases", "studies", "summarize_study.py")
 quantities = ["stress_amplitude", "secant_modulus", "damping_ratio", "shear_modulus"]
 
 
-def sweep(directory, amplitudes, particles, inertial, sd_scale, stress=None):
+def sweep(directory, amplitudes, particles, inertial, sd_scale, stress=None, seconds=0.0):
     """An ensemble sweep's files; `stress[s][k]`, if given, the stress
-    amplitude of specimen s at amplitude k in specimen_NN/backbone.csv."""
+    amplitude of specimen s at amplitude k in specimen_NN/backbone.csv;
+    every run's run.json wall_seconds `seconds`."""
     os.makedirs(directory)
     header = ["amplitude"]
     for q in quantities:
@@ -39,7 +42,8 @@ def sweep(directory, amplitudes, particles, inertial, sd_scale, stress=None):
         for k in range(len(amplitudes)):
             d = os.path.join(directory, f"specimen_{s:02d}", f"amplitude_{k + 1:02d}")
             os.makedirs(d)
-            json.dump({"particles": particles, "inertial_number": inertial * s * (k + 1)},
+            json.dump({"particles": particles, "inertial_number": inertial * s * (k + 1),
+                       "wall_seconds": seconds},
                       open(os.path.join(d, "run.json"), "w"))
         if stress:
             with open(os.path.join(directory, f"specimen_{s:02d}", "backbone.csv"), "w") as f:
@@ -101,7 +105,33 @@ with tempfile.TemporaryDirectory() as out:
     fit = open(os.path.join(out, "size_fit.txt")).read()
     check(fit.count("cv ~ N^-0.50") == 4, f"size fit: {fit}")
 
+with tempfile.TemporaryDirectory() as out:
+    # Two compares, the same rigid runs; the second mesh's elastic stress
+    # amplitudes paired to the first: -10 % and +10 % at the first
+    # amplitude (mean 0), the same at the second; cost 3 s and 1.5 s a run
+    # against the rigid 1 s.
+    for name, stress, seconds in (("mesh-r", [[100, 200], [300, 400]], 3.0),
+                                  ("mesh-2r", [[90, 200], [330, 400]], 1.5)):
+        sweep(os.path.join(out, name, "rigid"), [5e-5, 2e-4], 400, 1e-5, 0.1,
+              [[50, 100], [150, 200]], 1.0)
+        sweep(os.path.join(out, name, "elastic"), [5e-5, 2e-4], 400, 1e-5, 0.1,
+              stress, seconds)
+    subprocess.run([sys.executable, script, "mesh", out, "mesh-r:0.001", "mesh-2r:0.002"],
+                   check=True, capture_output=True)
+    r = rows(os.path.join(out, "mesh_study.csv"))
+    check(len(r) == 4, f"mesh: {len(r)} rows, expected 4")
+    check(r[2]["element_length"] == "0.002", f"mesh row 3: {r[2]}")
+    check(r[0]["stress_amplitude_paired_difference_mean"] == "", f"mesh reference: {r[0]}")
+    check(abs(float(r[2]["stress_amplitude_paired_difference_mean"])) < 1e-15,
+          f"mesh paired mean: {r[2]}")
+    half = 12.7062 * math.sqrt(0.02) / math.sqrt(2)
+    check(math.isclose(float(r[2]["stress_amplitude_paired_difference_ci_high"]), half,
+                       rel_tol=1e-12), f"mesh paired interval: {r[2]}")
+    check(float(r[3]["stress_amplitude_paired_difference_mean"]) == 0.0, f"mesh row 4: {r[3]}")
+    check(float(r[0]["elastic_over_rigid_seconds"]) == 3.0 and
+          float(r[3]["elastic_over_rigid_seconds"]) == 1.5, f"mesh cost: {r[0]}, {r[3]}")
+
 if failures:
     print("\n".join(failures))
     sys.exit(1)
-print("study summaries: rate and size tables and the N^-1/2 exponent as constructed")
+print("study summaries: rate, size and mesh tables, the N^-1/2 exponent and the cost ratios as constructed")
