@@ -12,7 +12,7 @@
 # for independent sub-volumes).
 #   cases/studies/size_study.sh [DEMFEM] [SPECIMENS] [OUT] [SIZES]
 # SIZES: comma-separated width x height in grain diameters, default
-# 20x40,40x80,80x160 (406, 1711 and 6962 grains with the case's seeds).
+# 20x40,40x80,80x160 (406, 1711 and 6962 grains for seed 1).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
