@@ -20,8 +20,7 @@ demfem=${1:-$root/build/cases/demfem}
 specimens=${2:-8}
 out=${3:-$root/results/mesh-study}
 lengths=${4:-0.001,0.002,0.004}
-[[ $specimens =~ ^[0-9]+$ && $specimens -ge 2 ]] ||
-  { echo "mesh_study.sh: SPECIMENS = $specimens; the paired intervals need an integer of at least 2" >&2; exit 2; }
+require_specimens mesh_study.sh "$specimens"
 mkdir -p "$out"
 labels=()
 for length in ${lengths//,/ }; do

@@ -15,8 +15,7 @@ demfem=${1:-$root/build/cases/demfem}
 specimens=${2:-4}
 out=${3:-$root/results/rate-study}
 amplitudes=${4:-5e-5, 2e-4}
-[[ $specimens =~ ^[0-9]+$ && $specimens -ge 2 ]] ||
-  { echo "rate_study.sh: SPECIMENS = $specimens; the intervals over specimens need an integer of at least 2" >&2; exit 2; }
+require_specimens rate_study.sh "$specimens"
 mkdir -p "$out"
 for f in 10 30 100; do
   prm="$out/rate-$f.prm"

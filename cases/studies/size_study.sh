@@ -21,8 +21,7 @@ demfem=${1:-$root/build/cases/demfem}
 specimens=${2:-4}
 out=${3:-$root/results/size-study}
 sizes=${4:-20x40,40x80,80x160}
-[[ $specimens =~ ^[0-9]+$ && $specimens -ge 2 ]] ||
-  { echo "size_study.sh: SPECIMENS = $specimens; the intervals over specimens need an integer of at least 2" >&2; exit 2; }
+require_specimens size_study.sh "$specimens"
 mkdir -p "$out"
 labels=()
 for size in ${sizes//,/ }; do

@@ -29,6 +29,13 @@ open(path, "w").write("\n".join(lines))
 PY
 }
 
+# require_specimens SCRIPT K: stops the study before anything runs unless
+# K is an integer of at least 2 (the intervals over specimens need two).
+require_specimens() {
+  [[ $2 =~ ^[0-9]+$ && $2 -ge 2 ]] ||
+    { echo "$1: SPECIMENS = $2; the intervals over specimens need an integer of at least 2" >&2; exit 2; }
+}
+
 # run_sweep DEMFEM FILE OUT: one `demfem sweep`, its log in OUT.log; stops
 # the study with the log if it fails.
 run_sweep() {
