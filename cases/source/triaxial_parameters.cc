@@ -196,7 +196,10 @@ namespace cases
                         "auto",
                         Patterns::Anything(),
                         "DEM steps per FE step m (>= 1) in the cyclic phase, "
-                        "or auto (4).");
+                        "or auto (4). The shipped coupled cases set 8, which "
+                        "agrees with m = 1 over 16 random specimens; 10 and "
+                        "more stop on the lattice (cases/README.md, "
+                        "Sub-stepping).");
       prm.declare_entry("consolidation sub steps",
                         "1",
                         Patterns::Anything(),

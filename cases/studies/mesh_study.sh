@@ -8,10 +8,12 @@
 # amplitude, secant modulus and damping ratio, their paired relative
 # differences to the first element length with 95 % CIs, and the compare's
 # elastic over rigid cost (run.json wall_seconds of the cyclic phases).
-#   cases/studies/mesh_study.sh [DEMFEM] [SPECIMENS] [OUT] [LENGTHS]
+#   cases/studies/mesh_study.sh [DEMFEM] [SPECIMENS] [OUT] [LENGTHS] [SUB_STEPS]
 # LENGTHS: comma-separated element lengths in m, the reference first;
-# default 0.001,0.002,0.004 (r, 2r, 4r of the case's grains). DEMFEM_RANKS
-# sets the MPI ranks of each compare (default 2).
+# default 0.001,0.002,0.004 (r, 2r, 4r of the case's grains). SUB_STEPS:
+# the `sub steps` of the cycles in every compare (default: the case's, 8;
+# the study in cases/README.md ran with auto, m = 4). DEMFEM_RANKS sets the
+# MPI ranks of each compare (default 2).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -20,6 +22,7 @@ demfem=${1:-$root/build/cases/demfem}
 specimens=${2:-8}
 out=${3:-$root/results/mesh-study}
 lengths=${4:-0.001,0.002,0.004}
+sub_steps=${5:-}
 require_specimens mesh_study.sh "$specimens"
 mkdir -p "$out"
 labels=()
@@ -28,6 +31,7 @@ for length in ${lengths//,/ }; do
   cp "$root/cases/coupled-backbone.prm" "$prm"
   set_entry "$prm" "elastic frame" "element length" "$length"
   set_entry "$prm" specimen specimens "$specimens"
+  [[ -z "$sub_steps" ]] || set_entry "$prm" "elastic frame" "sub steps" "$sub_steps"
   set_entry "$prm" output "snapshot specimens" 0
   run_compare "$demfem" "$prm" "$out/mesh-$length"
   labels+=("mesh-$length:$length")

@@ -322,23 +322,24 @@ TEST(CoupledTriaxial, ConsolidatesAgainstTheFrameWithItsOwnSubSteps)
 }
 
 
-// FE sub-stepping: m = 1 and the default m (auto, 4) give
-// loops whose stress amplitudes differ by less than 2 %. Both consolidate
-// against the frame with m = 1 (the default `consolidation sub steps`), so
-// only the cycles' m differs; a regular lattice specimen, whose loops are
-// not chaotic (a random one's are, above). The face
-// elements are 0.7 r long: with elements of r every side grain of the
-// lattice sits level with a support point, where its contact is shared by
-// the two segments there and jumps between them as the membrane vibrates by
-// nanometres; the m = 4 scheme turns that into a 5 % noise in the membrane
-// force (measured: 82.9 against 87.5 kPa). Measured here: 0.006 %. (m = 8
-// in the cycles stops here at t = 0.022 s, a grain 0.103 radii into the
-// right membrane: tests/bench/README.md, "Why 1.3 is out of reach".)
+// FE sub-stepping: m = 1, the entry's default m (auto, 4) and the shipped
+// cases' m = 8 give loops whose stress amplitudes differ by less than 2 %.
+// All consolidate against the frame with m = 1 (the default `consolidation
+// sub steps`), so only the cycles' m differs; a regular lattice specimen,
+// whose loops are not chaotic (a random one's are, above; over 16 random
+// specimens m = 8 agrees with m = 1 within the spread: cases/README.md,
+// "Sub-stepping"). The face elements are 0.7 r long: with elements of r
+// every side grain of the lattice sits level with a support point, where
+// its contact is shared by the two segments there and jumps between them
+// as the membrane vibrates by nanometres; the m = 4 scheme turns that into
+// a 5 % noise in the membrane force (measured: 82.9 against 87.5 kPa).
+// Measured here: +0.006 % (m = 4) and +0.10 % (m = 8). m = 10, 12 and 16
+// in the cycles stop here, a grain 0.10 radii into the right membrane.
 TEST(CoupledTriaxial, SubSteppingChangesTheStressAmplitudeByLessThanTwoPercent)
 {
-  double      amplitude[2] = {0, 0};
-  const char *m[2]         = {"1", "auto"};
-  for (unsigned k = 0; k < 2; ++k)
+  double      amplitude[3] = {0, 0, 0};
+  const char *m[3]         = {"1", "auto", "8"};
+  for (unsigned k = 0; k < 3; ++k)
     {
       const cases::CyclicResult r =
         Case(coupled_case(lattice_specimen, 2, m[k], "0.0007")).run_cyclic();
@@ -348,6 +349,7 @@ TEST(CoupledTriaxial, SubSteppingChangesTheStressAmplitudeByLessThanTwoPercent)
     }
   EXPECT_GT(amplitude[0], 1e3);
   EXPECT_NEAR(amplitude[1] / amplitude[0], 1.0, 0.02);
+  EXPECT_NEAR(amplitude[2] / amplitude[0], 1.0, 0.02);
 }
 
 
