@@ -131,6 +131,13 @@ namespace cases
 
 
   double
+  ElasticBoundary::step_work(const dem::System &) const
+  {
+    return coupler->last_step_work();
+  }
+
+
+  double
   ElasticBoundary::stored_energy() const
   {
     return coupler->stored_energy();

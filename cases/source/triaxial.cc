@@ -262,8 +262,7 @@ namespace cases
     state.boundary->before_step(state.system, targets);
     state.system.step();
     state.boundary->after_step(state.system);
-    state.input_work +=
-      state.boundary->power(state.system) * state.system.time_step();
+    state.input_work += state.boundary->step_work(state.system);
   }
 
 

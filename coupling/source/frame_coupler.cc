@@ -314,7 +314,8 @@ namespace coupling
         std::swap(d.vertex_forces[f], g);
       }
     d.boundary_work += work;
-    d.sub_step = (d.sub_step + 1) % d.parameters.sub_steps;
+    d.last_step_work = work;
+    d.sub_step       = (d.sub_step + 1) % d.parameters.sub_steps;
     d.timings.load_accumulation += seconds(start, Clock::now());
   }
 
@@ -488,6 +489,14 @@ namespace coupling
   FrameCoupler::boundary_work() const
   {
     return impl->boundary_work;
+  }
+
+
+
+  double
+  FrameCoupler::last_step_work() const
+  {
+    return impl->last_step_work;
   }
 
 

@@ -111,10 +111,12 @@ namespace coupling
     std::vector<dem::Vec2> filtered_velocity;
     unsigned int           sub_step = 0;
     /// m from the next window on (set_sub_steps(); 0: no change).
-    unsigned int          next_sub_steps = 0;
-    unsigned long         n_windows      = 0;
-    double                dem_time_step  = 0;
-    double                boundary_work  = 0;
+    unsigned int  next_sub_steps = 0;
+    unsigned long n_windows      = 0;
+    double        dem_time_step  = 0;
+    double        boundary_work  = 0;
+    /// The last after_dem_step()'s share of it (set before it is read).
+    double                last_step_work = 0;
     std::array<double, 4> face_work{};
     CouplingTimings       timings;
   };

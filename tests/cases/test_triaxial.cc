@@ -241,7 +241,7 @@ TEST(Triaxial, UnknownEntryNamesTheClosestDeclared)
   const Case        entry("# a comment\nsubsection consolidation\n"
                           "  set confining presure = 1e5\nend\n");
   const std::string message = entry.error();
-  for (const std::string fragment :
+  for (const std::string &fragment :
        {std::string("case.prm:3"),
         std::string("'confining presure'"),
         std::string("subsection 'consolidation'"),
@@ -386,7 +386,7 @@ end
     {
       message = e.what();
     }
-  for (const std::string fragment :
+  for (const std::string &fragment :
        {std::string("did not converge within the time limit"),
         std::string("the specimen never formed"),
         std::string("touch no grain"),

@@ -200,12 +200,20 @@ TEST(CoupledTriaxial, TakeOverKeepsTheTangentialSprings)
 
 // dissipated_work is the boundary's work on the grains less the change of
 // the grains' energy (doc/design.md §2.6 item 4): with e = 1, μ = 0 and no
-// damping it stays at 0 within the coupled energy drift, while the frame
-// takes up the cell pressure's pre-stress (work the grains never received;
-// the former definition subtracted it).
+// damping it stays near 0, while the frame takes up the cell pressure's
+// pre-stress (work the grains never received; the former definition
+// subtracted it). The faces' work is summed by the trapezoidal rule of the
+// coupler (FrameCoupler::last_step_work); the end-of-step rule, power() ×
+// Δt, drifted by 36 % of the work exchanged with the default grains.
+// Two grain stiffnesses: quartz (E = 70 GPa) and the default scaled grains
+// (E = 100 and 200 MPa), whose 2·10⁴ steps of 1.24 µs cover 25 ms of a
+// grain gas bouncing against the light membrane, about 19 times the quartz
+// run's time (the time step goes as 1/√E).
 TEST(CoupledTriaxial, NoDissipationWithoutLosses)
 {
-  std::string prm = random_specimen + R"(
+  for (const bool quartz : {true, false})
+    {
+      std::string prm = random_specimen + R"(
 subsection boundary
   set boundary = elastic
 end
@@ -217,40 +225,45 @@ subsection material 4
   set young modulus = 1e8
 end
 )";
-  // Quartz-stiff grains (E = 70 GPa, the test's reference; with the
-  // default scaled grains, E = 100 and 200 MPa, the largest |dissipated
-  // work| is 36 % of the work exchanged: an open point of the coupled
-  // energy balance for soft grains, doc/verification.md §10).
-  for (unsigned int k = 0; k < 5; ++k)
-    prm += "subsection material " + std::to_string(k) +
-           "\n  set restitution = 1\n  set friction = 0\n" +
-           (k < 2 ? "  set young modulus = 7e10\n" : "") + "end\n";
-  const Case                      c(prm);
-  const cases::TriaxialParameters p     = c.parameters();
-  cases::SpecimenState            state = cases::build_specimen(p);
-  cases::take_over_consolidated_specimen(state, p);
-  ASSERT_EQ(state.boundary->name(), "elastic");
-  state.system.set_velocity_damping(0.);
-  cases::LoadTargets targets;
-  targets.phase    = cases::Phase::consolidate;
-  targets.pressure = 1e4;
-  double scale = 0, largest = 0, frame = 0;
-  for (unsigned int k = 1; k <= 20000; ++k)
-    {
-      cases::advance(state, targets);
-      if (k % 100 != 0)
-        continue;
-      const cases::HistoryRow r =
-        cases::measure(state, cases::Phase::consolidate);
-      scale   = std::max(scale, std::abs(state.input_work) + r.kinetic_energy);
-      largest = std::max(largest, std::abs(r.dissipated_work));
-      frame   = std::max(frame, r.boundary_energy);
+      for (unsigned int k = 0; k < 5; ++k)
+        prm += "subsection material " + std::to_string(k) +
+               "\n  set restitution = 1\n  set friction = 0\n" +
+               (k < 2 && quartz ? "  set young modulus = 7e10\n" : "") +
+               "end\n";
+      const Case                      c(prm);
+      const cases::TriaxialParameters p     = c.parameters();
+      cases::SpecimenState            state = cases::build_specimen(p);
+      cases::take_over_consolidated_specimen(state, p);
+      ASSERT_EQ(state.boundary->name(), "elastic");
+      state.system.set_velocity_damping(0.);
+      cases::LoadTargets targets;
+      targets.phase    = cases::Phase::consolidate;
+      targets.pressure = 1e4;
+      double scale = 0, largest = 0, frame = 0;
+      for (unsigned int k = 1; k <= 20000; ++k)
+        {
+          cases::advance(state, targets);
+          if (k % 100 != 0)
+            continue;
+          const cases::HistoryRow r =
+            cases::measure(state, cases::Phase::consolidate);
+          scale =
+            std::max(scale, std::abs(state.input_work) + r.kinetic_energy);
+          largest = std::max(largest, std::abs(r.dissipated_work));
+          frame   = std::max(frame, r.boundary_energy);
+        }
+      ASSERT_GT(scale, 0.);
+      // Quartz: measured 0.045 % (0.31 % with the end-of-step rule). The
+      // scaled grains: measured 2.8 %, the staggered exchange's energy
+      // error over the longer run (the coupled gas of
+      // CoupledDynamics.EnergyConservedByTheExplicitScheme drifts by
+      // 1.1 % over 10⁵ steps).
+      EXPECT_LT(largest, (quartz ? 1e-2 : 5e-2) * scale);
+      std::cout << (quartz ? "quartz" : "scaled") << " grains, no losses: "
+                << "largest |dissipated work| " << largest << " J/m of "
+                << scale << " J/m exchanged (frame energy " << frame
+                << " J/m, which the former definition subtracted)" << std::endl;
     }
-  ASSERT_GT(scale, 0.);
-  EXPECT_LT(largest, 1e-2 * scale);
-  std::cout << "no losses: largest |dissipated work| " << largest << " J/m of "
-            << scale << " J/m exchanged (frame energy " << frame
-            << " J/m, which the former definition subtracted)" << std::endl;
 }
 
 

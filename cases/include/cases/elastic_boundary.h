@@ -59,6 +59,11 @@ namespace cases
     double
     power(const dem::System &system) const override;
 
+    /// The faces' work of the step by the trapezoidal rule in time, as the
+    /// coupler sums it (coupling::FrameCoupler::last_step_work()).
+    double
+    step_work(const dem::System &system) const override;
+
     double
     stored_energy() const override;
 

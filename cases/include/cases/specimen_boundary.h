@@ -115,6 +115,15 @@ namespace cases
     virtual double
     power(const dem::System &system) const = 0;
 
+    /// Work of the boundary on the grains over the step just done, in J/m
+    /// (doc/design.md §2.6 item 4): power() times the time step, the
+    /// end-of-step rule, unless a boundary integrates it better.
+    virtual double
+    step_work(const dem::System &system) const
+    {
+      return power(system) * system.time_step();
+    }
+
     /// Elastic energy stored in the boundary (0 for rigid walls), J/m.
     virtual double
     stored_energy() const

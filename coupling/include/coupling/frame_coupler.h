@@ -346,6 +346,13 @@ namespace coupling
     double
     boundary_work() const;
 
+    /// The faces' work on the grains in the last DEM step (J/m), the
+    /// trapezoidal −½ (F_old + F_new)·v Δt of boundary_work(). With the
+    /// face velocities changing from window to window, the end-of-step
+    /// rule of power() × Δt does not telescope and drifts.
+    double
+    last_step_work() const;
+
     /// The same for one face.
     double
     boundary_work(fem::FrameFace face) const;
