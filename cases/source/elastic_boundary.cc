@@ -137,6 +137,21 @@ namespace cases
   }
 
 
+  std::string
+  ElasticBoundary::instability_advice() const
+  {
+    const unsigned int m = coupler->sub_steps();
+    if (m <= 1)
+      return {};
+    return " The elastic frame exchanges forces with the grains every m = " +
+           std::to_string(m) +
+           " DEM steps here ('elastic frame/sub steps' in the cycles, "
+           "'consolidation sub steps' before): a smaller m (4, or 1) "
+           "steadies a grain against a soft membrane (cases/README.md, "
+           "\"Sub-stepping\").";
+  }
+
+
   double
   ElasticBoundary::stored_energy() const
   {

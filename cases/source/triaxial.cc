@@ -260,7 +260,17 @@ namespace cases
   advance(SpecimenState &state, const LoadTargets &targets)
   {
     state.boundary->before_step(state.system, targets);
-    state.system.step();
+    try
+      {
+        state.system.step();
+      }
+    catch (const dem::Error &e)
+      {
+        const std::string advice = state.boundary->instability_advice();
+        if (advice.empty())
+          throw;
+        throw dem::Error(e.what() + advice);
+      }
     state.boundary->after_step(state.system);
     state.input_work += state.boundary->step_work(state.system);
   }

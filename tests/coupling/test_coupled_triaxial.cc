@@ -9,6 +9,7 @@
 #include <cases/triaxial.h>
 #include <cases/triaxial_parameters.h>
 #include <coupling/frame_coupler.h>
+#include <dem/exceptions.h>
 
 #include <gtest/gtest.h>
 
@@ -363,6 +364,33 @@ TEST(CoupledTriaxial, SubSteppingChangesTheStressAmplitudeByLessThanTwoPercent)
   EXPECT_GT(amplitude[0], 1e3);
   EXPECT_NEAR(amplitude[1] / amplitude[0], 1.0, 0.02);
   EXPECT_NEAR(amplitude[2] / amplitude[0], 1.0, 0.02);
+}
+
+
+// A window too long for the lattice of the test above (m = 16 in the
+// cycles stops with a grain 0.10 radii into the right membrane): the
+// stability guard's message keeps its advice and names the sub-steps
+// entries, since a smaller m is what steadies it.
+TEST(CoupledTriaxial, UnstableWindowNamesTheSubSteps)
+{
+  std::string message;
+  try
+    {
+      Case(coupled_case(lattice_specimen, 2, "16", "0.0007")).run_cyclic();
+    }
+  catch (const dem::Error &e)
+    {
+      message = e.what();
+    }
+  std::cout << message << std::endl;
+  for (const std::string &fragment :
+       {std::string("unstable run stopped"),
+        std::string("numerics/max overlap fraction"),
+        std::string("Lower the time step"),
+        std::string("every m = 16 DEM steps"),
+        std::string("'elastic frame/sub steps'"),
+        std::string("'consolidation sub steps'")})
+    EXPECT_NE(message.find(fragment), std::string::npos) << fragment;
 }
 
 

@@ -64,6 +64,10 @@ namespace cases
     double
     step_work(const dem::System &system) const override;
 
+    /// With m > 1 DEM steps per FE step: names the sub-steps entries.
+    std::string
+    instability_advice() const override;
+
     double
     stored_energy() const override;
 

@@ -124,6 +124,14 @@ namespace cases
       return power(system) * system.time_step();
     }
 
+    /// What the boundary adds to the advice of an unstable run's message
+    /// (empty: nothing), appended after the DEM's own.
+    virtual std::string
+    instability_advice() const
+    {
+      return {};
+    }
+
     /// Elastic energy stored in the boundary (0 for rigid walls), J/m.
     virtual double
     stored_energy() const
