@@ -5,6 +5,14 @@ sweeps' backbone_ensemble.csv and run.json files.
   summarize_study.py rate OUT DIR:FREQUENCY ...
   summarize_study.py size OUT DIR:WxH ...
   summarize_study.py mesh OUT DIR:ELEMENT_LENGTH ...   (DIR: a compare's output)
+  summarize_study.py pool OUT DIR ...                  (DIR: a compare's output)
+
+pool: the specimens of several compares of one file with other seeds (e.g.
+a resolved comparison run in parts, `seed` = 1, 65, 129, … with
+`specimens` = 64 each) as one ensemble: OUT/pooled_comparison.csv has
+comparison.csv's paired statistics over all of them, the same rules as
+`demfem compare` (doc/design.md §2.11), and the specimens a 95 % interval
+of ±3 % would need. A seed found twice stops it.
 """
 import csv
 import glob
@@ -25,30 +33,14 @@ def runs(directory, k):
     return [json.load(open(p)) for p in sorted(glob.glob(pattern))]
 
 
-# Two-sided 95 % Student-t quantiles t(0.975, df), df = 1 … 30; beyond, the
-# Cornish–Fisher expansion about the normal quantile (error below 1e-4).
-T975 = [12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060,
-        2.2622, 2.2281, 2.2010, 2.1788, 2.1604, 2.1448, 2.1314, 2.1199,
-        2.1098, 2.1009, 2.0930, 2.0860, 2.0796, 2.0739, 2.0687, 2.0639,
-        2.0595, 2.0555, 2.0518, 2.0484, 2.0452, 2.0423]
-
-
 def t975(df):
-    if df <= len(T975):
-        return T975[df - 1]
-    z = 1.959963985
-    return z + (z**3 + z) / (4 * df) + (5 * z**5 + 16 * z**3 + 3 * z) / (96 * df**2)
+    """The two-sided 95 % Student-t quantile t(0.975, df)."""
+    return student_t_quantile(0.975, df)
 
 
 def mean_interval(values):
     """Mean and 95 % t-interval of the mean (nan with fewer than 2)."""
-    n = len(values)
-    mean = sum(values) / n
-    if n < 2:
-        return mean, math.nan, math.nan
-    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
-    half = t975(n - 1) * sd / math.sqrt(n)
-    return mean, mean - half, mean + half
+    return paired_summary(values)[:3]
 
 
 def specimen_backbones(directory):
@@ -189,7 +181,174 @@ def size(out, items):
               f"sigma_a cv {100*float(r[6]):5.1f} %, G cv {100*float(r[9]):5.1f} %")
 
 
+def compare_specimens(directory):
+    """The specimen folders of one boundary of a compare: specimen_NN, or
+    the boundary's folder itself for a compare of one specimen."""
+    folders = sorted(glob.glob(os.path.join(directory, "specimen_*")))
+    return folders if folders else [directory]
+
+
+def specimen_seed(folder):
+    """The seed of a specimen folder (its amplitude_01/parameters.prm)."""
+    path = os.path.join(folder, "amplitude_01", "parameters.prm")
+    try:
+        with open(path) as f:
+            found = [line.split("=")[1].strip() for line in f
+                     if line.strip().startswith("set seed ")]
+    except OSError:
+        found = []
+    if not found:
+        sys.exit(f"summarize_study.py pool: no seed in {path}")
+    return int(found[0])
+
+
+def regularized_beta(a, b, x):
+    """I_x(a, b) by its continued fraction (modified Lentz), to round-off."""
+    if x <= 0:
+        return 0.0
+    if x >= 1:
+        return 1.0
+    if x > (a + 1) / (a + b + 2):
+        return 1.0 - regularized_beta(b, a, 1.0 - x)
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b)
+                     + a * math.log(x) + b * math.log1p(-x)) / a
+    tiny = 1e-300
+    c, d = 1.0, 1.0 - (a + b) * x / (a + 1)
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 1000):
+        for numerator in (m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
+                          -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))):
+            d = 1.0 + numerator * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + numerator / c
+            c = c if abs(c) > tiny else tiny
+            h *= c * d
+        if abs(c * d - 1.0) < 1e-16:
+            break
+    return front * h
+
+
+def student_t_quantile(p, df):
+    """The Student-t quantile t(p, df), p in (1/2, 1), by bisection of the
+    CDF 1 − I_{df/(df+t²)}(df/2, 1/2)/2 until no double lies between the
+    ends (as ensemble_statistics.cc does)."""
+    def cdf(t):
+        return 1.0 - 0.5 * regularized_beta(0.5 * df, 0.5, df / (df + t * t))
+    low, high = 0.0, 1.0
+    while cdf(high) < p:
+        low, high = high, 2.0 * high
+    while True:
+        middle = low + 0.5 * (high - low)
+        if middle <= low or middle >= high:
+            return middle
+        if cdf(middle) < p:
+            low = middle
+        else:
+            high = middle
+
+
+def paired_summary(values):
+    """Mean, 95 % t-interval of the mean and sd (nan with fewer than 2)."""
+    n = len(values)
+    mean = sum(values) / n
+    if n < 2:
+        return mean, math.nan, math.nan, math.nan
+    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
+    half = student_t_quantile(0.975, n - 1) * sd / math.sqrt(n)
+    return mean, mean - half, mean + half, sd
+
+
+def specimens_needed(sd, half_width):
+    """The smallest n whose 95 % t-interval of the mean is within
+    ±half_width for this sd (0 without a finite sd)."""
+    if not math.isfinite(sd) or not half_width > 0:
+        return 0
+    n = max(2, int((1.959963984540054 * sd / half_width) ** 2))
+    while n < 1000000 and student_t_quantile(0.975, n - 1) * sd / math.sqrt(n) > half_width:
+        n += 1
+    return n
+
+
+def pool(out, directories):
+    """comparison.csv's paired statistics over the specimens of several
+    compares (their rigid/ and elastic/ folders)."""
+    rigid, elastic, fits, seen = [], [], [], {}
+    for d in directories:
+        folders = {b: compare_specimens(os.path.join(d, b)) for b in ("rigid", "elastic")}
+        if len(folders["rigid"]) != len(folders["elastic"]) or not all(
+                os.path.isfile(os.path.join(f, "backbone.csv"))
+                for b in folders for f in folders[b]):
+            sys.exit(f"summarize_study.py pool: {d} is not the output of a finished "
+                     "compare (rigid/ and elastic/ with a backbone.csv per specimen)")
+        for r_folder, e_folder in zip(folders["rigid"], folders["elastic"]):
+            seed = specimen_seed(r_folder)
+            if seed in seen:
+                sys.exit(f"summarize_study.py pool: seed {seed} is in {seen[seed]} "
+                         f"and in {d}; each specimen may enter once")
+            seen[seed] = d
+            tables = []
+            for folder in (r_folder, e_folder):
+                with open(os.path.join(folder, "backbone.csv")) as f:
+                    tables.append(list(csv.DictReader(f)))
+            rigid.append(tables[0])
+            elastic.append(tables[1])
+            models = [os.path.join(f, "model.json") for f in (r_folder, e_folder)]
+            if all(os.path.isfile(m) for m in models):
+                fits.append(tuple(json.load(open(m)) for m in models))
+    amplitudes = [row["amplitude"] for row in rigid[0]]
+    if any([row["amplitude"] for row in t] != amplitudes for t in rigid + elastic):
+        sys.exit("summarize_study.py pool: the compares have other amplitudes")
+    header = ["quantity", "amplitude", "n_specimens", "relative_difference",
+              "relative_difference_ci_low", "relative_difference_ci_high",
+              "resolved", "specimens_for_3_percent"]
+    rows = []
+
+    def row(quantity, amplitude, pairs):
+        # (elastic − rigid)/|rigid| per specimen, pairs with rigid 0 left
+        # out, as paired_relative_differences() does.
+        differences = [(e - r) / abs(r) for r, e in pairs if r != 0]
+        if not differences:
+            return
+        mean, low, high, sd = paired_summary(differences)
+        resolved = "true" if low > 0 or high < 0 else "false"
+        rows.append([quantity, amplitude, len(differences), repr(mean), repr(low),
+                     repr(high), resolved, specimens_needed(sd, 0.03)])
+
+    def amplitude_rows(quantities):
+        for k, amplitude in enumerate(amplitudes):
+            for q in quantities:
+                row(q, amplitude, [(float(r[k][q]), float(e[k][q]))
+                                   for r, e in zip(rigid, elastic)])
+
+    amplitude_rows(("strain_amplitude", "stress_amplitude", "secant_modulus",
+                    "damping_ratio"))
+    # The fits of every specimen whose two sweeps could be fitted.
+    keys = ("E_max", "sigma_ult", "G_max", "gamma_r", "D_max")
+    pairs = [(r, e) for r, e in fits
+             if all(isinstance(m.get(k), float) and math.isfinite(m[k])
+                    for m in (r, e) for k in keys)]
+    if len(pairs) > 1:
+        for k in keys:
+            row(k, "", [(r[k], e[k]) for r, e in pairs])
+    amplitude_rows(("volumetric_strain_amplitude", "volumetric_strain_drift",
+                    "lateral_strain_amplitude", "lateral_strain_drift",
+                    "grain_stress_amplitude"))
+    write(os.path.join(out, "pooled_comparison.csv"), header, rows)
+    print(f"pooled {len(rigid)} specimens of {len(directories)} compares:")
+    for r in rows:
+        a = f"{float(r[1]):.2g}" if r[1] else "fit"
+        print(f"  {r[0]:28s} {a:>8} {100*float(r[3]):+7.2f} % "
+              f"[{100*float(r[4]):+7.2f}, {100*float(r[5]):+7.2f}] "
+              f"{'resolved' if r[6] == 'true' else 'not resolved':13s} "
+              f"n = {r[2]}, for +-3 %: {r[7]}")
+    return rows
+
+
 if __name__ == "__main__":
-    if len(sys.argv) < 4 or sys.argv[1] not in ("rate", "size", "mesh"):
+    if len(sys.argv) < 4 or sys.argv[1] not in ("rate", "size", "mesh", "pool"):
         sys.exit(__doc__)
-    {"rate": rate, "size": size, "mesh": mesh}[sys.argv[1]](sys.argv[2], sys.argv[3:])
+    if sys.argv[1] == "pool":
+        os.makedirs(sys.argv[2], exist_ok=True)
+    {"rate": rate, "size": size, "mesh": mesh, "pool": pool}[sys.argv[1]](
+        sys.argv[2], sys.argv[3:])

@@ -4,6 +4,9 @@
 # folder specimen_02 holds what a single-specimen run with seed + 1 writes;
 # comparison.csv, backbone.csv and backbone_ensemble.csv hold the ensemble
 # statistics of the specimens' own files; the verdict table is printed.
+# `summarize_study.py pool` of the ensemble, and of the two single-specimen
+# compares with seeds 1 and 2, gives comparison.csv's paired statistics;
+# a seed given twice stops it.
 #   ensemble_compare_test.sh DEMFEM MPIEXEC PRM WORKDIR PYTHON
 set -euo pipefail
 demfem=$1 mpiexec=$2 prm=$3 work=$4 python=$5
@@ -15,6 +18,8 @@ export DEMFEM_NO_PLOTS=1
 # The second specimen alone: seed 2, one specimen.
 sed -e 's/^\( *set specimens *=\).*/\1 1\n  set seed = 2/' "$prm" > "$work.single.prm"
 "$demfem" compare "$work.single.prm" --output "$work/single" > "$work.single.log" 2>&1 || { cat "$work.single.log"; exit 1; }
+sed -e 's/^\( *set specimens *=\).*/\1 1/' "$prm" > "$work.single1.prm"
+"$demfem" compare "$work.single1.prm" --output "$work/single1" > "$work.single1.log" 2>&1 || { cat "$work.single1.log"; exit 1; }
 status=0
 # Every table and model of the ensemble, 2 ranks against serial (run.json
 # records the ranks and the wall time: not compared).
@@ -93,6 +98,37 @@ for k in range(2):
         assert float(row["rigid"]) == (0.0 + r[0] + r[1]) / 2, row
         assert float(row["elastic"]) == (0.0 + e[0] + e[1]) / 2, row
 print("ensemble: comparison.csv, backbone.csv and backbone_ensemble.csv from the specimens' files")
+PY
+# Pooling compares: the ensemble's own comparison.csv, from its specimens
+# and from the two single compares (relative 1e-12: the same sums, the t
+# quantile by another code).
+pool=$(dirname "$0")/../../cases/studies/summarize_study.py
+"$python" "$pool" pool "$work/pool-ensemble" "$work/serial" > "$work.pool.log" 2>&1 ||
+  { cat "$work.pool.log"; status=1; }
+"$python" "$pool" pool "$work/pool-singles" "$work/single1" "$work/single" >> "$work.pool.log" 2>&1 ||
+  { cat "$work.pool.log"; status=1; }
+if "$python" "$pool" pool "$work/pool-twice" "$work/serial" "$work/single" > "$work.twice.log" 2>&1; then
+  echo "pool took seed 2 twice"; status=1
+fi
+grep -q "seed 2 is in" "$work.twice.log" || { echo "pool's message does not name the seed: $(cat "$work.twice.log")"; status=1; }
+"$python" - "$work" <<'PY' || status=1
+import csv, sys
+w = sys.argv[1]
+def table(path):
+    with open(path) as f:
+        return {(r["quantity"], r["amplitude"]): r for r in csv.DictReader(f)}
+reference = table(f"{w}/serial/comparison.csv")
+for name in ("pool-ensemble", "pool-singles"):
+    pooled = table(f"{w}/{name}/pooled_comparison.csv")
+    assert set(pooled) == set(reference), (name, set(pooled) ^ set(reference))
+    for key, r in pooled.items():
+        c = reference[key]
+        assert r["n_specimens"] == c["n_specimens"] and r["resolved"] == c["resolved"], (name, key)
+        for col in ("relative_difference", "relative_difference_ci_low", "relative_difference_ci_high"):
+            x, y = float(r[col]), float(c[col])
+            assert abs(x - y) <= 1e-12 * abs(y) + 1e-300, (name, key, col, x, y)
+        assert int(r["specimens_for_3_percent"]) >= 2, (name, key)
+print("pool: the ensemble's comparison.csv from its specimens and from two single compares")
 PY
 [[ $status -eq 0 ]] && echo "ensemble compare: 2 ranks = serial, bitwise; specimen_02 = the single run with seed 2; statistics checked"
 [[ $status -eq 0 ]] && rm -rf "$work" "$work".*

@@ -69,7 +69,7 @@ with tempfile.TemporaryDirectory() as out:
     sweep(os.path.join(out, "f10"), [5e-5, 2e-4], 400, 1e-5, 0.1,
           [[100, 200], [300, 400]])
     # Paired to 10 Hz: +10 % and +30 % at the first amplitude (mean 20 %,
-    # sd 0.1414, t(0.975, 1) = 12.7062), the same damping.
+    # sd 0.1414, t(0.975, 1) = 12.7062047), the same damping.
     sweep(os.path.join(out, "f30"), [5e-5, 2e-4], 400, 3e-5, 0.1,
           [[110, 200], [390, 400]])
     subprocess.run([sys.executable, script, "rate", out, "f10:10", "f30:30"], check=True,
@@ -80,7 +80,7 @@ with tempfile.TemporaryDirectory() as out:
     check(float(r[1]["stress_amplitude_mean"]) == 2000.0, f"rate mean: {r[1]}")
     check(math.isclose(float(r[1]["damping_ratio_ci_high"]), 6600.0, rel_tol=1e-15),
       f"rate ci: {r[1]}")
-    half = 12.7062 * math.sqrt(0.02) / math.sqrt(2)
+    half = 12.706204736174707 * math.sqrt(0.02) / math.sqrt(2)
     check(math.isclose(float(r[2]["stress_amplitude_paired_difference_mean"]), 0.2,
                        rel_tol=1e-12), f"rate paired mean: {r[2]}")
     check(math.isclose(float(r[2]["stress_amplitude_paired_difference_ci_high"]),
@@ -124,7 +124,7 @@ with tempfile.TemporaryDirectory() as out:
     check(r[0]["stress_amplitude_paired_difference_mean"] == "", f"mesh reference: {r[0]}")
     check(abs(float(r[2]["stress_amplitude_paired_difference_mean"])) < 1e-15,
           f"mesh paired mean: {r[2]}")
-    half = 12.7062 * math.sqrt(0.02) / math.sqrt(2)
+    half = 12.706204736174707 * math.sqrt(0.02) / math.sqrt(2)
     check(math.isclose(float(r[2]["stress_amplitude_paired_difference_ci_high"]), half,
                        rel_tol=1e-12), f"mesh paired interval: {r[2]}")
     check(float(r[3]["stress_amplitude_paired_difference_mean"]) == 0.0, f"mesh row 4: {r[3]}")
