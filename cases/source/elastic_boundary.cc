@@ -124,13 +124,6 @@ namespace cases
 
 
   double
-  ElasticBoundary::power(const dem::System &system) const
-  {
-    return coupler->power(system);
-  }
-
-
-  double
   ElasticBoundary::step_work(const dem::System &) const
   {
     return coupler->last_step_work();

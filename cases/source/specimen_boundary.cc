@@ -166,12 +166,12 @@ namespace cases
 
 
   double
-  RigidBoundary::power(const dem::System &system) const
+  RigidBoundary::step_work(const dem::System &system) const
   {
     // A wall exerts −F on the grains (F: force of the grains on the wall).
-    double p = 0;
+    double power = 0;
     for (const dem::Wall &wall : system.walls())
-      p -= dem::dot(wall.force, wall.velocities[0]);
-    return p;
+      power -= dem::dot(wall.force, wall.velocities[0]);
+    return power * system.time_step();
   }
 } // namespace cases

@@ -10,9 +10,11 @@ sweeps' backbone_ensemble.csv and run.json files.
 pool: the specimens of several compares of one file with other seeds (e.g.
 a resolved comparison run in parts, `seed` = 1, 65, 129, … with
 `specimens` = 64 each) as one ensemble: OUT/pooled_comparison.csv has
-comparison.csv's paired statistics over all of them, the same rules as
+comparison.csv's paired statistics over all of them by the rules of
 `demfem compare` (doc/design.md §2.11), and the specimens a 95 % interval
-of ±3 % would need. A seed found twice stops it.
+of ±3 % would need. The fitted parameters' rows pair the specimens whose
+two sweeps were both fitted, where at least two are (r_squared is not
+pooled). A seed found twice stops it.
 """
 import csv
 import glob
@@ -40,7 +42,7 @@ def t975(df):
 
 def mean_interval(values):
     """Mean and 95 % t-interval of the mean (nan with fewer than 2)."""
-    return paired_summary(values)[:3]
+    return mean_interval_sd(values)[:3]
 
 
 def specimen_backbones(directory):
@@ -248,7 +250,7 @@ def student_t_quantile(p, df):
             high = middle
 
 
-def paired_summary(values):
+def mean_interval_sd(values):
     """Mean, 95 % t-interval of the mean and sd (nan with fewer than 2)."""
     n = len(values)
     mean = sum(values) / n
@@ -310,7 +312,7 @@ def pool(out, directories):
         differences = [(e - r) / abs(r) for r, e in pairs if r != 0]
         if not differences:
             return
-        mean, low, high, sd = paired_summary(differences)
+        mean, low, high, sd = mean_interval_sd(differences)
         resolved = "true" if low > 0 or high < 0 else "false"
         rows.append([quantity, amplitude, len(differences), repr(mean), repr(low),
                      repr(high), resolved, specimens_needed(sd, 0.03)])

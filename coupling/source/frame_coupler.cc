@@ -469,23 +469,6 @@ namespace coupling
 
 
   double
-  FrameCoupler::power(const dem::System &system) const
-  {
-    double p = 0;
-    for (unsigned int f = 0; f < 4; ++f)
-      {
-        const dem::Wall &w = impl->wall(system, f);
-        for (const dem::WallContact &c : w.contacts)
-          p -= dem::dot(c.force,
-                        (1. - c.t) * w.velocities[c.segment] +
-                          c.t * w.velocities[c.segment + 1]);
-      }
-    return p;
-  }
-
-
-
-  double
   FrameCoupler::boundary_work() const
   {
     return impl->boundary_work;

@@ -204,7 +204,7 @@ TEST(CoupledTriaxial, TakeOverKeepsTheTangentialSprings)
 // damping it stays near 0, while the frame takes up the cell pressure's
 // pre-stress (work the grains never received; the former definition
 // subtracted it). The faces' work is summed by the trapezoidal rule of the
-// coupler (FrameCoupler::last_step_work); the end-of-step rule, power() ×
+// coupler (FrameCoupler::last_step_work); the end-of-step rule, −F·v ×
 // Δt, drifted by 36 % of the work exchanged with the default grains.
 // Two grain stiffnesses: quartz (E = 70 GPa) and the default scaled grains
 // (E = 100 and 200 MPa), whose 2·10⁴ steps of 1.24 µs cover 25 ms of a

@@ -56,9 +56,6 @@ namespace cases
     BoundaryMeasurement
     measure(const dem::System &system) const override;
 
-    double
-    power(const dem::System &system) const override;
-
     /// The faces' work of the step by the trapezoidal rule in time, as the
     /// coupler sums it (coupling::FrameCoupler::last_step_work()).
     double

@@ -111,18 +111,10 @@ namespace cases
     virtual BoundaryMeasurement
     measure(const dem::System &system) const = 0;
 
-    /// Rate of work of the boundary on the grains, in W/m.
-    virtual double
-    power(const dem::System &system) const = 0;
-
     /// Work of the boundary on the grains over the step just done, in J/m
-    /// (doc/design.md §2.6 item 4): power() times the time step, the
-    /// end-of-step rule, unless a boundary integrates it better.
+    /// (doc/design.md §2.6 item 4).
     virtual double
-    step_work(const dem::System &system) const
-    {
-      return power(system) * system.time_step();
-    }
+    step_work(const dem::System &system) const = 0;
 
     /// What the boundary adds to the advice of an unstable run's message
     /// (empty: nothing), appended after the DEM's own.
@@ -224,8 +216,10 @@ namespace cases
     BoundaryMeasurement
     measure(const dem::System &system) const override;
 
+    /// −Σ F·v Δt over the walls with the forces and velocities at the end
+    /// of the step (the walls' velocities change smoothly).
     double
-    power(const dem::System &system) const override;
+    step_work(const dem::System &system) const override;
 
     void
     save(io::StateGroup &group) const override;

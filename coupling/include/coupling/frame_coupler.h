@@ -336,11 +336,6 @@ namespace coupling
     double
     stored_energy() const;
 
-    /// The rate of work of the faces on the grains in the last step,
-    /// −Σ F·v_face at the contact points (W/m).
-    double
-    power(const dem::System &system) const;
-
     /// The work of the faces on the grains since the start (J/m),
     /// trapezoidal in time.
     double
@@ -349,7 +344,7 @@ namespace coupling
     /// The faces' work on the grains in the last DEM step (J/m), the
     /// trapezoidal −½ (F_old + F_new)·v Δt of boundary_work(). With the
     /// face velocities changing from window to window, the end-of-step
-    /// rule of power() × Δt does not telescope and drifts.
+    /// rule −F_new·v Δt does not telescope and drifts.
     double
     last_step_work() const;
 
