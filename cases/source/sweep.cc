@@ -182,25 +182,24 @@ namespace cases
         specimen[s].output_directory =
           n_specimens == 1 ? dir : specimen_directory(dir, s);
       }
-    // Run j = s n_amplitudes + k goes to rank j mod size; a rank consolidates
-    // the specimens of its runs, the rank of a specimen's first run writes
-    // its consolidation (doc/design.md §2.11).
-    std::vector<std::size_t> mine;
-    std::vector<bool>        needed(n_specimens, false);
-    for (std::size_t j = 0; j < n_runs; ++j)
-      if (static_cast<int>(j % size) == rank)
-        {
-          mine.push_back(j);
-          needed[j / n_amplitudes] = true;
-        }
-    auto writes = [&](const std::size_t s) {
-      return static_cast<int>((s * n_amplitudes) % size) == rank;
+    // Which rank runs run j = s n_amplitudes + k (doc/design.md §2.11):
+    // with at least as many specimens as ranks, whole specimens go round
+    // the ranks, so that each is consolidated once and a rank holds one
+    // specimen at a time; with fewer, the runs go round (j mod size), and
+    // every rank that needs a specimen consolidates it (deterministic, so
+    // the states are identical). The rank of a specimen's first run writes
+    // its consolidation.
+    const bool by_specimen = n_specimens >= static_cast<std::size_t>(size);
+    auto       rank_of     = [&](const std::size_t j) {
+      return static_cast<int>((by_specimen ? j / n_amplitudes : j) % size);
     };
-    std::vector<std::unique_ptr<SpecimenState>> states(n_specimens);
-    for (std::size_t s = 0; s < n_specimens; ++s)
-      if (needed[s])
-        states[s] =
-          std::make_unique<SpecimenState>(build_specimen(specimen[s]));
+    std::vector<std::size_t> mine;
+    for (std::size_t j = 0; j < n_runs; ++j)
+      if (rank_of(j) == rank)
+        mine.push_back(j);
+    auto writes = [&](const std::size_t s) {
+      return rank_of(s * n_amplitudes) == rank;
+    };
     if (rank == 0)
       {
         io::prepare_output_directory(dir);
@@ -211,6 +210,8 @@ namespace cases
             io::prepare_output_directory(sp.output_directory +
                                          "/consolidation");
           }
+        // The first specimen's size and time step, from its packing alone.
+        const SpecimenState first = build_specimen(specimen[0]);
         say("sweep: " +
             (n_specimens > 1 ?
                std::to_string(n_specimens) + " specimens (seeds " +
@@ -218,98 +219,103 @@ namespace cases
                  std::to_string(p.specimen.seed + n_specimens - 1) +
                  "), the first with " :
                std::string()) +
-            std::to_string(states[0]->system.particles().size()) +
-            " particles, " + std::to_string(n_amplitudes) + " amplitudes, " +
+            std::to_string(first.system.particles().size()) + " particles, " +
+            std::to_string(n_amplitudes) + " amplitudes, " +
             std::to_string(size) + " rank(s), time step " +
-            short_number(states[0]->system.time_step()) + " s");
+            short_number(first.system.time_step()) + " s");
       }
     MPI_Barrier(MPI_COMM_WORLD);
-    // Every rank that needs a specimen consolidates it (deterministic, so
-    // the states are identical); one rank writes its outputs.
-    for (std::size_t s = 0; s < n_specimens; ++s)
-      if (needed[s])
-        {
-          const std::string consolidation =
-            specimen[s].output_directory + "/consolidation";
-          settle_and_consolidate(*states[s],
-                                 specimen[s],
-                                 writes(s) ? consolidation : std::string());
-          if (writes(s))
-            {
-              write_history(consolidation + "/history.csv", states[s]->history);
-              say(std::string("sweep: ") +
-                  (n_specimens > 1 ? "specimen " + std::to_string(s + 1) + " " :
-                                     "") +
-                  "consolidated at t = " +
-                  short_number(states[s]->system.time()) + " s, h0 = " +
-                  short_number(states[s]->reference_height) + " m");
-            }
-        }
 
-    // This rank's runs, by a pool of threads.
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     // The elastic frame's FE objects (Trilinos, deal.II) are not safe to
     // run side by side in threads: an elastic sweep runs its amplitudes one
     // after the other in each rank (mpirun spreads them over ranks).
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const unsigned requested =
       p.boundary.boundary == "elastic" ?
         1u :
         (p.cyclic.parallel_runs > 0 ? p.cyclic.parallel_runs : cores);
-    const unsigned n_threads = std::max<unsigned>(
-      1, std::min<unsigned>(requested, static_cast<unsigned>(mine.size())));
     std::vector<CyclicResult>       results(n_runs);
     std::vector<std::exception_ptr> errors(n_runs);
-    std::size_t                     next = 0;
-    std::mutex                      queue;
-    auto                            worker = [&]() {
-      // Parallel runs share the cores: one OpenMP thread each.
-      if (n_threads > 1)
-        omp_set_num_threads(1);
-      while (true)
-        {
-          std::size_t j;
+    // This rank's runs specimen by specimen: consolidated when its first
+    // run is due, released after its last, the runs of one specimen by a
+    // pool of threads.
+    for (std::size_t first = 0; first < mine.size();)
+      {
+        const std::size_t s    = mine[first] / n_amplitudes;
+        std::size_t       last = first;
+        while (last < mine.size() && mine[last] / n_amplitudes == s)
+          ++last;
+        SpecimenState     state = build_specimen(specimen[s]);
+        const std::string consolidation =
+          specimen[s].output_directory + "/consolidation";
+        settle_and_consolidate(state,
+                               specimen[s],
+                               writes(s) ? consolidation : std::string());
+        if (writes(s))
           {
-            std::lock_guard<std::mutex> lock(queue);
-            if (next == mine.size())
-              return;
-            j = mine[next++];
+            write_history(consolidation + "/history.csv", state.history);
+            say(std::string("sweep: ") +
+                (n_specimens > 1 ? "specimen " + std::to_string(s + 1) + " " :
+                                   "") +
+                "consolidated at t = " + short_number(state.system.time()) +
+                " s, h0 = " + short_number(state.reference_height) + " m");
           }
-          const std::size_t s = j / n_amplitudes, k = j % n_amplitudes;
-          try
+        const unsigned n_threads = std::max<unsigned>(
+          1,
+          std::min<unsigned>(requested, static_cast<unsigned>(last - first)));
+        std::size_t next = first;
+        std::mutex  queue;
+        auto        worker = [&]() {
+          // Parallel runs share the cores: one OpenMP thread each.
+          if (n_threads > 1)
+            omp_set_num_threads(1);
+          while (true)
             {
-              const std::string run_dir =
-                amplitude_directory(specimen[s].output_directory, k);
-              io::prepare_output_directory(run_dir);
-              results[j] =
-                run_cyclic(*states[s], amplitudes[k], specimen[s], run_dir);
-              say(
-                std::string("sweep: ") +
-                (n_specimens > 1 ? "specimen " + std::to_string(s + 1) + ", " :
-                                                              "") +
-                "s0 = " + short_number(amplitudes[k]) +
-                " m: strain amplitude " +
-                short_number(results[j].backbone.strain_amplitude) +
-                ", stress amplitude " +
-                short_number(results[j].backbone.stress_amplitude) +
-                " Pa, D = " + short_number(results[j].backbone.damping_ratio) +
-                " (" + short_number(results[j].wall_seconds) + " s)");
+              std::size_t j;
+              {
+                std::lock_guard<std::mutex> lock(queue);
+                if (next == last)
+                  return;
+                j = mine[next++];
+              }
+              const std::size_t k = j % n_amplitudes;
+              try
+                {
+                  const std::string run_dir =
+                    amplitude_directory(specimen[s].output_directory, k);
+                  io::prepare_output_directory(run_dir);
+                  results[j] =
+                    run_cyclic(state, amplitudes[k], specimen[s], run_dir);
+                  say(std::string("sweep: ") +
+                      (n_specimens > 1 ?
+                                "specimen " + std::to_string(s + 1) + ", " :
+                                "") +
+                      "s0 = " + short_number(amplitudes[k]) +
+                      " m: strain amplitude " +
+                      short_number(results[j].backbone.strain_amplitude) +
+                      ", stress amplitude " +
+                      short_number(results[j].backbone.stress_amplitude) +
+                      " Pa, D = " +
+                      short_number(results[j].backbone.damping_ratio) + " (" +
+                      short_number(results[j].wall_seconds) + " s)");
+                }
+              catch (...)
+                {
+                  errors[j] = std::current_exception();
+                }
             }
-          catch (...)
-            {
-              errors[j] = std::current_exception();
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < n_threads; ++t)
-      pool.emplace_back(worker);
-    worker();
-    for (std::thread &t : pool)
-      t.join();
+        };
+        std::vector<std::thread> pool;
+        for (unsigned t = 1; t < n_threads; ++t)
+          pool.emplace_back(worker);
+        worker();
+        for (std::thread &t : pool)
+          t.join();
+        first = last;
+      }
     for (const std::exception_ptr &e : errors)
       if (e)
         std::rethrow_exception(e);
-    states.clear();
 
     // Gather the backbones on every rank: each point is packed by its field
     // table on the rank that ran it and is zero on the others.
