@@ -567,8 +567,8 @@ namespace cases
       if (value < 1)
         bad("at least one specimen is needed");
       if (value > limit)
-        bad("the grains of that many specimens would not fit in the "
-            "memory of this machine");
+        bad("the parameters and results of that many specimens would not "
+            "fit in the memory of this machine");
       sp.specimens = static_cast<unsigned>(value);
       if (sp.specimens > 1 &&
           static_cast<unsigned long long>(sp.seed) + sp.specimens - 1 >
@@ -796,24 +796,30 @@ namespace cases
   unsigned int
   max_specimens(const SpecimenParameters &sp)
   {
-    // Grains of one specimen, at most: the lattice sites, or the cells of
-    // the random packing's grid (doc/design.md §2.1: one grain per cell of
-    // (1 + g) times the largest bounding diameter, g = 0.1, at least the
-    // largest disk's, so at most width × height / 1.1² cells with width
-    // and height in diameters). Bytes per grain: the particle store, the
-    // neighbour and contact lists, the history and the copies of a sweep's
-    // threads, generously (a 50-grain specimen of the tests takes about
-    // 2 MB).
-    const double grains          = sp.arrangement == "lattice" ?
-                                     sp.width * sp.height :
-                                     sp.width * sp.height / (1.1 * 1.1);
-    const double bytes_per_grain = 64.0 * 1024;
-    const long   pages           = sysconf(_SC_PHYS_PAGES);
-    const long   page_size       = sysconf(_SC_PAGE_SIZE);
-    const double memory          = pages > 0 && page_size > 0 ?
-                                     static_cast<double>(pages) * page_size :
-                                     4.0 * 1024 * 1024 * 1024;
-    const double k = memory / (bytes_per_grain * std::max(1.0, grains));
+    // A rank holds one consolidated specimen at a time (doc/design.md
+    // §2.11) and, for every specimen of the ensemble, its parameters and
+    // results. Grains of one specimen, at most: the lattice sites, or the
+    // cells of the random packing's grid (doc/design.md §2.1: one grain per
+    // cell of (1 + g) times the largest bounding diameter, g = 0.1, at least
+    // the largest disk's, so at most width × height / 1.1² cells with width
+    // and height in diameters). Bytes per grain of the specimen in hand: the
+    // particle store, the neighbour and contact lists, the history, the
+    // frame and the copies of a sweep's threads, generously (a 50-grain
+    // specimen of the tests takes about 2 MB). Bytes per specimen of the
+    // ensemble: 1 MB, generously (16 specimens of 406 grains on two ranks
+    // peaked at the same 216 MB a process as 8).
+    const double grains           = sp.arrangement == "lattice" ?
+                                      sp.width * sp.height :
+                                      sp.width * sp.height / (1.1 * 1.1);
+    const double bytes_per_grain  = 64.0 * 1024;
+    const double bytes_per_member = 1024.0 * 1024;
+    const long   pages            = sysconf(_SC_PHYS_PAGES);
+    const long   page_size        = sysconf(_SC_PAGE_SIZE);
+    const double memory           = pages > 0 && page_size > 0 ?
+                                      static_cast<double>(pages) * page_size :
+                                      4.0 * 1024 * 1024 * 1024;
+    const double k =
+      (memory - bytes_per_grain * std::max(1.0, grains)) / bytes_per_member;
     return static_cast<unsigned int>(std::max(1.0, std::min(k, 1e6)));
   }
 

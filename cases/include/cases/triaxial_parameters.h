@@ -211,9 +211,10 @@ namespace cases
   specimen_parameters(const TriaxialParameters &parameters, unsigned int s);
 
   /**
-   * The largest number of specimens whose grains fit in the machine's
-   * memory (sysconf), from an estimate of the bytes per grain and the
-   * grains of one specimen; at least 1.
+   * The largest number of specimens an ensemble can hold in the machine's
+   * memory (sysconf): one specimen's grains at a time (an estimate of the
+   * bytes per grain and the grains of one specimen) and every specimen's
+   * parameters and results (1 MB each); at least 1.
    */
   unsigned int
   max_specimens(const SpecimenParameters &specimen);
