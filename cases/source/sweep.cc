@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <exception>
 #include <iomanip>
-#include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
