@@ -209,19 +209,6 @@ namespace cases
             io::prepare_output_directory(sp.output_directory +
                                          "/consolidation");
           }
-        // The first specimen's size and time step, from its packing alone.
-        const SpecimenState first = build_specimen(specimen[0]);
-        say("sweep: " +
-            (n_specimens > 1 ?
-               std::to_string(n_specimens) + " specimens (seeds " +
-                 std::to_string(p.specimen.seed) + " .. " +
-                 std::to_string(p.specimen.seed + n_specimens - 1) +
-                 "), the first with " :
-               std::string()) +
-            std::to_string(first.system.particles().size()) + " particles, " +
-            std::to_string(n_amplitudes) + " amplitudes, " +
-            std::to_string(size) + " rank(s), time step " +
-            short_number(first.system.time_step()) + " s");
       }
     MPI_Barrier(MPI_COMM_WORLD);
 
@@ -244,7 +231,21 @@ namespace cases
         std::size_t       last = first;
         while (last < mine.size() && mine[last] / n_amplitudes == s)
           ++last;
-        SpecimenState     state = build_specimen(specimen[s]);
+        SpecimenState state = build_specimen(specimen[s]);
+        // Rank 0's first specimen is specimen 0 (rank_of(0) = 0): its size
+        // and time step describe the sweep.
+        if (rank == 0 && s == 0)
+          say("sweep: " +
+              (n_specimens > 1 ?
+                 std::to_string(n_specimens) + " specimens (seeds " +
+                   std::to_string(p.specimen.seed) + " .. " +
+                   std::to_string(p.specimen.seed + n_specimens - 1) +
+                   "), the first with " :
+                 std::string()) +
+              std::to_string(state.system.particles().size()) + " particles, " +
+              std::to_string(n_amplitudes) + " amplitudes, " +
+              std::to_string(size) + " rank(s), time step " +
+              short_number(state.system.time_step()) + " s");
         const std::string consolidation =
           specimen[s].output_directory + "/consolidation";
         settle_and_consolidate(state,
