@@ -151,6 +151,21 @@ namespace cases
                          "volumetric_strain.png"}) +
           "; each specimen in specimen_NN/");
     }
+
+
+    /// The ranks of MPI_COMM_WORLD that share this rank's node (its
+    /// shared-memory communicator).
+    unsigned
+    ranks_on_this_node()
+    {
+      MPI_Comm node;
+      MPI_Comm_split_type(
+        MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+      int n = 1;
+      MPI_Comm_size(node, &n);
+      MPI_Comm_free(&node);
+      return static_cast<unsigned>(std::max(1, n));
+    }
   } // namespace
 
 
@@ -215,7 +230,16 @@ namespace cases
     // The elastic frame's FE objects (Trilinos, deal.II) are not safe to
     // run side by side in threads: an elastic sweep runs its amplitudes one
     // after the other in each rank (mpirun spreads them over ranks).
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    // The cores of this node are shared among its ranks, and a rank bound
+    // to fewer (mpirun binds each of two ranks to one core) has only
+    // those: mpirun -np 2 on two cores runs one rigid run at a time per
+    // rank, not two on one core, which would double each run's
+    // wall_seconds.
+    const unsigned cores =
+      std::max(1u,
+               std::min<unsigned>(omp_get_num_procs(),
+                                  std::thread::hardware_concurrency() /
+                                    ranks_on_this_node()));
     const unsigned requested =
       p.boundary.boundary == "elastic" ?
         1u :

@@ -329,8 +329,10 @@ namespace cases
       prm.declare_entry("parallel runs",
                         "0",
                         Patterns::Integer(0, 4096),
-                        "Amplitudes of a sweep run at the same time (0: one "
-                        "per core).");
+                        "Amplitudes of a rigid sweep run at the same time "
+                        "on each rank (0: one per core, the cores of a node "
+                        "shared among its ranks; an elastic sweep runs one "
+                        "at a time).");
       prm.declare_entry("poisson ratio",
                         "0.5",
                         Patterns::Double(-0.999, 0.5),
