@@ -262,34 +262,37 @@ namespace cases
       compare_ensembles(backbones[0].specimens, backbones[1].specimens);
     write_comparison_csv(dir + "/comparison.csv", rows);
     print_comparison_verdict(std::cout, rows, p.specimen.target_half_width);
-    run_plot("plot_comparison.py",
-             {dir + "/rigid", dir + "/elastic", "--output-dir", dir});
-    // The grains in the deformed frame at the peak of the largest
-    // amplitude; without the pictures the runs wrote no peak files to draw.
-    if (p.snapshots)
-      {
-        const std::string elastic = p.specimen.specimens > 1 ?
-                                      specimen_directory(dir + "/elastic", 0) :
-                                      dir + "/elastic";
-        const std::string peak =
-          amplitude_directory(elastic, p.cyclic.amplitudes.size() - 1);
-        run_plot("plot_specimen.py",
-                 {peak + "/specimen_peak.csv",
-                  "--boundary",
-                  peak + "/boundary_specimen_peak.csv",
-                  "--frame",
-                  peak + "/frame_specimen_peak.csv",
-                  "--output",
-                  dir + "/deformed_frame.png",
-                  "--title",
-                  "elastic frame at peak load, s0 = " +
-                    [&] {
-                      std::ostringstream s;
-                      s << p.cyclic.amplitudes.back();
-                      return s.str();
-                    }() +
-                    " m"});
-      }
+    {
+      PlotBatch plots;
+      run_plot("plot_comparison.py",
+               {dir + "/rigid", dir + "/elastic", "--output-dir", dir});
+      // The grains in the deformed frame at the peak of the largest
+      // amplitude; without the pictures the runs wrote no peak files to draw.
+      if (p.snapshots)
+        {
+          const std::string elastic =
+            p.specimen.specimens > 1 ? specimen_directory(dir + "/elastic", 0) :
+                                       dir + "/elastic";
+          const std::string peak =
+            amplitude_directory(elastic, p.cyclic.amplitudes.size() - 1);
+          run_plot("plot_specimen.py",
+                   {peak + "/specimen_peak.csv",
+                    "--boundary",
+                    peak + "/boundary_specimen_peak.csv",
+                    "--frame",
+                    peak + "/frame_specimen_peak.csv",
+                    "--output",
+                    dir + "/deformed_frame.png",
+                    "--title",
+                    "elastic frame at peak load, s0 = " +
+                      [&] {
+                        std::ostringstream s;
+                        s << p.cyclic.amplitudes.back();
+                        return s.str();
+                      }() +
+                      " m"});
+        }
+    }
     std::cout << "compare: results in " << dir
               << written_files(dir,
                                {"comparison.csv",

@@ -108,6 +108,57 @@ namespace cases
         q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
       return q + "'";
     }
+
+    thread_local PlotBatch *current_batch = nullptr;
+
+    /// @p s as a JSON string.
+    std::string
+    json_string(const std::string &s)
+    {
+      std::ostringstream out;
+      out << '"';
+      for (const char c : s)
+        if (c == '"' || c == '\\')
+          out << '\\' << c;
+        else if (static_cast<unsigned char>(c) < 0x20)
+          out << "\\u" << std::hex << std::setw(4) << std::setfill('0')
+              << static_cast<int>(c) << std::dec;
+        else
+          out << c;
+      out << '"';
+      return out.str();
+    }
+
+    std::string
+    plot_script(const std::string &script)
+    {
+      return quote(DEMFEM_PYTHON) + " " +
+             quote(std::string(DEMFEM_PLOT_DIR) + "/" + script);
+    }
+
+    /// Runs the command; the exit status (-1 if it did not exit).
+    int
+    run_command(const std::string &command)
+    {
+      std::cout.flush();
+      const int status = std::system(command.c_str());
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    }
+
+    /// Runs one plot script; a failure is a warning.
+    bool
+    run_plot_now(const std::string              &script,
+                 const std::vector<std::string> &arguments)
+    {
+      std::string command = plot_script(script);
+      for (const std::string &a : arguments)
+        command += " " + quote(a);
+      const int status = run_command(command);
+      if (status != 0)
+        std::cerr << "warning: the plot " << script << " failed (exit status "
+                  << status << "); the results are complete without it\n";
+      return status == 0;
+    }
   } // namespace
 
 
@@ -116,19 +167,124 @@ namespace cases
   {
     if (!plots_enabled())
       return true;
-    std::string command = quote(DEMFEM_PYTHON) + " " +
-                          quote(std::string(DEMFEM_PLOT_DIR) + "/" + script);
-    for (const std::string &a : arguments)
-      command += " " + quote(a);
-    std::cout.flush();
-    const int status = std::system(command.c_str());
-    if (status != 0)
+    if (PlotBatch *batch = current_batch)
       {
-        std::cerr << "warning: the plot " << script << " failed (exit status "
-                  << (WIFEXITED(status) ? WEXITSTATUS(status) : status)
-                  << "); the results are complete without it\n";
-        return false;
+        while (batch->outer != nullptr)
+          batch = batch->outer;
+        std::lock_guard<std::mutex> lock(batch->mutex);
+        batch->jobs.push_back({script, arguments});
+        return true;
       }
-    return true;
+    return run_plot_now(script, arguments);
+  }
+
+
+  PlotBatch::PlotBatch()
+    : outer(current_batch)
+  {
+    current_batch = this;
+  }
+
+
+  PlotBatch::~PlotBatch()
+  {
+    current_batch = outer;
+    if (outer == nullptr)
+      try
+        {
+          draw();
+        }
+      catch (...)
+        {
+          // A picture is never worth a second exception while unwinding.
+        }
+  }
+
+
+  PlotBatch *
+  PlotBatch::current()
+  {
+    return current_batch;
+  }
+
+
+  void
+  PlotBatch::draw()
+  {
+    PlotBatch *root = this;
+    while (root->outer != nullptr)
+      root = root->outer;
+    std::vector<Job> queued;
+    {
+      std::lock_guard<std::mutex> lock(root->mutex);
+      queued.swap(root->jobs);
+    }
+    if (queued.empty())
+      return;
+    if (queued.size() == 1)
+      {
+        run_plot_now(queued[0].script, queued[0].arguments);
+        return;
+      }
+    // The jobs go to plot_batch.py in a temporary file.
+    std::string path =
+      (std::filesystem::temp_directory_path() / "demfem-plots-XXXXXX.json")
+        .string();
+    const int descriptor = mkstemps(path.data(), 5);
+    if (descriptor < 0)
+      {
+        std::cerr << "warning: no temporary file for the plots' batch (" << path
+                  << "); " << queued.size()
+                  << " plots not drawn; the results are complete without "
+                     "them\n";
+        return;
+      }
+    {
+      std::ostringstream json;
+      json << "[\n";
+      for (std::size_t k = 0; k < queued.size(); ++k)
+        {
+          json << "  {\"script\": " << json_string(queued[k].script)
+               << ", \"arguments\": [";
+          for (std::size_t a = 0; a < queued[k].arguments.size(); ++a)
+            json << (a > 0 ? ", " : "") << json_string(queued[k].arguments[a]);
+          json << "]}" << (k + 1 < queued.size() ? "," : "") << "\n";
+        }
+      json << "]\n";
+      const std::string text    = json.str();
+      const bool        written = write(descriptor, text.data(), text.size()) ==
+                           static_cast<ssize_t>(text.size());
+      close(descriptor);
+      if (!written)
+        {
+          std::remove(path.c_str());
+          std::cerr << "warning: the plots' batch file " << path
+                    << " could not be written; the results are complete "
+                       "without the plots\n";
+          return;
+        }
+    }
+    const int failed =
+      run_command(plot_script("plot_batch.py") + " " + quote(path));
+    std::remove(path.c_str());
+    if (failed != 0)
+      std::cerr << "warning: "
+                << (failed > 0 ? std::to_string(failed) : std::string("some"))
+                << " of " << queued.size()
+                << " plots drawn together by plot_batch.py failed (named "
+                   "above); the results are complete without them\n";
+  }
+
+
+  PlotBatch::Join::Join(PlotBatch *batch)
+    : previous(current_batch)
+  {
+    current_batch = batch;
+  }
+
+
+  PlotBatch::Join::~Join()
+  {
+    current_batch = previous;
   }
 } // namespace cases

@@ -81,6 +81,13 @@ namespace cases
       runs.push_back("--output");
       runs.push_back(dir + "/loops.png");
       run_plot("plot_loops.py", runs);
+    }
+
+
+    /// The files write_sweep_results wrote, once its plots are drawn.
+    void
+    say_sweep_results(const std::string &dir)
+    {
       say("sweep: results in " + dir +
           written_files(dir,
                         {"backbone.csv",
@@ -140,6 +147,13 @@ namespace cases
         {
           say(std::string("sweep: no model fitted to the means: ") + e.what());
         }
+    }
+
+
+    /// The files write_ensemble_results wrote, once its plots are drawn.
+    void
+    say_ensemble_results(const std::string &dir)
+    {
       say("sweep: ensemble results in " + dir +
           written_files(dir,
                         {"backbone.csv",
@@ -255,6 +269,8 @@ namespace cases
         std::size_t       last = first;
         while (last < mine.size() && mine[last] / n_amplitudes == s)
           ++last;
+        // The specimen's pictures and loops, drawn when its runs are done.
+        PlotBatch     pictures;
         SpecimenState state = build_specimen(specimen[s]);
         // Rank 0's first specimen is specimen 0 (rank_of(0) = 0): its size
         // and time step describe the sweep.
@@ -290,6 +306,7 @@ namespace cases
         std::size_t next = first;
         std::mutex  queue;
         auto        worker = [&]() {
+          const PlotBatch::Join join(&pictures);
           // Parallel runs share the cores: one OpenMP thread each.
           if (n_threads > 1)
             omp_set_num_threads(1);
@@ -368,16 +385,28 @@ namespace cases
       {
         result.backbone = result.specimens[0];
         if (rank == 0)
-          write_sweep_results(p, result.backbone);
+          {
+            {
+              PlotBatch plots;
+              write_sweep_results(p, result.backbone);
+            }
+            say_sweep_results(p.output_directory);
+          }
         return result;
       }
     const EnsembleBackbone ensemble = ensemble_backbone(result.specimens);
     result.backbone                 = ensemble.mean;
     if (rank == 0)
       {
+        {
+          PlotBatch plots;
+          for (std::size_t s = 0; s < n_specimens; ++s)
+            write_sweep_results(specimen[s], result.specimens[s]);
+          write_ensemble_results(p, result, ensemble);
+        }
         for (std::size_t s = 0; s < n_specimens; ++s)
-          write_sweep_results(specimen[s], result.specimens[s]);
-        write_ensemble_results(p, result, ensemble);
+          say_sweep_results(specimen[s].output_directory);
+        say_ensemble_results(p.output_directory);
       }
     return result;
   }

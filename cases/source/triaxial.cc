@@ -604,6 +604,10 @@ namespace cases
              const TriaxialParameters &p,
              const std::string        &directory)
   {
+    // The picture at peak load and the loops are drawn after the cyclic
+    // phase (with the sweep's other plots, in a sweep), so that its
+    // wall_seconds time the run, not matplotlib.
+    PlotBatch      pictures;
     const auto     wall_start = std::chrono::steady_clock::now();
     dem::System   &system     = state.system;
     RunCursor     &cursor     = state.cursor;

@@ -23,6 +23,12 @@ add_test(NAME PlotSpecimenWithTheFrame
   COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_specimen.py)
 set_tests_properties(PlotSpecimenWithTheFrame PROPERTIES LABELS case)
 
+# The pictures of a specimen's runs drawn in one Python process
+# (plot_batch.py): the scripts' own pictures, failures named and counted.
+add_test(NAME PlotBatchDrawsAsTheScripts
+  COMMAND ${DEMFEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_batch.py)
+set_tests_properties(PlotBatchDrawsAsTheScripts PROPERTIES LABELS case)
+
 # Ensembles (K > 1 specimens): the backbone, G/G_max and D points with the
 # error bars of backbone_ensemble.csv's 95 % intervals, the volumetric
 # strain where the file has it, K = 1 without bars, bad files refused.

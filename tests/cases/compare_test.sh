@@ -3,7 +3,7 @@
 # backbone values and their difference, then both fits, all as the sweeps
 # wrote them (one specimen: no interval, not resolved); n_loops counts the loops each backbone point averages; two MPI
 # ranks give the serial files bitwise (the default case runs on all cores);
-# the comparison plots are written; bad input on 2 ranks stops with one
+# the comparison plots and every run's pictures are written; bad input on 2 ranks stops with one
 # message.
 #   compare_test.sh DEMFEM MPIEXEC PRM WORKDIR PYTHON
 set -euo pipefail
@@ -18,6 +18,15 @@ for f in comparison.csv rigid/backbone.csv elastic/backbone.csv rigid/model.json
 done
 for f in comparison.png comparison_loops.png deformed_frame.png; do
   [[ -s "$work/ranks/$f" ]] || { echo "no plot $f"; status=1; }
+done
+# Each run's pictures, drawn with its specimen's others by plot_batch.py,
+# and each sweep's.
+for b in rigid elastic; do
+  for f in $b/loops.png $b/backbone.png $b/consolidation/specimen_consolidated.png \
+           $b/amplitude_0{1,2,3}/loops.png $b/amplitude_0{1,2,3}/specimen_peak.png; do
+    [[ $(head -c 4 "$work/ranks/$f" 2>/dev/null | od -An -c | tr -d ' ') == '211PNG' ]] ||
+      { echo "no picture $f"; status=1; }
+  done
 done
 "$python" - "$work/serial" <<'PY' || status=1
 import csv, json, math, sys

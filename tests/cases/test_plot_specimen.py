@@ -16,31 +16,19 @@ import tempfile
 plots = os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../cases/plots")
 sys.path.insert(0, plots)
 import plot_specimen  # noqa: E402
+from specimen_snapshot import SNAPSHOT, WALLS, write_file  # noqa: E402
 
 failures = []
 work = tempfile.mkdtemp()
 
 
 def write(name, text):
-    path = os.path.join(work, name)
-    with open(path, "w") as f:
-        f.write(text)
-    return path
+    return write_file(work, name, text)
 
 
 # A specimen 8 mm wide and 30 mm high between 10 mm platens, membranes 1 mm.
-grains = write(
-    "grains.csv",
-    "id,shape,x,y,theta,r,a,b,material,contact_force\n"
-    "0,disk,0.002,0.002,0,0.001,,,0,10\n"
-    "1,ellipse,0.006,0.015,0.3,,0.0015,0.001,1,20\n"
-    "2,disk,0.004,0.028,0,0.0009,,,0,5\n",
-)
-walls = write(
-    "walls.csv",
-    "wall,x0,y0,x1,y1\n0,0,0,0.008,0\n1,0.008,0.03,0,0.03\n"
-    "2,0,0.03,0,0\n3,0.008,0,0.008,0.03\n",
-)
+grains = write("grains.csv", SNAPSHOT)
+walls = write("walls.csv", WALLS)
 frame_rows = ["cell,part,x,y"]
 cells = [
     ("platen", (-0.001, -0.01), (0.009, 0.0)),

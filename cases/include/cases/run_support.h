@@ -2,6 +2,7 @@
 #define cases_run_support_h
 
 #include <chrono>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,63 @@ namespace cases
   bool
   run_plot(const std::string              &script,
            const std::vector<std::string> &arguments);
+
+  /**
+   * The plots asked for (run_plot) while a PlotBatch is the calling
+   * thread's batch are queued and drawn together by one Python process
+   * (plots/plot_batch.py) when the outermost batch ends or draw() is
+   * called: Python and matplotlib start once for all of them instead of
+   * once per plot (about 0.4 s a start). A batch made while the thread
+   * has one joins it; the workers of a pool join their maker's batch with
+   * PlotBatch::Join. run_plot then returns true (queued); a failing plot is
+   * reported when the batch is drawn.
+   */
+  class PlotBatch
+  {
+  public:
+    PlotBatch();
+    /// Draws the queued plots if this is the outermost batch.
+    ~PlotBatch();
+    PlotBatch(const PlotBatch &) = delete;
+    PlotBatch &
+    operator=(const PlotBatch &) = delete;
+
+    /// Draws the plots queued so far (all of the outermost batch's).
+    void
+    draw();
+
+    /// The calling thread's batch, or nullptr.
+    static PlotBatch *
+    current();
+
+    /// Makes a batch the calling thread's while it lives.
+    class Join
+    {
+    public:
+      explicit Join(PlotBatch *batch);
+      ~Join();
+      Join(const Join &) = delete;
+      Join &
+      operator=(const Join &) = delete;
+
+    private:
+      PlotBatch *previous;
+    };
+
+  private:
+    friend bool
+    run_plot(const std::string &, const std::vector<std::string> &);
+
+    struct Job
+    {
+      std::string              script;
+      std::vector<std::string> arguments;
+    };
+
+    PlotBatch       *outer;
+    std::mutex       mutex;
+    std::vector<Job> jobs;
+  };
 
   /// The value with the given number of significant digits, for messages.
   std::string
