@@ -8,12 +8,28 @@
 
 #include "elastic_body_impl.h"
 
+#include <sched.h>
+
 #include <memory>
 #include <string>
 #include <thread>
 
 namespace fem
 {
+  namespace
+  {
+    /// The cores this process may run on (its affinity mask).
+    unsigned int
+    cores_of_this_process()
+    {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      if (sched_getaffinity(0, sizeof(set), &set) != 0)
+        return std::thread::hardware_concurrency();
+      return static_cast<unsigned int>(CPU_COUNT(&set));
+    }
+  } // namespace
+
   // @sect3{Construction and parameters}
 
   template <int dim>
@@ -48,11 +64,14 @@ namespace fem
                   parameters.rayleigh_stiffness >= 0.,
                 ExcMessage("Rayleigh coefficients must be >= 0"));
     // The worker thread only on a lone rank, and only with a core to spare
-    // for it on this machine (the sweep's ranks share the cores).
+    // for it: the sweep's ranks share the machine's cores, and a rank
+    // bound to one core (mpirun -np 1 or 2 binds each rank to a core) has
+    // none to spare.
     if (parameters.overlap_solves && parameters.solve_thread &&
         Utilities::MPI::n_mpi_processes(mpi_communicator) == 1 &&
         std::thread::hardware_concurrency() >=
-          2 * Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD))
+          2 * Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) &&
+        cores_of_this_process() >= 2)
       worker = std::make_unique<StepWorker>();
     for (const auto &cell : triangulation.active_cell_iterators())
       {
