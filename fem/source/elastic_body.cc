@@ -7,7 +7,6 @@
 #include <deal.II/fe/fe_q.h>
 
 #include "elastic_body_impl.h"
-
 #include <sched.h>
 
 #include <memory>
