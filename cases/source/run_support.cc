@@ -201,13 +201,6 @@ namespace cases
   }
 
 
-  PlotBatch *
-  PlotBatch::current()
-  {
-    return current_batch;
-  }
-
-
   void
   PlotBatch::draw()
   {

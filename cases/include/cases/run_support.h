@@ -36,7 +36,8 @@ namespace cases
   /**
    * Runs `plots/<script>` with Debian's python3 (the interpreter found at
    * configure time) and the given arguments. A failing plot is reported on
-   * standard error; the run's results stand without it. Returns success.
+   * standard error; the run's results stand without it. Returns success
+   * (true when a PlotBatch queues it).
    */
   bool
   run_plot(const std::string              &script,
@@ -65,10 +66,6 @@ namespace cases
     /// Draws the plots queued so far (all of the outermost batch's).
     void
     draw();
-
-    /// The calling thread's batch, or nullptr.
-    static PlotBatch *
-    current();
 
     /// Makes a batch the calling thread's while it lives.
     class Join
