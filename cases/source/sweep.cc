@@ -241,9 +241,6 @@ namespace cases
       }
     MPI_Barrier(MPI_COMM_WORLD);
 
-    // The elastic frame's FE objects (Trilinos, deal.II) are not safe to
-    // run side by side in threads: an elastic sweep runs its amplitudes one
-    // after the other in each rank (mpirun spreads them over ranks).
     // The cores of this node are shared among its ranks, and a rank bound
     // to fewer (mpirun binds each of two ranks to one core) has only
     // those: mpirun -np 2 on two cores runs one rigid run at a time per
@@ -254,6 +251,9 @@ namespace cases
                std::min<unsigned>(omp_get_num_procs(),
                                   std::thread::hardware_concurrency() /
                                     ranks_on_this_node()));
+    // The elastic frame's FE objects (Trilinos, deal.II) are not safe to
+    // run side by side in threads: an elastic sweep runs its amplitudes one
+    // after the other in each rank (mpirun spreads them over ranks).
     const unsigned requested =
       p.boundary.boundary == "elastic" ?
         1u :
