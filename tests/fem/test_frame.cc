@@ -1,6 +1,7 @@
 // The elastic frame's interface (doc/design.md §2.7–2.8): mesh and ids, inner
 // face polylines, boundary-condition switching without refactorisation
-// per step, reactions and their sign, energy balance, checkpoints, output.
+// per step, reactions and their sign, energy balance, checkpoints, output,
+// and what the platens' thickness changes on the inner faces.
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/grid/tria.h>
@@ -451,6 +452,102 @@ TEST(Frame, OutputFiles)
   for (const std::string field :
        {"displacement", "velocity", "sigma_xx", "von_mises", "material_id"})
     EXPECT_NE(pvtu.find(field), std::string::npos) << field;
+}
+
+// The platens' thickness (cases/README.md, "Platen thickness"): a platen is
+// held on its outer face (the load cell; the top in displacement control),
+// so the specimen's stress σ on its inner face only compresses it through
+// its thickness. Its inner face then moves by ε_yy t_p, with ε_yy between
+// the uniaxial plane-strain value σ (1 − ν²)/E (free ends) and the
+// constrained one σ (1 + ν)(1 − 2ν)/((1 − ν) E) (no lateral strain): the
+// frame of the default case, quasi-static, at t_p = 10 mm and at t_p = r =
+// 1 mm, with σ = 100 kPa on both platens' inner faces. The mean vertical
+// displacement of each face falls in that band to 1 % (measured: 1.07 of
+// the constrained value at 10 mm, 0.997 at 1 mm, where the held face keeps
+// the thin, wide platen from expanding sideways). The difference
+// between the two thicknesses, per unit of stress, is what the thinner
+// platen's compression changes in the loops: at the smallest stress
+// amplitude of the default case (σ_a ≈ 10 kPa at s0 = 20 µm) it is below
+// 10⁻⁴ of s0, so the few per cent the platen study measures are not the
+// compression's.
+TEST(Frame, PlatenThicknessMovesTheInnerFacesByItsCompressionOnly)
+{
+  const double sigma = 1e5, E = 200e9, nu = 0.3;
+  const double uniaxial    = (1 - nu * nu) / E;
+  const double constrained = (1 + nu) * (1 - 2 * nu) / ((1 - nu) * E);
+  std::map<double, std::array<double, 2>> mean_uy;
+  for (const double thickness : {0.01, 0.001})
+    {
+      fem::FrameParameters prm;
+      prm.width               = 0.0155;
+      prm.height              = 0.0681;
+      prm.platen_thickness    = thickness;
+      prm.platen_grading      = 2;
+      prm.membrane            = {1e7, 0.49, 930.};
+      prm.integration         = fem::TimeIntegration::quasi_static;
+      prm.initial_top_control = fem::TopControl::displacement;
+      prm.guided_top          = true;
+      fem::ElasticFrame                   frame(prm, MPI_COMM_SELF);
+      const std::array<fem::FrameFace, 2> platens = {
+        {fem::FrameFace::bottom, fem::FrameFace::top}};
+      for (const fem::FrameFace face : platens)
+        {
+          const auto  &p    = frame.inner_face_polyline(face);
+          const double sign = face == fem::FrameFace::bottom ? -1. : 1.;
+          for (unsigned int k = 0; k < p.n_segments(); ++k)
+            {
+              const double length =
+                p.reference_positions[k + 1][0] - p.reference_positions[k][0];
+              // Segments 2e and 2e + 1 halve element e: forces at t = 2/3
+              // and 1/3 give its nodes the consistent loads of a uniform
+              // traction, σ ℓ_e (1/6, 4/6, 1/6) (doc/design.md §2.8).
+              frame.add_point_load(face,
+                                   k,
+                                   k % 2 == 0 ? 2. / 3. : 1. / 3.,
+                                   {{0., sign * sigma * length}});
+            }
+        }
+      frame.advance(1.);
+      for (unsigned int f = 0; f < 2; ++f)
+        {
+          // The mean over the face, exact for the Q2 field: Simpson's rule
+          // on each element's three points.
+          const auto &p   = frame.inner_face_polyline(platens[f]);
+          const auto  u_y = [&p](const unsigned int a) {
+            return p.positions[a][1] - p.reference_positions[a][1];
+          };
+          double sum = 0., width = 0.;
+          for (unsigned int k = 0; k + 1 < p.n_segments(); k += 2)
+            {
+              const double length =
+                p.reference_positions[k + 2][0] - p.reference_positions[k][0];
+              sum += length * (u_y(k) + 4 * u_y(k + 1) + u_y(k + 2)) / 6;
+              width += length;
+            }
+          mean_uy[thickness][f] = sum / width;
+          // Compression: the bottom face moves down, the top face up.
+          const double compression =
+            (f == 0 ? -1. : 1.) * mean_uy[thickness][f];
+          std::cout << "t_p = " << thickness << " m, "
+                    << (f == 0 ? "bottom" : "top") << " face: mean u_y "
+                    << mean_uy[thickness][f] << " m, "
+                    << compression / (sigma * thickness * uniaxial)
+                    << " of the uniaxial, "
+                    << compression / (sigma * thickness * constrained)
+                    << " of the constrained compression\n";
+          EXPECT_GT(compression, 0.99 * sigma * thickness * constrained);
+          EXPECT_LT(compression, 1.01 * sigma * thickness * uniaxial);
+        }
+    }
+  const double sigma_a = 1e4, s0 = 2e-5;
+  for (unsigned int f = 0; f < 2; ++f)
+    {
+      const double change =
+        std::abs(mean_uy[0.01][f] - mean_uy[0.001][f]) / sigma * sigma_a / s0;
+      std::cout << "the change at the smallest amplitude: " << change
+                << " of s0\n";
+      EXPECT_LT(change, 1e-4);
+    }
 }
 
 int
