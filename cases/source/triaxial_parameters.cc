@@ -151,10 +151,13 @@ namespace cases
                         "4",
                         Patterns::Integer(0),
                         "Material of the membranes (FE and DEM, as above).");
-      prm.declare_entry("platen thickness",
-                        "0.01",
-                        Patterns::Double(1e-9),
-                        "t_p in m.");
+      prm.declare_entry(
+        "platen thickness",
+        "0.01",
+        Patterns::Double(1e-9),
+        "t_p in m. A thinner platen makes the FE step cheaper; 1 mm "
+        "instead of 10 stiffens the default case's loops by a few per "
+        "cent (cases/README.md, \"Platen thickness\").");
       prm.declare_entry("membrane thickness",
                         "0.001",
                         Patterns::Double(1e-9),

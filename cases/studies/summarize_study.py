@@ -5,6 +5,7 @@ sweeps' backbone_ensemble.csv and run.json files.
   summarize_study.py rate OUT DIR:FREQUENCY ...
   summarize_study.py size OUT DIR:WxH ...
   summarize_study.py mesh OUT DIR:ELEMENT_LENGTH ...   (DIR: a compare's output)
+  summarize_study.py platen OUT DIR:THICKNESS ...      (DIR: a compare's output)
   summarize_study.py pool OUT DIR ...                  (DIR: a compare's output)
 
 pool: the specimens of several compares of one file with other seeds (e.g.
@@ -135,14 +136,23 @@ def cost_ratio(compare):
     return seconds["elastic"] / seconds["rigid"] if seconds["rigid"] > 0 else math.nan
 
 
-def mesh(out, items):
-    """The mesh study: the elastic ensembles of the compares OUT/DIR, one
-    per element length, paired to the first, and each compare's elastic
-    over rigid cost."""
-    paired_study(out, items, "element_length", "mesh_study.csv", " m",
+def compare_study(out, items, key, table):
+    """The elastic ensembles of the compares OUT/DIR, one per setting,
+    paired to the first, and each compare's elastic over rigid cost."""
+    paired_study(out, items, key, table, " m",
                  lambda d: os.path.join(out, d, "elastic"),
                  lambda d: ("elastic_over_rigid_seconds",
                             repr(cost_ratio(os.path.join(out, d)))))
+
+
+def mesh(out, items):
+    """The mesh study: one compare per element length of the faces."""
+    compare_study(out, items, "element_length", "mesh_study.csv")
+
+
+def platen(out, items):
+    """The platen study: one compare per platen thickness."""
+    compare_study(out, items, "platen_thickness", "platen_study.csv")
 
 
 def size(out, items):
@@ -348,9 +358,9 @@ def pool(out, directories):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 4 or sys.argv[1] not in ("rate", "size", "mesh", "pool"):
+    if len(sys.argv) < 4 or sys.argv[1] not in ("rate", "size", "mesh", "platen", "pool"):
         sys.exit(__doc__)
     if sys.argv[1] == "pool":
         os.makedirs(sys.argv[2], exist_ok=True)
-    {"rate": rate, "size": size, "mesh": mesh, "pool": pool}[sys.argv[1]](
+    {"rate": rate, "size": size, "mesh": mesh, "platen": platen, "pool": pool}[sys.argv[1]](
         sys.argv[2], sys.argv[3:])

@@ -130,8 +130,16 @@ with tempfile.TemporaryDirectory() as out:
     check(float(r[3]["stress_amplitude_paired_difference_mean"]) == 0.0, f"mesh row 4: {r[3]}")
     check(float(r[0]["elastic_over_rigid_seconds"]) == 3.0 and
           float(r[3]["elastic_over_rigid_seconds"]) == 1.5, f"mesh cost: {r[0]}, {r[3]}")
+    # The platen study reads the same compares under its own key and table.
+    subprocess.run([sys.executable, script, "platen", out, "mesh-r:0.01", "mesh-2r:0.001"],
+                   check=True, capture_output=True)
+    p = rows(os.path.join(out, "platen_study.csv"))
+    check(len(p) == 4 and p[2]["platen_thickness"] == "0.001", f"platen: {p}")
+    check(float(p[2]["stress_amplitude_paired_difference_ci_high"]) ==
+          float(r[2]["stress_amplitude_paired_difference_ci_high"]) and
+          float(p[3]["elastic_over_rigid_seconds"]) == 1.5, f"platen pairs and cost: {p}")
 
 if failures:
     print("\n".join(failures))
     sys.exit(1)
-print("study summaries: rate, size and mesh tables, the N^-1/2 exponent and the cost ratios as constructed")
+print("study summaries: rate, size, mesh and platen tables, the N^-1/2 exponent and the cost ratios as constructed")
