@@ -1096,6 +1096,55 @@ namespace dem
       c                  = select_quadrant(n + 1, sin_r, cos_r);
     }
 
+    namespace
+    {
+      /// condition ? a : b with bit operations (a select the vectoriser
+      /// takes where it does not take the conditional).
+      inline double
+      pick(const bool condition, const double a, const double b)
+      {
+        const std::uint64_t mask = 0 - static_cast<std::uint64_t>(condition);
+        return from_bits((to_bits(a) & mask) | (to_bits(b) & ~mask));
+      }
+    } // namespace
+
+    void
+    sincos_many(const std::size_t n, const double *x, double *s, double *c)
+    {
+      // sincos() on its main path, every branch computed and selected:
+      // the same operations in the same order, so the same bits.
+#pragma omp simd
+      for (std::size_t k = 0; k < n; ++k)
+        {
+          const double xk     = x[k];
+          const double ax     = abs_value(xk);
+          const bool   medium = (ax < medium_limit) & (ax >= 0x1p-26);
+          const double xm     = pick(medium, xk, 1.0);
+          const double kd     = round_to_integer(xm * inv_pio2);
+          const double t      = xm - kd * pio2_1;
+          double       r, e;
+          two_sum(t, -(kd * pio2_2), r, e);
+          double hi_far, lo_far, r2, e2, hi_near, lo_near;
+          fast_two_sum(r, e - kd * pio2_3, hi_far, lo_far);
+          two_sum(r, -(kd * pio2_3s), r2, e2);
+          fast_two_sum(r2, (e + e2) - kd * pio2_4, hi_near, lo_near);
+          const bool   far   = abs_value(r) > 0x1p-30;
+          const double hi    = pick(far, hi_far, hi_near);
+          const double lo    = pick(far, lo_far, lo_near);
+          const int    q     = static_cast<int>(kd);
+          const double sin_r = sin_kernel(hi, lo);
+          const double cos_r = cos_kernel(hi, lo);
+          s[k]               = select_quadrant(q, sin_r, cos_r);
+          c[k]               = select_quadrant(q + 1, sin_r, cos_r);
+        }
+      for (std::size_t k = 0; k < n; ++k)
+        {
+          const double ax = abs_value(x[k]);
+          if (!(ax < medium_limit) || ax < 0x1p-26)
+            sincos(x[k], s[k], c[k]);
+        }
+    }
+
     double
     atan(const double x)
     {

@@ -373,15 +373,29 @@ namespace dem
         for (std::size_t i = 0; i < n; ++i)
           own(i, max_step_ratio_sq, max_disp_sq);
       }
-    // The axes (cos θ, sin θ) of the ellipses (portable::sincos, scalar).
+    // The axes (cos θ, sin θ) of the ellipses, in blocks: the angles
+    // gathered, portable::sincos_many (vectorised, the bits of
+    // unit_vector()), the axes scattered.
     const std::size_t n_ellipses = ellipse_index.size();
-    for_each_index(n_ellipses,
+    const std::size_t n_axis_blocks =
+      (n_ellipses + axis_block - 1) / axis_block;
+    for_each_index(n_axis_blocks,
                    n_ellipses > parallel_threshold,
-                   [a, e = ellipse_index.data()](const std::size_t k) {
-                     const std::uint32_t i    = e[k];
-                     const Vec2          axis = unit_vector(a.theta[i]);
-                     a.axis_x[i]              = axis.x;
-                     a.axis_y[i]              = axis.y;
+                   [a, e = ellipse_index.data(), n_ellipses](
+                     const std::size_t b) {
+                     const std::size_t begin = b * axis_block;
+                     const std::size_t m =
+                       std::min(axis_block, n_ellipses - begin);
+                     alignas(64) double theta[axis_block], sin_t[axis_block],
+                       cos_t[axis_block];
+                     for (std::size_t k = 0; k < m; ++k)
+                       theta[k] = a.theta[e[begin + k]];
+                     portable::sincos_many(m, theta, sin_t, cos_t);
+                     for (std::size_t k = 0; k < m; ++k)
+                       {
+                         a.axis_x[e[begin + k]] = cos_t[k];
+                         a.axis_y[e[begin + k]] = sin_t[k];
+                       }
                    });
     max_displacement_sq = max_disp_sq;
     for (Wall &wall : wall_list)

@@ -154,6 +154,10 @@ namespace dem
     /// Pairs per block of the tracked pair kernel (tracked_pair_loop): its
     /// per-block arrays, 16 doubles a pair, stay in the L1 cache.
     inline constexpr std::size_t tracked_block = 128;
+
+    /// Ellipses per block of the axes' update in System::step (three arrays
+    /// of this many doubles on the stack).
+    inline constexpr std::size_t axis_block = 256;
     /// Particle–wall candidates (heavier than a particle's update) that
     /// make the wall contact loop worth threads.
     inline constexpr std::size_t wall_parallel_threshold = 1024;

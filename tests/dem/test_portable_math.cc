@@ -19,6 +19,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -777,6 +778,65 @@ TEST(PortableMath, SincosIsSinAndCos)
       ++checked;
     }
   EXPECT_EQ(checked, per_function);
+}
+
+// sincos_many is sincos, bit for bit, on every class of argument above and
+// on the special values, in batches of every length up to 300 (the
+// vectorised loop's remainders included).
+TEST(PortableMath, SincosManyIsSincos)
+{
+  Rng                 rng(50);
+  std::vector<double> x;
+  for (int i = 0; i < per_function; ++i)
+    {
+      switch (i % 5)
+        {
+          case 0:
+            x.push_back(uniform(rng, -pi, pi));
+            break;
+          case 1:
+            x.push_back(uniform(rng, -1e6, 1e6));
+            break;
+          case 2:
+            x.push_back(random_sign(rng, log_uniform(rng, -1074, 1024)));
+            break;
+          case 3:
+            {
+              const double k    = static_cast<double>(rng() % (1ULL << 20));
+              const int    step = static_cast<int>(rng() % 5) - 2;
+              x.push_back(from_bits(bits(k * pi_2) + step));
+              break;
+            }
+          default:
+            x.push_back(random_sign(rng, log_uniform(rng, -30, 3)));
+            break;
+        }
+      if (i % 1000 == 0)
+        for (const double special : {0.0,
+                                     -0.0,
+                                     0x1p-26,
+                                     -0x1p-27,
+                                     0x1.921fb54442d18p+20,
+                                     std::numeric_limits<double>::infinity(),
+                                     std::numeric_limits<double>::quiet_NaN(),
+                                     std::numeric_limits<double>::denorm_min()})
+          x.push_back(special);
+    }
+  std::vector<double> s(x.size()), c(x.size());
+  std::size_t         begin = 0;
+  for (std::size_t length = 0; begin < x.size(); length = (length + 1) % 301)
+    {
+      const std::size_t m = std::min(length, x.size() - begin);
+      pm::sincos_many(m, x.data() + begin, s.data() + begin, c.data() + begin);
+      begin += m;
+    }
+  for (std::size_t k = 0; k < x.size(); ++k)
+    {
+      double s_k, c_k;
+      pm::sincos(x[k], s_k, c_k);
+      ASSERT_EQ(bits(s[k]), bits(s_k)) << "x = " << x[k];
+      ASSERT_EQ(bits(c[k]), bits(c_k)) << "x = " << x[k];
+    }
 }
 
 // ---------------------------------------------------------------------------

@@ -145,6 +145,8 @@
  * defined way.
  */
 
+#include <cstddef>
+
 namespace dem
 {
   /// Elementary functions with the same bits on every IEEE-754 machine.
@@ -162,6 +164,13 @@ namespace dem
     /// bitwise sin(x) and cos(x).
     void
     sincos(double x, double &s, double &c);
+
+    /// sincos() of the n arguments x[k] into s[k] and c[k], the same bits:
+    /// one vectorised loop for the arguments below 2²⁰·π/2 (the Cody–Waite
+    /// reduction, both of its branches, selected), then sincos() again for
+    /// the others (tiny, huge, infinite or NaN).
+    void
+    sincos_many(std::size_t n, const double *x, double *s, double *c);
 
     /// Arc tangent of y/x in [−π, π], with the quadrant from the signs.
     double
