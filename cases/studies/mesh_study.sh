@@ -28,11 +28,9 @@ mkdir -p "$out"
 labels=()
 for length in ${lengths//,/ }; do
   prm="$out/mesh-$length.prm"
-  cp "$root/cases/coupled-backbone.prm" "$prm"
+  coupled_file "$prm" "$specimens"
   set_entry "$prm" "elastic frame" "element length" "$length"
-  set_entry "$prm" specimen specimens "$specimens"
   [[ -z "$sub_steps" ]] || set_entry "$prm" "elastic frame" "sub steps" "$sub_steps"
-  set_entry "$prm" output "snapshot specimens" 0
   run_compare "$demfem" "$prm" "$out/mesh-$length"
   labels+=("mesh-$length:$length")
 done

@@ -37,12 +37,10 @@ mkdir -p "$out"
 labels=()
 for thickness in ${thicknesses//,/ }; do
   prm="$out/platen-$thickness.prm"
-  cp "$root/cases/coupled-backbone.prm" "$prm"
+  coupled_file "$prm" "$specimens"
   set_entry "$prm" "elastic frame" "platen thickness" "$thickness"
   [[ $mass == steel ]] ||
     set_entry "$prm" "material 3" density "$(awk -v d="$density" -v r="$reference" -v t="$thickness" 'BEGIN {printf "%.10g", d * r / t}')"
-  set_entry "$prm" specimen specimens "$specimens"
-  set_entry "$prm" output "snapshot specimens" 0
   run_compare "$demfem" "$prm" "$out/platen-$thickness"
   labels+=("platen-$thickness:$thickness")
 done

@@ -36,6 +36,15 @@ require_specimens() {
     { echo "$1: SPECIMENS = $2; the intervals over specimens need an integer of at least 2" >&2; exit 2; }
 }
 
+# coupled_file FILE SPECIMENS: FILE, the default coupled case
+# (cases/coupled-backbone.prm under $root) with K specimens and no
+# snapshots, the base of the coupled studies.
+coupled_file() {
+  cp "$root/cases/coupled-backbone.prm" "$1"
+  set_entry "$1" specimen specimens "$2"
+  set_entry "$1" output "snapshot specimens" 0
+}
+
 # run_sweep DEMFEM FILE OUT: one `demfem sweep`, its log in OUT.log; stops
 # the study with the log if it fails.
 run_sweep() {

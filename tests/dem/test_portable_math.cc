@@ -741,37 +741,41 @@ TEST(PortableMath, SpecialValues)
 // sincos is bitwise sin and cos.
 // ---------------------------------------------------------------------------
 
+namespace
+{
+  /// The i-th argument of the sincos tests: five classes in turn.
+  double
+  sincos_argument(Rng &rng, const int i)
+  {
+    switch (i % 5)
+      {
+        case 0:
+          return uniform(rng, -pi, pi);
+        case 1:
+          return uniform(rng, -1e6, 1e6);
+        case 2:
+          return random_sign(rng, log_uniform(rng, -1074, 1024));
+        case 3:
+          {
+            // Next to a multiple of π/2.
+            const double k    = static_cast<double>(rng() % (1ULL << 20));
+            const int    step = static_cast<int>(rng() % 5) - 2;
+            return from_bits(bits(k * pi_2) + step);
+          }
+        default:
+          return random_sign(rng, log_uniform(rng, -30, 3));
+      }
+  }
+} // namespace
+
 TEST(PortableMath, SincosIsSinAndCos)
 {
   Rng rng(49);
   int checked = 0;
   for (int i = 0; i < per_function; ++i)
     {
-      double x;
-      switch (i % 5)
-        {
-          case 0:
-            x = uniform(rng, -pi, pi);
-            break;
-          case 1:
-            x = uniform(rng, -1e6, 1e6);
-            break;
-          case 2:
-            x = random_sign(rng, log_uniform(rng, -1074, 1024));
-            break;
-          case 3:
-            {
-              // Next to a multiple of π/2.
-              const double k    = static_cast<double>(rng() % (1ULL << 20));
-              const int    step = static_cast<int>(rng() % 5) - 2;
-              x                 = from_bits(bits(k * pi_2) + step);
-              break;
-            }
-          default:
-            x = random_sign(rng, log_uniform(rng, -30, 3));
-            break;
-        }
-      double s, c;
+      const double x = sincos_argument(rng, i);
+      double       s, c;
       pm::sincos(x, s, c);
       ASSERT_EQ(bits(s), bits(pm::sin(x))) << "x = " << x;
       ASSERT_EQ(bits(c), bits(pm::cos(x))) << "x = " << x;
@@ -789,28 +793,7 @@ TEST(PortableMath, SincosManyIsSincos)
   std::vector<double> x;
   for (int i = 0; i < per_function; ++i)
     {
-      switch (i % 5)
-        {
-          case 0:
-            x.push_back(uniform(rng, -pi, pi));
-            break;
-          case 1:
-            x.push_back(uniform(rng, -1e6, 1e6));
-            break;
-          case 2:
-            x.push_back(random_sign(rng, log_uniform(rng, -1074, 1024)));
-            break;
-          case 3:
-            {
-              const double k    = static_cast<double>(rng() % (1ULL << 20));
-              const int    step = static_cast<int>(rng() % 5) - 2;
-              x.push_back(from_bits(bits(k * pi_2) + step));
-              break;
-            }
-          default:
-            x.push_back(random_sign(rng, log_uniform(rng, -30, 3)));
-            break;
-        }
+      x.push_back(sincos_argument(rng, i));
       if (i % 1000 == 0)
         for (const double special : {0.0,
                                      -0.0,
