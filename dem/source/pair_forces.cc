@@ -403,8 +403,9 @@ namespace dem
   System::tracked_pair_loop(const double dt_spring)
   {
     // The pairs with an ellipse whose warm normal needs at most the tracking
-    // step (track_warm_normal, §2.2), or still separates them, or whose
-    // bounding circles are apart: most pairs of a specimen in every step.
+    // step (track_warm_normal_once, or track_warm_normal for a normal that
+    // turns faster, §2.2), or still separates them, or whose bounding
+    // circles are apart: most pairs of a specimen in every step.
     // Like disk_pair_loop, every pair runs the same arithmetic and selects
     // its result; a pair that needs the full solve is flagged in
     // `shape_slow` and left to shape_pair_loop (its history and normal
@@ -416,8 +417,12 @@ namespace dem
     // of the flags. One loop with the byte stores was vectorised 32 pairs
     // wide on AVX2, and more than half of its instructions went to the stack
     // (tests/bench/notes/dem-kernel.md, "The tracked pairs in blocks"). The
-    // arithmetic of a pair is the same expressions in the same order, so the
-    // results are the same bits.
+    // geometry loop evaluates the common-normal terms once a pair; the pairs
+    // it marks `turning` (a Newton step longer than tracking_step) take the
+    // two-step tracking after it, one at a time (about 10⁻⁵ of the pairs of
+    // a settled specimen; "One evaluation a pair" there). What a pair gets
+    // depends on its own data only, so the results are the same bits for
+    // any block, build and thread count.
     const PairArrays  a           = pair_arrays();
     const std::size_t first_shape = n_disk_pairs;
     const std::size_t n_shape     = pair_i.size() - first_shape;
@@ -439,84 +444,97 @@ namespace dem
       alignas(64) double dvx_[tracked_block], dvy_[tracked_block];
       alignas(64) double wi_[tracked_block], wj_[tracked_block];
       alignas(64) double mass_[tracked_block];
-      double             largest = 0;
+      alignas(64) double turning_[tracked_block];
       // 1. Geometry: the gathers, the tracking step, the flags, the contact
-      // point and the kept normal.
+      // point and the kept normal; `two_steps`: track_warm_normal for a
+      // pair the one-step tracking marked turning.
+      const auto geometry = [&](const std::size_t k, const auto two_steps_tag)
+        __attribute__((always_inline))
+      {
+        constexpr bool      two_steps = decltype(two_steps_tag)::value;
+        const std::size_t   q         = begin + k;
+        const std::size_t   p         = first_shape + q;
+        const std::uint32_t i         = a.pi[p];
+        const std::uint32_t j         = a.pj[p];
+        const double        dx        = a.x[j] - a.x[i];
+        const double        dy        = a.y[j] - a.y[i];
+        const double        reach     = a.radius[i] + a.radius[j];
+        const bool          apart     = dx * dx + dy * dy >= reach * reach;
+        // The warm normal: zero for a new contact, of length 2 a separating
+        // axis from a cold start (pair_geometry's conventions). A turning
+        // pair's is still the last step's: the one-step pass keeps it.
+        const double warm_x    = a.normal[p].x;
+        const double warm_y    = a.normal[p].y;
+        const double length_sq = warm_x * warm_x + warm_y * warm_y;
+        const bool   has_warm  = length_sq > 0.0;
+        const bool   axis_only = length_sq > 2.0;
+        const double scale     = axis_only ? 0.5 : 1.0;
+        const double nx0       = has_warm ? scale * warm_x : 1.0;
+        const double ny0       = has_warm ? scale * warm_y : 0.0;
+        // The semi-axes in locals: std::min of two loads through the
+        // pointers is a conditional load, which keeps the loop scalar.
+        const double        major_i = a.semi_major[i];
+        const double        minor_i = a.semi_minor[i];
+        const double        major_j = a.semi_major[j];
+        const double        minor_j = a.semi_minor[j];
+        const TrackedBody   body_i{major_i, minor_i, a.axis_x[i], a.axis_y[i]};
+        const TrackedBody   body_j{major_j, minor_j, a.axis_x[j], a.axis_y[j]};
+        bool                turns = false;
+        const TrackedNormal tn =
+          two_steps ?
+            track_warm_normal(nx0, ny0, dx, dy, body_i, body_j) :
+            track_warm_normal_once(nx0, ny0, dx, dy, body_i, body_j, turns);
+        const double smaller_minor = std::min(minor_i, minor_j);
+        const double smallest_axis =
+          std::min(smaller_minor, std::min(major_i, major_j));
+        // Two circles take disk_disk_contact in the full solve, exactly.
+        // (`&` and `|`: the comparisons all run, as in track_warm_normal.)
+        const bool round     = (major_i == minor_i) & (major_j == minor_j);
+        const bool solvable  = !apart & !round & has_warm;
+        const bool separated = solvable & tn.separated;
+        const bool shallow = tn.overlap <= max_relative_overlap * smallest_axis;
+        const bool tracked = solvable & !axis_only & tn.tracked & shallow;
+        const bool fast    = apart | separated | tracked;
+        const bool on      = tracked & (tn.overlap > 0.0);
+        if (!two_steps)
+          turning_[k] = solvable & !axis_only & turns ? 1.0 : 0.0;
+        // A pair not in contact evaluates the laws at harmless values.
+        const double rix = on ? tn.offset_x : 0.0;
+        const double riy = on ? tn.offset_y : 0.0;
+        on_[k]           = on ? 1.0 : 0.0;
+        fast_[k]         = fast ? 1.0 : 0.0;
+        overlap_[k]      = on ? tn.overlap : 0.5 * smaller_minor;
+        ra_[k]           = tn.radius_a;
+        rb_[k]           = tn.radius_b;
+        nx_[k]           = on ? tn.normal_x : 1.0;
+        ny_[k]           = on ? tn.normal_y : 0.0;
+        rix_[k]          = rix;
+        riy_[k]          = riy;
+        rjx_[k]          = rix - dx;
+        rjy_[k]          = riy - dy;
+        dvx_[k]          = a.vx[j] - a.vx[i];
+        dvy_[k]          = a.vy[j] - a.vy[i];
+        wi_[k]           = a.omega[i];
+        wj_[k]           = a.omega[j];
+        mass_[k]         = 1.0 / (a.inv_mass[i] + a.inv_mass[j]);
+        a.point[p].x     = a.x[i] + rix;
+        a.point[p].y     = a.y[i] + riy;
+        // Kept: apart (the warm normal stays); separated (the unit normal);
+        // tracked (the turned normal); slow or turning (untouched here).
+        a.normal[p].x = tracked ? tn.normal_x : separated ? nx0 : warm_x;
+        a.normal[p].y = tracked ? tn.normal_y : separated ? ny0 : warm_y;
+        return on ? tn.overlap / smaller_minor : 0.0;
+      };
+      double largest = 0;
 #pragma omp simd reduction(max : largest)
       for (std::size_t k = 0; k < m; ++k)
-        {
-          const std::size_t   q     = begin + k;
-          const std::size_t   p     = first_shape + q;
-          const std::uint32_t i     = a.pi[p];
-          const std::uint32_t j     = a.pj[p];
-          const double        dx    = a.x[j] - a.x[i];
-          const double        dy    = a.y[j] - a.y[i];
-          const double        reach = a.radius[i] + a.radius[j];
-          const bool          apart = dx * dx + dy * dy >= reach * reach;
-          // The warm normal: zero for a new contact, of length 2 a separating
-          // axis from a cold start (pair_geometry's conventions).
-          const double warm_x    = a.normal[p].x;
-          const double warm_y    = a.normal[p].y;
-          const double length_sq = warm_x * warm_x + warm_y * warm_y;
-          const bool   has_warm  = length_sq > 0.0;
-          const bool   axis_only = length_sq > 2.0;
-          const double scale     = axis_only ? 0.5 : 1.0;
-          const double nx0       = has_warm ? scale * warm_x : 1.0;
-          const double ny0       = has_warm ? scale * warm_y : 0.0;
-          // The semi-axes in locals: std::min of two loads through the
-          // pointers is a conditional load, which keeps the loop scalar.
-          const double        major_i = a.semi_major[i];
-          const double        minor_i = a.semi_minor[i];
-          const double        major_j = a.semi_major[j];
-          const double        minor_j = a.semi_minor[j];
-          const TrackedNormal tn =
-            track_warm_normal(nx0,
-                              ny0,
-                              dx,
-                              dy,
-                              {major_i, minor_i, a.axis_x[i], a.axis_y[i]},
-                              {major_j, minor_j, a.axis_x[j], a.axis_y[j]});
-          const double smaller_minor = std::min(minor_i, minor_j);
-          const double smallest_axis =
-            std::min(smaller_minor, std::min(major_i, major_j));
-          // Two circles take disk_disk_contact in the full solve, exactly.
-          // (`&` and `|`: the comparisons all run, as in track_warm_normal.)
-          const bool round     = (major_i == minor_i) & (major_j == minor_j);
-          const bool solvable  = !apart & !round & has_warm;
-          const bool separated = solvable & tn.separated;
-          const bool shallow =
-            tn.overlap <= max_relative_overlap * smallest_axis;
-          const bool tracked = solvable & !axis_only & tn.tracked & shallow;
-          const bool fast    = apart | separated | tracked;
-          const bool on      = tracked & (tn.overlap > 0.0);
-          // A pair not in contact evaluates the laws at harmless values.
-          const double rix = on ? tn.offset_x : 0.0;
-          const double riy = on ? tn.offset_y : 0.0;
-          on_[k]           = on ? 1.0 : 0.0;
-          fast_[k]         = fast ? 1.0 : 0.0;
-          overlap_[k]      = on ? tn.overlap : 0.5 * smaller_minor;
-          ra_[k]           = tn.radius_a;
-          rb_[k]           = tn.radius_b;
-          nx_[k]           = on ? tn.normal_x : 1.0;
-          ny_[k]           = on ? tn.normal_y : 0.0;
-          rix_[k]          = rix;
-          riy_[k]          = riy;
-          rjx_[k]          = rix - dx;
-          rjy_[k]          = riy - dy;
-          dvx_[k]          = a.vx[j] - a.vx[i];
-          dvy_[k]          = a.vy[j] - a.vy[i];
-          wi_[k]           = a.omega[i];
-          wj_[k]           = a.omega[j];
-          mass_[k]         = 1.0 / (a.inv_mass[i] + a.inv_mass[j]);
-          a.point[p].x     = a.x[i] + rix;
-          a.point[p].y     = a.y[i] + riy;
-          // Kept: apart (the warm normal stays); separated (the unit normal);
-          // tracked (the turned normal); slow (untouched here).
-          a.normal[p].x = tracked ? tn.normal_x : separated ? nx0 : warm_x;
-          a.normal[p].y = tracked ? tn.normal_y : separated ? ny0 : warm_y;
-          largest = std::max(largest, on ? tn.overlap / smaller_minor : 0.0);
-        }
-        // 2. The laws over the block's arrays; a slow pair's history stays.
+        largest = std::max(largest, geometry(k, std::false_type()));
+      // The turning pairs again, with two steps (their first pass gave them
+      // no contact and kept their normal).
+      for (std::size_t k = 0; k < m; ++k)
+        if (turning_[k] != 0.0)
+          largest = std::max(largest, geometry(k, std::true_type()));
+          // 2. The laws over the block's arrays; a slow pair's history stays.
 #pragma omp simd
       for (std::size_t k = 0; k < m; ++k)
         {

@@ -782,8 +782,9 @@ TEST(OffCentreTorque, TwoEllipses)
 // ---------------------------------------------------------------------------
 
 // Most pairs with an ellipse take the vectorised tracking step of the
-// stepper (track_warm_normal: two Newton steps from the last normal, the
-// second to first order, doc/design.md §2.2); a System built from the same
+// stepper (track_warm_normal_once: one Newton step from the last normal to
+// first order, or track_warm_normal's two for a normal that turns faster,
+// doc/design.md §2.2); a System built from the same
 // state starts with no normals, so its first force evaluation solves every
 // pair in full. The paper's lattice with half the site pairs ellipses,
 // settled under gravity for 4000 steps, then run for 500 more with e = 1
@@ -792,7 +793,7 @@ TEST(OffCentreTorque, TwoEllipses)
 // per-pair table lookup). Every pair must have been tracked (fewer than
 // 10 % solved in full; observed none). Forces must agree to 1e-10 of the
 // largest and torques to 1e-10 of the largest force times the radius
-// (observed 1.3e-11 and 5.6e-12): the tracked normal errs by ~s² ≤ 1e-12
+// (observed 1.5e-11 and 8.5e-12): the tracked normal errs by ~s² ≤ 1e-12
 // rad, the full solve stops at Newton steps of 1e-10 rad, and the sums run
 // in another order. Dropping the R s t term of the tracked contact point
 // gives 5e-10 in the torques.
@@ -869,4 +870,117 @@ TEST(EllipseTracking, AgreesWithTheFullSolve)
       EXPECT_LT(worst_force, 1e-10 * largest);
       EXPECT_LT(worst_torque, 1e-10 * largest * lattice.radius);
     }
+}
+
+// The two forms of the tracking step against the full solve, pair by pair:
+// 200 pairs of ellipses (semi-axes 1.2 and 0.8 mm, one in four a disk of
+// 1 mm), random orientations, overlapping by about 1 % of b. From the
+// converged normal of a cold full solve turned by δ: for δ up to
+// tracking_step, track_warm_normal_once() tracks the pair; for 3e-6 to
+// 5e-5 rad it marks the pair turning and track_warm_normal() tracks it;
+// beyond 1e-3 rad neither does (the full solve then takes it). The tracked
+// normal errs by about (g‴/2g″) s² after a Newton step s, at most ~1e-11
+// rad for these shapes; the bound is 1e-10 rad, the overlap to 1e-10 of b,
+// the contact point to 1e-10 of a and the radii of curvature to 1e-5
+// (observed 5.0e-13 rad, 1.6e-15 of b, 5.2e-13 of a and 1.1e-6).
+TEST(EllipseTracking, OneStepAndTwoStepsAgreeWithTheFullSolve)
+{
+  std::mt19937                           rng(7);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  const double                           a = 1.2e-3, b = 0.8e-3, r = 1e-3;
+  double worst_normal = 0, worst_overlap = 0, worst_point = 0;
+  double worst_radius = 0;
+  int    n_once = 0, n_twice = 0, n_full = 0;
+  for (int pair = 0; pair < 200; ++pair)
+    {
+      const bool         disk = pair % 4 == 3;
+      const dem::Ellipse A({0, 0}, a, b, angle(rng));
+      const dem::Ellipse B({0, 0}, disk ? r : a, disk ? r : b, angle(rng));
+      const double       direction = angle(rng);
+      const dem::Vec2    u{std::cos(direction), std::sin(direction)};
+      const double       reach =
+        dem::support(A, u) + dem::support(B, dem::Vec2{-u.x, -u.y});
+      // Deep along u first, then along the common normal to 1 % of b.
+      dem::Ellipse moved = B;
+      moved.center       = (reach - 0.2 * b) * u;
+      dem::ContactGeometry full;
+      double               full_angle;
+      for (int k = 0; k < 4; ++k)
+        {
+          ASSERT_EQ(dem::ellipse_ellipse_contact(
+                      A, moved, std::nan(""), full, full_angle),
+                    dem::GeometryStatus::ok);
+          moved.center = moved.center + (full.overlap - 0.01 * b) * full.normal;
+        }
+      ASSERT_EQ(
+        dem::ellipse_ellipse_contact(A, moved, std::nan(""), full, full_angle),
+        dem::GeometryStatus::ok);
+      ASSERT_GT(full.overlap, 0.005 * b);
+      const dem::TrackedBody body_a{A.a, A.b, A.axis.x, A.axis.y};
+      const dem::TrackedBody body_b{moved.a,
+                                    moved.b,
+                                    moved.axis.x,
+                                    moved.axis.y};
+      for (const double delta :
+           {1e-8, -1e-7, 5e-7, 9e-7, 3e-6, -1e-5, 5e-5, 3e-3, -5e-3})
+        {
+          const double             nx = std::cos(full_angle + delta);
+          const double             ny = std::sin(full_angle + delta);
+          bool                     turning;
+          const dem::TrackedNormal once = dem::track_warm_normal_once(
+            nx, ny, moved.center.x, moved.center.y, body_a, body_b, turning);
+          const dem::TrackedNormal twice = dem::track_warm_normal(
+            nx, ny, moved.center.x, moved.center.y, body_a, body_b);
+          EXPECT_FALSE(once.separated);
+          const bool small = std::abs(delta) <= dem::tracking_step;
+          const bool fast  = std::abs(delta) <= 1e-4;
+          EXPECT_EQ(once.tracked, small) << "pair " << pair << " δ " << delta;
+          EXPECT_EQ(turning, !small && fast)
+            << "pair " << pair << " δ " << delta;
+          if (!small)
+            EXPECT_EQ(twice.tracked, fast) << "pair " << pair << " δ " << delta;
+          const dem::TrackedNormal *tracked =
+            small ? &once : (fast ? &twice : nullptr);
+          if (tracked == nullptr)
+            {
+              ++n_full;
+              continue;
+            }
+          ++(small ? n_once : n_twice);
+          worst_normal = std::max(worst_normal,
+                                  std::abs(tracked->normal_x * full.normal.y -
+                                           tracked->normal_y * full.normal.x));
+          EXPECT_NEAR(std::hypot(tracked->normal_x, tracked->normal_y),
+                      1.0,
+                      1e-15);
+          worst_overlap =
+            std::max(worst_overlap, std::abs(tracked->overlap - full.overlap));
+          worst_point = std::max({worst_point,
+                                  std::abs(tracked->offset_x - full.point.x),
+                                  std::abs(tracked->offset_y - full.point.y)});
+          // The radii are those at the normal the last Newton step starts
+          // from, up to tracking_step from the minimum: |R′/R| s ≲ 3e-6.
+          worst_radius = std::max(
+            {worst_radius,
+             std::abs(tracked->radius_a - full.radius_a) / full.radius_a,
+             std::abs(tracked->radius_b - full.radius_b) / full.radius_b});
+        }
+    }
+  std::printf("%d pairs tracked in one step, %d in two, %d left to the full "
+              "solve; largest differences: normal %.2e rad, overlap %.2e of "
+              "b, point %.2e of a, radii %.2e relative\n",
+              n_once,
+              n_twice,
+              n_full,
+              worst_normal,
+              worst_overlap / b,
+              worst_point / a,
+              worst_radius);
+  EXPECT_EQ(n_once, 800);
+  EXPECT_EQ(n_twice, 600);
+  EXPECT_EQ(n_full, 400);
+  EXPECT_LT(worst_normal, 1e-10);
+  EXPECT_LT(worst_overlap, 1e-10 * b);
+  EXPECT_LT(worst_point, 1e-10 * a);
+  EXPECT_LT(worst_radius, 1e-5);
 }

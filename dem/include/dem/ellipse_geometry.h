@@ -9,11 +9,11 @@
 namespace dem
 {
   /**
-   * An elliptical disk (doc/design.md §2.1): centre, semi-axes a ≥ b > 0 and the
-   * unit vector of the major axis, (cos θ, sin θ). The axis is stored instead
-   * of θ so that the contact loop does not recompute cos θ and sin θ for every
-   * pair; build it with the constructor from θ. The formulas below hold for
-   * any a, b > 0 (a < b is an ellipse turned by 90°).
+   * An elliptical disk (doc/design.md §2.1): centre, semi-axes a ≥ b > 0 and
+   * the unit vector of the major axis, (cos θ, sin θ). The axis is stored
+   * instead of θ so that the contact loop does not recompute cos θ and sin θ
+   * for every pair; build it with the constructor from θ. The formulas below
+   * hold for any a, b > 0 (a < b is an ellipse turned by 90°).
    */
   struct Ellipse
   {
@@ -87,8 +87,8 @@ namespace dem
 
   /**
    * Radius of curvature R(φ) = a²b² / (a² cos²φ + b² sin²φ)^{3/2} at the
-   * boundary point whose outward unit normal is `n` (doc/design.md §2.2): b²/a at
-   * the tips, a²/b on the flanks.
+   * boundary point whose outward unit normal is `n` (doc/design.md §2.2): b²/a
+   * at the tips, a²/b on the flanks.
    */
   double
   curvature_radius(const Ellipse &ellipse, const Vec2 &n);
@@ -161,8 +161,8 @@ namespace dem
                        ContactGeometry &out);
 
   /**
-   * Ellipse against a point (a boundary vertex, doc/design.md §2.2): the disk of
-   * radius 0, i.e. the signed distance of the point inside the ellipse. The
+   * Ellipse against a point (a boundary vertex, doc/design.md §2.2): the disk
+   * of radius 0, i.e. the signed distance of the point inside the ellipse. The
    * normal points from the ellipse to the point, the contact point is the
    * midpoint of the point and the ellipse's support point, radius_b = +inf
    * (the vertex counts as flat in the contact law). too_deep uses b.
@@ -263,12 +263,13 @@ namespace dem
     double g, dg, d2g;
   };
 
-  /// The outcome of track_warm_normal(); the contact is relative to c_A.
+  /// The outcome of track_warm_normal() and track_warm_normal_once(); the
+  /// contact is relative to c_A.
   struct TrackedNormal
   {
     /// g(n) < 0: the warm normal still separates the bodies.
     bool separated;
-    /// Two Newton steps reach the minimum: the geometry below is the
+    /// The Newton steps reach the minimum: the geometry below is the
     /// stepper's result.
     bool tracked;
     /// The unit normal, from A to B.
@@ -280,45 +281,23 @@ namespace dem
   };
 
   /**
-   * The stepper's tracking of the common-normal minimum (doc/design.md §2.2)
-   * for the bodies A and B (as in CommonNormalTerms) from the warm unit
-   * normal n of the last step: a Newton step on g' from n, of at most 1e-3
-   * rad (the normal turned by the Taylor series of cos and sin), then the
-   * terms at the new normal give a second step s, which must be at most
-   * tracking_step and is taken to first order: the overlap is g + g's/2,
-   * the support points move by R t s (ds/dφ = R t for a support function),
-   * and the normal turns by s. Newton converges quadratically, so this
-   * covers normals that turn by up to ~1e-4 rad a step. Branch-free, inline
-   * and on scalars, so that the stepper's pair loop vectorises over pairs; a
-   * pair with neither flag set takes the full solve
-   * (ellipse_ellipse_contact(), ellipse_disk_contact()). Always inlined:
-   * a call would keep the loop scalar.
+   * The geometry of the tracking step from the terms `x` at a normal and a
+   * last Newton step `step` from it, of at most tracking_step and taken to
+   * first order: the overlap is g + g's/2, the support points move by R t s
+   * (ds/dφ = R t for a support function), and the normal turns by s. The
+   * flags are the caller's. Always inlined, as the callers.
    */
   [[gnu::always_inline]] inline TrackedNormal
-  track_warm_normal(const double       nx,
-                    const double       ny,
-                    const double       dx,
-                    const double       dy,
-                    const TrackedBody &A,
-                    const TrackedBody &B)
+  tracked_geometry(const CommonNormalTerms &x,
+                   const double             step,
+                   const double             dx,
+                   const double             dy,
+                   const TrackedBody       &A,
+                   const TrackedBody       &B)
   {
-    const CommonNormalTerms start(nx, ny, dx, dy, A, B);
-    const double            first = -start.dg / start.d2g;
-    const double            f2    = first * first;
-    // cos and sin of the first step (|step| ≤ 1e-3: truncation below 1e-21).
-    const double c1 = 1.0 - f2 * (0.5 - f2 * (1.0 / 24.0));
-    const double s1 = first * (1.0 - f2 * (1.0 / 6.0 - f2 * (1.0 / 120.0)));
-    const CommonNormalTerms x(
-      c1 * nx - s1 * ny, s1 * nx + c1 * ny, dx, dy, A, B);
-    const double step = -x.dg / x.d2g;
-
     TrackedNormal out;
-    out.separated = start.g < 0.0;
-    // `&`, not `&&`: every comparison runs, so the loop has no branch (a
-    // comparison that may run or not keeps GCC from vectorising).
-    out.tracked = !out.separated & (start.d2g > 0.0) &
-                  (std::abs(first) <= 1e-3) & (x.d2g > 0.0) &
-                  (std::abs(step) <= tracking_step);
+    out.separated  = false;
+    out.tracked    = false;
     const double c = 1.0 - 0.5 * step * step;
     out.normal_x   = c * x.nx - step * x.ny;
     out.normal_y   = step * x.nx + c * x.ny;
@@ -339,6 +318,75 @@ namespace dem
     out.offset_y           = 0.5 * (offset_ay + dy - offset_by);
     out.radius_a           = x.radius_a;
     out.radius_b           = x.radius_b;
+    return out;
+  }
+
+  /**
+   * The stepper's tracking of the common-normal minimum (doc/design.md
+   * §2.2) for the bodies A and B (as in CommonNormalTerms) from the warm
+   * unit normal n of the last step, with one evaluation of the terms: the
+   * Newton step s on g' from n must be at most tracking_step and is taken
+   * to first order (tracked_geometry()). `turning` marks a pair whose step
+   * is longer, up to 1e-3 rad, which track_warm_normal() may still cover.
+   * Branch-free, inline and on scalars, so that the stepper's pair loop
+   * vectorises over pairs. Always inlined: a call would keep the loop
+   * scalar.
+   */
+  [[gnu::always_inline]] inline TrackedNormal
+  track_warm_normal_once(const double       nx,
+                         const double       ny,
+                         const double       dx,
+                         const double       dy,
+                         const TrackedBody &A,
+                         const TrackedBody &B,
+                         bool              &turning)
+  {
+    const CommonNormalTerms start(nx, ny, dx, dy, A, B);
+    const double            step = -start.dg / start.d2g;
+    TrackedNormal           out  = tracked_geometry(start, step, dx, dy, A, B);
+    out.separated                = start.g < 0.0;
+    // `&`, not `&&`: every comparison runs, so the loop has no branch (a
+    // comparison that may run or not keeps GCC from vectorising).
+    const bool converging = !out.separated & (start.d2g > 0.0);
+    out.tracked           = converging & (std::abs(step) <= tracking_step);
+    turning =
+      converging & (std::abs(step) > tracking_step) & (std::abs(step) <= 1e-3);
+    return out;
+  }
+
+  /**
+   * The tracking for a normal that turns faster than tracking_step a step
+   * (track_warm_normal_once() marks it `turning`): a Newton step on g' from
+   * n, of at most 1e-3 rad (the normal turned by the Taylor series of cos
+   * and sin), then the terms at the new normal give a second step, which
+   * must be at most tracking_step and is taken to first order
+   * (tracked_geometry()). Newton converges quadratically, so this covers
+   * normals that turn by up to ~1e-4 rad a step. A pair with neither flag
+   * set takes the full solve (ellipse_ellipse_contact(),
+   * ellipse_disk_contact()).
+   */
+  [[gnu::always_inline]] inline TrackedNormal
+  track_warm_normal(const double       nx,
+                    const double       ny,
+                    const double       dx,
+                    const double       dy,
+                    const TrackedBody &A,
+                    const TrackedBody &B)
+  {
+    const CommonNormalTerms start(nx, ny, dx, dy, A, B);
+    const double            first = -start.dg / start.d2g;
+    const double            f2    = first * first;
+    // cos and sin of the first step (|step| ≤ 1e-3: truncation below 1e-21).
+    const double c1 = 1.0 - f2 * (0.5 - f2 * (1.0 / 24.0));
+    const double s1 = first * (1.0 - f2 * (1.0 / 6.0 - f2 * (1.0 / 120.0)));
+    const CommonNormalTerms x(
+      c1 * nx - s1 * ny, s1 * nx + c1 * ny, dx, dy, A, B);
+    const double  step = -x.dg / x.d2g;
+    TrackedNormal out  = tracked_geometry(x, step, dx, dy, A, B);
+    out.separated      = start.g < 0.0;
+    out.tracked        = !out.separated & (start.d2g > 0.0) &
+                  (std::abs(first) <= 1e-3) & (x.d2g > 0.0) &
+                  (std::abs(step) <= tracking_step);
     return out;
   }
 } // namespace dem
