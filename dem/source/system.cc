@@ -386,8 +386,10 @@ namespace dem
                      const std::size_t begin = b * axis_block;
                      const std::size_t m =
                        std::min(axis_block, n_ellipses - begin);
-                     alignas(64) double theta[axis_block], sin_t[axis_block],
-                       cos_t[axis_block];
+                     // theta zeroed: GCC 12 warns of an array passed as a
+                     // const pointer whose tail may be unset.
+                     alignas(64) double theta[axis_block] = {},
+                                        sin_t[axis_block], cos_t[axis_block];
                      for (std::size_t k = 0; k < m; ++k)
                        theta[k] = a.theta[e[begin + k]];
                      portable::sincos_many(m, theta, sin_t, cos_t);
