@@ -879,9 +879,11 @@ TEST(EllipseTracking, AgreesWithTheFullSolve)
 // tracking_step, track_warm_normal_once() tracks the pair; for 3e-6 to
 // 5e-5 rad it marks the pair turning and track_warm_normal() tracks it;
 // beyond 1e-3 rad neither does (the full solve then takes it). The tracked
-// normal errs by about (g‴/2g″) s² after a Newton step s, at most ~1e-11
-// rad for these shapes; the bound is 1e-10 rad, the overlap to 1e-10 of b,
-// the contact point to 1e-10 of a and the radii of curvature to 1e-5
+// normal errs by about (g‴/2g″) s² after a Newton step s ≤ 1e-6 rad, at
+// most ~1e-11 rad for these shapes, the bound for the normal and for the
+// contact point (over a); the overlap is stationary in the normal, so its
+// error is the round-off of g = w_A + w_B − d·n, bound 1e-13 of b; the
+// radii of curvature are first order in s, |R′/R| s ≲ 3e-6, bound 1e-5
 // (observed 5.0e-13 rad, 1.6e-15 of b, 5.2e-13 of a and 1.1e-6).
 TEST(EllipseTracking, OneStepAndTwoStepsAgreeWithTheFullSolve)
 {
@@ -979,8 +981,8 @@ TEST(EllipseTracking, OneStepAndTwoStepsAgreeWithTheFullSolve)
   EXPECT_EQ(n_once, 800);
   EXPECT_EQ(n_twice, 600);
   EXPECT_EQ(n_full, 400);
-  EXPECT_LT(worst_normal, 1e-10);
-  EXPECT_LT(worst_overlap, 1e-10 * b);
-  EXPECT_LT(worst_point, 1e-10 * a);
+  EXPECT_LT(worst_normal, 1e-11);
+  EXPECT_LT(worst_overlap, 1e-13 * b);
+  EXPECT_LT(worst_point, 1e-11 * a);
   EXPECT_LT(worst_radius, 1e-5);
 }
