@@ -395,6 +395,13 @@ namespace dem
   }
 
 
+  namespace
+  {
+    // The forms of the tracking step in tracked_pair_loop's geometry.
+    constexpr int one_step_form = 0, two_step_form = 1, either_form = 2;
+  } // namespace
+
+
   template <typename Normal,
             typename Damping,
             typename Tangential,
@@ -420,17 +427,21 @@ namespace dem
     // geometry loop evaluates the common-normal terms once a pair; the pairs
     // it marks `turning` (a Newton step longer than tracking_step) take the
     // two-step tracking after it, one at a time (about 10⁻⁵ of the pairs of
-    // a settled specimen; "One evaluation a pair" there). What a pair gets
-    // depends on its own data only, so the results are the same bits for
-    // any block, build and thread count.
+    // a settled specimen; "One evaluation a pair" there). A block in which
+    // many_turning or more pairs turned in the last step runs both forms
+    // vectorised instead (a specimen in motion). What a pair gets depends
+    // on its own data only, not on the path, so the results are the same
+    // bits for any block, build and thread count.
     const PairArrays  a           = pair_arrays();
     const std::size_t first_shape = n_disk_pairs;
     const std::size_t n_shape     = pair_i.size() - first_shape;
     const std::size_t n_blocks = (n_shape + tracked_block - 1) / tracked_block;
     std::uint8_t     *slow     = shape_slow.data();
+    shape_block_turning.resize(n_blocks, 0);
+    std::uint8_t *many = shape_block_turning.data();
     // One block; always inlined, or the loops stay scalar.
     const auto block =
-      [a, slow, first_shape, n_shape, dt_spring](const std::size_t b)
+      [a, slow, many, first_shape, n_shape, dt_spring](const std::size_t b)
         __attribute__((always_inline))
     {
       const std::size_t  begin = b * tracked_block;
@@ -446,12 +457,15 @@ namespace dem
       alignas(64) double mass_[tracked_block];
       alignas(64) double turning_[tracked_block];
       // 1. Geometry: the gathers, the tracking step, the flags, the contact
-      // point and the kept normal; `two_steps`: track_warm_normal for a
-      // pair the one-step tracking marked turning.
-      const auto geometry = [&](const std::size_t k, const auto two_steps_tag)
+      // point and the kept normal. `form`: one_step (track_warm_normal_once,
+      // marking the turning pairs), two_steps (track_warm_normal, for a
+      // pair the one-step form marked turning) or either
+      // (track_warm_normal_either: each pair as its step calls for).
+      const auto geometry = [&](const std::size_t k, const auto form_tag)
         __attribute__((always_inline))
       {
-        constexpr bool      two_steps = decltype(two_steps_tag)::value;
+        constexpr int       form      = decltype(form_tag)::value;
+        constexpr bool      two_steps = form == two_step_form;
         const std::size_t   q         = begin + k;
         const std::size_t   p         = first_shape + q;
         const std::uint32_t i         = a.pi[p];
@@ -481,9 +495,11 @@ namespace dem
         const TrackedBody   body_j{major_j, minor_j, a.axis_x[j], a.axis_y[j]};
         bool                turns = false;
         const TrackedNormal tn =
-          two_steps ?
+          form == two_step_form ?
             track_warm_normal(nx0, ny0, dx, dy, body_i, body_j) :
-            track_warm_normal_once(nx0, ny0, dx, dy, body_i, body_j, turns);
+          form == one_step_form ?
+            track_warm_normal_once(nx0, ny0, dx, dy, body_i, body_j, turns) :
+            track_warm_normal_either(nx0, ny0, dx, dy, body_i, body_j, turns);
         const double smaller_minor = std::min(minor_i, minor_j);
         const double smallest_axis =
           std::min(smaller_minor, std::min(major_i, major_j));
@@ -525,22 +541,41 @@ namespace dem
         a.normal[p].y = tracked ? tn.normal_y : separated ? ny0 : warm_y;
         return on ? tn.overlap / smaller_minor : 0.0;
       };
-      double largest = 0;
+      double      largest   = 0;
+      std::size_t n_turning = 0;
+      using One             = std::integral_constant<int, one_step_form>;
+      using Two             = std::integral_constant<int, two_step_form>;
+      using Either          = std::integral_constant<int, either_form>;
+      if (many[b] != 0)
+        {
 #pragma omp simd reduction(max : largest)
-      for (std::size_t k = 0; k < m; ++k)
-        largest = std::max(largest, geometry(k, std::false_type()));
-      // The turning pairs again, with two steps (their first pass gave them
-      // no contact and kept their normal).
-      for (std::size_t k = 0; k < m; ++k)
-        if (turning_[k] != 0.0)
-          largest = std::max(largest, geometry(k, std::true_type()));
-          // 2. The laws over the block's arrays; a slow pair's history stays.
-#pragma omp simd
+          for (std::size_t k = 0; k < m; ++k)
+            largest = std::max(largest, geometry(k, Either()));
+          for (std::size_t k = 0; k < m; ++k)
+            n_turning += turning_[k] != 0.0;
+        }
+      else
+        {
+#pragma omp simd reduction(max : largest)
+          for (std::size_t k = 0; k < m; ++k)
+            largest = std::max(largest, geometry(k, One()));
+          // The turning pairs again, with two steps (their first pass gave
+          // them no contact and kept their normal).
+          for (std::size_t k = 0; k < m; ++k)
+            if (turning_[k] != 0.0)
+              {
+                ++n_turning;
+                largest = std::max(largest, geometry(k, Two()));
+              }
+        }
+      many[b] = n_turning >= many_turning ? 1 : 0;
+      // 2. The laws over the block's arrays; a slow pair's history stays.
+#pragma omp      simd
       for (std::size_t k = 0; k < m; ++k)
         {
-          const std::size_t  p            = first_shape + begin + k;
-          double             displacement = a.displacement[p];
-          const PairResponse r = pair_response<Normal, Damping, Tangential>(
+               const std::size_t  p            = first_shape + begin + k;
+               double             displacement = a.displacement[p];
+               const PairResponse r = pair_response<Normal, Damping, Tangential>(
             on_[k] != 0.0,
             overlap_[k],
             ra_[k],
@@ -559,19 +594,19 @@ namespace dem
             a.template properties<one_material>(a.pi[p], a.pj[p]),
             dt_spring,
             displacement);
-          a.fx[p]       = r.fx;
-          a.fy[p]       = r.fy;
-          a.torque_i[p] = r.torque_i;
-          a.torque_j[p] = r.torque_j;
-          a.displacement[p] =
+               a.fx[p]       = r.fx;
+               a.fy[p]       = r.fy;
+               a.torque_i[p] = r.torque_i;
+               a.torque_j[p] = r.torque_j;
+               a.displacement[p] =
             fast_[k] != 0.0 ? displacement : a.displacement[p];
         }
       // 3. The flags: a byte store in loop 1 or 2 would make GCC vectorise
       // that loop 32 pairs wide.
       for (std::size_t k = 0; k < m; ++k)
         {
-          a.touching[first_shape + begin + k] = on_[k] != 0.0 ? 1 : 0;
-          slow[begin + k]                     = fast_[k] != 0.0 ? 0 : 1;
+               a.touching[first_shape + begin + k] = on_[k] != 0.0 ? 1 : 0;
+               slow[begin + k]                     = fast_[k] != 0.0 ? 0 : 1;
         }
       return largest;
     };

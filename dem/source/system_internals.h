@@ -154,6 +154,10 @@ namespace dem
     /// Pairs per block of the tracked pair kernel (tracked_pair_loop): its
     /// per-block arrays, 16 doubles a pair, stay in the L1 cache.
     inline constexpr std::size_t tracked_block = 128;
+    /// Turning pairs of a block (track_warm_normal_once) from which the
+    /// block's next step takes them all vectorised
+    /// (track_warm_normal_either) instead of one at a time.
+    inline constexpr std::size_t many_turning = 4;
 
     /// Ellipses per block of the axes' update in System::step (three arrays
     /// of this many doubles on the stack).

@@ -872,7 +872,8 @@ TEST(EllipseTracking, AgreesWithTheFullSolve)
     }
 }
 
-// The two forms of the tracking step against the full solve, pair by pair:
+// The two forms of the tracking step against the full solve, pair by pair
+// (and track_warm_normal_either against them, bitwise):
 // 200 pairs of ellipses (semi-axes 1.2 and 0.8 mm, one in four a disk of
 // 1 mm), random orientations, overlapping by about 1 % of b. From the
 // converged normal of a cold full solve turned by δ: for δ up to
@@ -941,6 +942,41 @@ TEST(EllipseTracking, OneStepAndTwoStepsAgreeWithTheFullSolve)
             << "pair " << pair << " δ " << delta;
           if (!small)
             EXPECT_EQ(twice.tracked, fast) << "pair " << pair << " δ " << delta;
+          // The vectorised form of both gives the bits of the form the
+          // pair's step calls for, and the same flags.
+          bool                     either_turning;
+          const dem::TrackedNormal either =
+            dem::track_warm_normal_either(nx,
+                                          ny,
+                                          moved.center.x,
+                                          moved.center.y,
+                                          body_a,
+                                          body_b,
+                                          either_turning);
+          const dem::TrackedNormal &called_for = turning ? twice : once;
+          EXPECT_EQ(either_turning, turning);
+          EXPECT_EQ(either.separated, called_for.separated);
+          EXPECT_EQ(either.tracked, called_for.tracked);
+          if (either.tracked)
+            {
+              const double got[]  = {either.normal_x,
+                                     either.normal_y,
+                                     either.overlap,
+                                     either.offset_x,
+                                     either.offset_y,
+                                     either.radius_a,
+                                     either.radius_b};
+              const double want[] = {called_for.normal_x,
+                                     called_for.normal_y,
+                                     called_for.overlap,
+                                     called_for.offset_x,
+                                     called_for.offset_y,
+                                     called_for.radius_a,
+                                     called_for.radius_b};
+              for (int v = 0; v < 7; ++v)
+                EXPECT_EQ(got[v], want[v])
+                  << "pair " << pair << " δ " << delta << " value " << v;
+            }
           const dem::TrackedNormal *tracked =
             small ? &once : (fast ? &twice : nullptr);
           if (tracked == nullptr)

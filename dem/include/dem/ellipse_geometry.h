@@ -389,6 +389,52 @@ namespace dem
                   (std::abs(step) <= tracking_step);
     return out;
   }
+
+  /**
+   * track_warm_normal_once() and track_warm_normal() in one, for a block of
+   * pairs of which many turn: each pair gets the bits of the form its first
+   * step calls for (the one step up to tracking_step, else the two), and
+   * `turning` as from track_warm_normal_once(). Branch-free, so that it
+   * vectorises; it costs the two evaluations for every pair.
+   */
+  [[gnu::always_inline]] inline TrackedNormal
+  track_warm_normal_either(const double       nx,
+                           const double       ny,
+                           const double       dx,
+                           const double       dy,
+                           const TrackedBody &A,
+                           const TrackedBody &B,
+                           bool              &turning)
+  {
+    const CommonNormalTerms start(nx, ny, dx, dy, A, B);
+    const double            first = -start.dg / start.d2g;
+    const double            f2    = first * first;
+    // As in track_warm_normal().
+    const double c1 = 1.0 - f2 * (0.5 - f2 * (1.0 / 24.0));
+    const double s1 = first * (1.0 - f2 * (1.0 / 6.0 - f2 * (1.0 / 120.0)));
+    const CommonNormalTerms x(
+      c1 * nx - s1 * ny, s1 * nx + c1 * ny, dx, dy, A, B);
+    const double        step  = -x.dg / x.d2g;
+    const bool          small = std::abs(first) <= tracking_step;
+    const TrackedNormal once  = tracked_geometry(start, first, dx, dy, A, B);
+    const TrackedNormal twice = tracked_geometry(x, step, dx, dy, A, B);
+    TrackedNormal       out;
+    out.separated         = start.g < 0.0;
+    const bool converging = !out.separated & (start.d2g > 0.0);
+    const bool in_reach   = std::abs(first) <= 1e-3;
+    turning               = converging & !small & in_reach;
+    out.tracked =
+      converging &
+      (small | (in_reach & (x.d2g > 0.0) & (std::abs(step) <= tracking_step)));
+    out.normal_x = small ? once.normal_x : twice.normal_x;
+    out.normal_y = small ? once.normal_y : twice.normal_y;
+    out.overlap  = small ? once.overlap : twice.overlap;
+    out.offset_x = small ? once.offset_x : twice.offset_x;
+    out.offset_y = small ? once.offset_y : twice.offset_y;
+    out.radius_a = small ? once.radius_a : twice.radius_a;
+    out.radius_b = small ? once.radius_b : twice.radius_b;
+    return out;
+  }
 } // namespace dem
 
 #endif

@@ -569,6 +569,10 @@ namespace dem
     std::size_t                n_disk_pairs = 0;
     std::vector<std::uint8_t>  shape_slow;
     std::vector<std::uint32_t> slow_pairs;
+    // Per block of tracked_pair_loop: many of its pairs turned in the last
+    // step, so it runs the two-step form vectorised (the choice of a path
+    // only: a pair's result does not depend on it).
+    std::vector<std::uint8_t> shape_block_turning;
     // Own pairs of particle i: [pair_start[i], pair_start[i+1]) and
     // [shape_pair_start[i], shape_pair_start[i+1]); pairs where a particle
     // is the second member: j_pairs[j_pair_start[k] ...].
