@@ -464,23 +464,24 @@ namespace dem
   void
   System::build_pair_index()
   {
-    // The disk pairs first, then the pairs with an ellipse, each block in
-    // the order of the pairs' first members, so each kernel runs over a
-    // contiguous range: [0, n_disk_pairs) and [n_disk_pairs, n_pairs).
-    // Particle i's own pairs are
-    // [pair_start[i], pair_start[i+1]) in the first block and
-    // [shape_pair_start[i], shape_pair_start[i+1]) in the second. j_pairs
-    // lists, per particle, the pairs in which it is the second member.
-    const std::size_t n            = store.size();
-    const std::size_t n_pairs      = pair_i.size();
-    const auto        is_disk_pair = [&](const std::size_t p) {
-      return store.shape[pair_i[p]] == Shape::disk &&
-             store.shape[pair_j[p]] == Shape::disk;
+    // The pairs in blocks of one kind each (pair_kind_of), each block in the
+    // order of the pairs' first members, so that each kernel runs over a
+    // contiguous range: two disks [0, n_disk_pairs), then an ellipse and a
+    // disk (the disk second, then first), then two ellipses
+    // (pair_kind_begin). Particle i's own disk pairs are [pair_start[i],
+    // pair_start[i+1]); shape_own_pairs lists its own pairs with an ellipse
+    // (in pair order, so kind by kind), j_pairs the pairs in which it is
+    // the second member.
+    const std::size_t n       = store.size();
+    const std::size_t n_pairs = pair_i.size();
+    const auto        kind    = [&](const std::size_t p) {
+      return pair_kind_of(store.shape[pair_i[p]] == Shape::ellipse,
+                          store.shape[pair_j[p]] == Shape::ellipse);
     };
-    // Sorted by (block, first member), stably; a rebuild's pairs are
+    // Sorted by (kind, first member), stably; a rebuild's pairs are
     // already in first-member order, a restored state's may be in any.
     const auto key = [&](const std::size_t p) {
-      return std::make_pair(!is_disk_pair(p), pair_i[p]);
+      return std::make_pair(kind(p), pair_i[p]);
     };
     bool sorted = true;
     for (std::size_t p = 1; p < n_pairs && sorted; ++p)
@@ -506,31 +507,38 @@ namespace dem
         permuted(pair_normal);
         permuted(pair_touching);
       }
-    n_disk_pairs = 0;
-    while (n_disk_pairs < n_pairs && is_disk_pair(n_disk_pairs))
-      ++n_disk_pairs;
+
+    pair_kind_begin.fill(0);
+    for (std::size_t p = 0; p < n_pairs; ++p)
+      ++pair_kind_begin[kind(p) + 1];
+    std::partial_sum(pair_kind_begin.begin(),
+                     pair_kind_begin.end(),
+                     pair_kind_begin.begin());
+    n_disk_pairs = pair_kind_begin[disk_disk + 1];
 
     pair_start.assign(n + 1, 0);
-    shape_pair_start.assign(n + 1, 0);
+    shape_own_start.assign(n + 1, 0);
     j_pair_start.assign(n + 1, 0);
     for (std::size_t p = 0; p < n_pairs; ++p)
       {
-        ++(p < n_disk_pairs ? pair_start : shape_pair_start)[pair_i[p] + 1];
+        ++(p < n_disk_pairs ? pair_start : shape_own_start)[pair_i[p] + 1];
         ++j_pair_start[pair_j[p] + 1];
       }
-    std::partial_sum(pair_start.begin(), pair_start.end(), pair_start.begin());
-    shape_pair_start[0] = n_disk_pairs;
-    std::partial_sum(shape_pair_start.begin(),
-                     shape_pair_start.end(),
-                     shape_pair_start.begin());
-    std::partial_sum(j_pair_start.begin(),
-                     j_pair_start.end(),
-                     j_pair_start.begin());
-    j_pairs.resize(n_pairs);
-    std::vector<std::uint32_t> fill(j_pair_start.begin(),
-                                    j_pair_start.end() - 1);
-    for (std::uint32_t p = 0; p < n_pairs; ++p)
-      j_pairs[fill[pair_j[p]]++] = p;
+    for (std::vector<std::uint32_t> *start :
+         {&pair_start, &shape_own_start, &j_pair_start})
+      std::partial_sum(start->begin(), start->end(), start->begin());
+    // The lists in pair order.
+    const auto list = [n_pairs](const std::vector<std::uint32_t> &start,
+                                const std::vector<std::uint32_t> &member,
+                                const std::size_t                 first,
+                                std::vector<std::uint32_t>       &pairs) {
+      pairs.resize(start.back());
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t p = first; p < n_pairs; ++p)
+        pairs[fill[member[p]]++] = static_cast<std::uint32_t>(p);
+    };
+    list(shape_own_start, pair_i, n_disk_pairs, shape_own_pairs);
+    list(j_pair_start, pair_j, 0, j_pairs);
     pair_torque_i.assign(n_pairs, 0.0);
 
     ellipse_index.clear();

@@ -149,7 +149,7 @@ namespace dem
   {
     const std::uint32_t *pi, *pj;
     const double *x, *y, *vx, *vy, *omega, *radius, *semi_minor, *inv_mass;
-    const double *semi_major, *axis_x, *axis_y;
+    const double *axis_x, *axis_y;
     const std::uint32_t  *material;
     const PairProperties *table;
     std::size_t           n_materials;
@@ -236,30 +236,20 @@ namespace dem
   System::pair_arrays()
   {
     const ParticleStore &s = store;
-    return {pair_i.data(),
-            pair_j.data(),
-            s.x.data(),
-            s.y.data(),
-            s.vx.data(),
-            s.vy.data(),
-            s.omega.data(),
-            s.radius.data(),
-            s.semi_minor.data(),
-            s.inv_mass.data(),
-            s.semi_major.data(),
-            s.axis_x.data(),
-            s.axis_y.data(),
-            s.material.data(),
-            pair_table.data(),
-            material_list.size(),
-            pair_displacement.data(),
-            pair_normal.data(),
-            pair_touching.data(),
-            pair_fx.data(),
-            pair_fy.data(),
-            pair_torque_i.data(),
-            pair_torque_j.data(),
-            pair_point.data()};
+    return {
+      pair_i.data(),        pair_j.data(),
+      s.x.data(),           s.y.data(),
+      s.vx.data(),          s.vy.data(),
+      s.omega.data(),       s.radius.data(),
+      s.semi_minor.data(),  s.inv_mass.data(),
+      s.axis_x.data(),      s.axis_y.data(),
+      s.material.data(),    pair_table.data(),
+      material_list.size(), pair_displacement.data(),
+      pair_normal.data(),   pair_touching.data(),
+      pair_fx.data(),       pair_fy.data(),
+      pair_torque_i.data(), pair_torque_j.data(),
+      pair_point.data(),
+    };
   }
 
 
@@ -405,9 +395,10 @@ namespace dem
   template <typename Normal,
             typename Damping,
             typename Tangential,
-            bool one_material>
+            bool one_material,
+            int  kind>
   double
-  System::tracked_pair_loop(const double dt_spring)
+  System::tracked_pair_loop(const double dt_spring, std::uint8_t *many)
   {
     // The pairs with an ellipse whose warm normal needs at most the tracking
     // step (track_warm_normal_once, or track_warm_normal for a normal that
@@ -432,16 +423,23 @@ namespace dem
     // vectorised instead (a specimen in motion). What a pair gets depends
     // on its own data only, not on the path, so the results are the same
     // bits for any block, build and thread count.
+    //
+    // One call runs the pairs of one kind (build_pair_index); in the pairs
+    // of an ellipse and a disk, the disk is a RoundBody (w = R = r exactly,
+    // without its axis), and `many` is the kind's first entry of
+    // shape_block_turning.
+    constexpr bool    round_i     = kind == disk_ellipse;
+    constexpr bool    round_j     = kind == ellipse_disk;
     const PairArrays  a           = pair_arrays();
     const std::size_t first_shape = n_disk_pairs;
-    const std::size_t n_shape     = pair_i.size() - first_shape;
+    const std::size_t first       = pair_kind_begin[kind];
+    const std::size_t n_shape     = pair_kind_begin[kind + 1] - first;
     const std::size_t n_blocks = (n_shape + tracked_block - 1) / tracked_block;
-    std::uint8_t     *slow     = shape_slow.data();
-    shape_block_turning.resize(n_blocks, 0);
-    std::uint8_t *many = shape_block_turning.data();
+    // The pairs' flags, from the kind's first pair on.
+    std::uint8_t *slow = shape_slow.data() + (first - first_shape);
     // One block; always inlined, or the loops stay scalar.
     const auto block =
-      [a, slow, many, first_shape, n_shape, dt_spring](const std::size_t b)
+      [a, slow, many, first, n_shape, dt_spring](const std::size_t b)
         __attribute__((always_inline))
     {
       const std::size_t  begin = b * tracked_block;
@@ -466,14 +464,19 @@ namespace dem
       {
         constexpr int       form      = decltype(form_tag)::value;
         constexpr bool      two_steps = form == two_step_form;
-        const std::size_t   q         = begin + k;
-        const std::size_t   p         = first_shape + q;
+        const std::size_t   p         = first + begin + k;
         const std::uint32_t i         = a.pi[p];
         const std::uint32_t j         = a.pj[p];
         const double        dx        = a.x[j] - a.x[i];
         const double        dy        = a.y[j] - a.y[i];
-        const double        reach     = a.radius[i] + a.radius[j];
-        const bool          apart     = dx * dx + dy * dy >= reach * reach;
+        // A particle's bounding radius is its semi-major axis (a disk's
+        // radius its semi-minor one too).
+        const double major_i = a.radius[i];
+        const double major_j = a.radius[j];
+        const double minor_i = round_i ? major_i : a.semi_minor[i];
+        const double minor_j = round_j ? major_j : a.semi_minor[j];
+        const double reach   = major_i + major_j;
+        const bool   apart   = dx * dx + dy * dy >= reach * reach;
         // The warm normal: zero for a new contact, of length 2 a separating
         // axis from a cold start (pair_geometry's conventions). A turning
         // pair's is still the last step's: the one-step pass keeps it.
@@ -485,14 +488,23 @@ namespace dem
         const double scale     = axis_only ? 0.5 : 1.0;
         const double nx0       = has_warm ? scale * warm_x : 1.0;
         const double ny0       = has_warm ? scale * warm_y : 0.0;
-        // The semi-axes in locals: std::min of two loads through the
+        // The semi-axes are in locals: std::min of two loads through the
         // pointers is a conditional load, which keeps the loop scalar.
-        const double        major_i = a.semi_major[i];
-        const double        minor_i = a.semi_minor[i];
-        const double        major_j = a.semi_major[j];
-        const double        minor_j = a.semi_minor[j];
-        const TrackedBody   body_i{major_i, minor_i, a.axis_x[i], a.axis_y[i]};
-        const TrackedBody   body_j{major_j, minor_j, a.axis_x[j], a.axis_y[j]};
+        const auto body = [&a](const std::uint32_t n,
+                               const double        major,
+                               const double        minor,
+                               const auto          round_tag)
+          __attribute__((always_inline))
+        {
+          if constexpr (decltype(round_tag)::value)
+            return RoundBody{major};
+          else
+            return TrackedBody{major, minor, a.axis_x[n], a.axis_y[n]};
+        };
+        const auto body_i =
+          body(i, major_i, minor_i, std::bool_constant<round_i>());
+        const auto body_j =
+          body(j, major_j, minor_j, std::bool_constant<round_j>());
         bool                turns = false;
         const TrackedNormal tn =
           form == two_step_form ?
@@ -500,15 +512,15 @@ namespace dem
           form == one_step_form ?
             track_warm_normal_once(nx0, ny0, dx, dy, body_i, body_j, turns) :
             track_warm_normal_either(nx0, ny0, dx, dy, body_i, body_j, turns);
+        // The smallest semi-axis (a >= b for every particle, System's
+        // checks).
         const double smaller_minor = std::min(minor_i, minor_j);
-        const double smallest_axis =
-          std::min(smaller_minor, std::min(major_i, major_j));
         // Two circles take disk_disk_contact in the full solve, exactly.
         // (`&` and `|`: the comparisons all run, as in track_warm_normal.)
         const bool round     = (major_i == minor_i) & (major_j == minor_j);
         const bool solvable  = !apart & !round & has_warm;
         const bool separated = solvable & tn.separated;
-        const bool shallow = tn.overlap <= max_relative_overlap * smallest_axis;
+        const bool shallow = tn.overlap <= max_relative_overlap * smaller_minor;
         const bool tracked = solvable & !axis_only & tn.tracked & shallow;
         const bool fast    = apart | separated | tracked;
         const bool on      = tracked & (tn.overlap > 0.0);
@@ -573,7 +585,7 @@ namespace dem
 #pragma omp      simd
       for (std::size_t k = 0; k < m; ++k)
         {
-               const std::size_t  p            = first_shape + begin + k;
+               const std::size_t  p            = first + begin + k;
                double             displacement = a.displacement[p];
                const PairResponse r = pair_response<Normal, Damping, Tangential>(
             on_[k] != 0.0,
@@ -605,8 +617,8 @@ namespace dem
       // that loop 32 pairs wide.
       for (std::size_t k = 0; k < m; ++k)
         {
-               a.touching[first_shape + begin + k] = on_[k] != 0.0 ? 1 : 0;
-               slow[begin + k]                     = fast_[k] != 0.0 ? 0 : 1;
+               a.touching[first + begin + k] = on_[k] != 0.0 ? 1 : 0;
+               slow[begin + k]               = fast_[k] != 0.0 ? 0 : 1;
         }
       return largest;
     };
@@ -692,10 +704,35 @@ namespace dem
         slow_pairs.clear();
         return 0.0; // no pair with an ellipse: no OpenMP region either
       }
-    const double tracked =
-      material_list.size() == 1 ?
-        tracked_pair_loop<Normal, Damping, Tangential, true>(dt_spring) :
-        tracked_pair_loop<Normal, Damping, Tangential, false>(dt_spring);
+    // The kinds with an ellipse, each in its own blocks of
+    // shape_block_turning.
+    const auto n_blocks = [this](const int kind) {
+      const std::size_t n = pair_kind_begin[kind + 1] - pair_kind_begin[kind];
+      return (n + tracked_block - 1) / tracked_block;
+    };
+    shape_block_turning.resize(n_blocks(ellipse_disk) + n_blocks(disk_ellipse) +
+                                 n_blocks(ellipse_ellipse),
+                               0);
+    const bool    one_material = material_list.size() == 1;
+    std::uint8_t *many         = shape_block_turning.data();
+    double        tracked      = 0;
+    const auto    run          = [&](const auto kind_tag) {
+      constexpr int kind = decltype(kind_tag)::value;
+      double        fraction;
+      if (one_material)
+        fraction =
+          tracked_pair_loop<Normal, Damping, Tangential, true, kind>(dt_spring,
+                                                                     many);
+      else
+        fraction =
+          tracked_pair_loop<Normal, Damping, Tangential, false, kind>(dt_spring,
+                                                                      many);
+      tracked = std::max(tracked, fraction);
+      many += n_blocks(kind);
+    };
+    run(std::integral_constant<int, ellipse_disk>());
+    run(std::integral_constant<int, disk_ellipse>());
+    run(std::integral_constant<int, ellipse_ellipse>());
     return std::max(tracked,
                     shape_pair_loop<Normal, Damping, Tangential>(dt_spring));
   }
@@ -731,7 +768,14 @@ namespace dem
           }
       };
       add_own(pair_start[k], pair_start[k + 1]);
-      add_own(shape_pair_start[k], shape_pair_start[k + 1]);
+      for (std::uint32_t e = shape_own_start[k]; e < shape_own_start[k + 1];
+           ++e)
+        {
+          const std::uint32_t p = shape_own_pairs[e];
+          fx -= pair_fx[p];
+          fy -= pair_fy[p];
+          torque += pair_torque_i[p];
+        }
       for (std::uint32_t e = j_pair_start[k]; e < j_pair_start[k + 1]; ++e)
         {
           const std::uint32_t p = j_pairs[e];

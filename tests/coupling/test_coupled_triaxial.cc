@@ -180,22 +180,38 @@ TEST(CoupledTriaxial, TakeOverKeepsTheTangentialSprings)
       sum += std::abs(h.displacement);
     return sum;
   };
-  const std::size_t n_before  = state.system.pair_history().size();
-  const double      xi_before = springs(state.system);
+  const std::vector<dem::PairHistory> before    = state.system.pair_history();
+  const std::size_t                   n_before  = before.size();
+  const double                        xi_before = springs(state.system);
   ASSERT_GT(n_before, 20u);
   ASSERT_GT(xi_before, 0.);
   cases::take_over_consolidated_specimen(state, p);
   ASSERT_EQ(state.boundary->name(), "elastic");
-  EXPECT_EQ(state.system.pair_history().size(), n_before);
-  // Not bitwise: the new System evaluates its forces once (Δt = 0, as
-  // refresh() does), and a sliding contact's ξ is capped anew at
-  // −(F_t + η v_t)/k_t with the grains' velocities at the step's end
-  // instead of the half-step ones of the step's own evaluation (measured
-  // 2e-6 of Σ|ξ| after the rigid consolidation; without the carried
-  // history Σ|ξ| would be 0).
-  EXPECT_NEAR(springs(state.system), xi_before, 1e-5 * xi_before);
-  std::cout << "take-over: " << n_before << " grain contacts, sum |xi| "
-            << xi_before << std::endl;
+  const std::vector<dem::PairHistory> after = state.system.pair_history();
+  EXPECT_EQ(after.size(), n_before);
+  // Every contact is carried over. Not all bitwise: the new System
+  // evaluates its forces once (Δt = 0, as refresh() does), and a sliding
+  // contact's ξ is capped anew at −(F_t + η v_t)/k_t with the grains'
+  // velocities at the step's end instead of the half-step ones of the
+  // step's own evaluation. The others keep their ξ bit for bit (observed
+  // 64 of 68). Σ|ξ| then moves by the sliding contacts' share of that
+  // (observed 2e-6 and 1.0e-5 on two packings, the bound 1e-4), while one
+  // lost spring of average size would move it by 1/n, 1.5e-2 here, and
+  // without the carried history Σ|ξ| would be 0.
+  std::size_t n_found = 0, n_same = 0;
+  for (const dem::PairHistory &b : before)
+    for (const dem::PairHistory &a : after)
+      if (a.id_a == b.id_a && a.id_b == b.id_b)
+        {
+          ++n_found;
+          n_same += a.displacement == b.displacement;
+        }
+  EXPECT_EQ(n_found, n_before);
+  EXPECT_GE(n_same, 9 * n_before / 10);
+  EXPECT_NEAR(springs(state.system), xi_before, 1e-4 * xi_before);
+  std::cout << "take-over: " << n_before << " grain contacts, " << n_same
+            << " with the same spring, sum |xi| " << xi_before << " before, "
+            << springs(state.system) << " after" << std::endl;
 }
 
 
@@ -530,8 +546,11 @@ namespace
 // the stress amplitude falls by the membranes' share of the load cell. That
 // share, for two strips of thickness t_m compressed with the specimen's
 // axial strain in plane strain, is 2 t_m E_m/(1 − ν_m²) ε_a / L; the strips
-// also bend between the grains and are tied to the platens, so the test
-// allows 30 %.
+// also bend between the grains and are tied to the platens. The measured
+// share over the estimate is a statistic of the packing: over 12 packings
+// (seeds 1–12) its mean is 0.90 and its standard deviation 0.12 (0.65 to
+// 1.05). The test takes the mean over seeds 1–4 (its standard error about
+// 0.06) and allows 30 %.
 TEST(CoupledTriaxial, GrainStressLeavesOutTheMembranesShare)
 {
   std::string       prm             = coupled_case(random_specimen, 2, "auto");
@@ -568,7 +587,27 @@ TEST(CoupledTriaxial, GrainStressLeavesOutTheMembranesShare)
             << " Pa (width " << width << " m, strain amplitude "
             << b.backbone.strain_amplitude << ")" << std::endl;
   EXPECT_EQ(a.backbone.strain_amplitude, b.backbone.strain_amplitude);
-  EXPECT_NEAR(measured / share, 1.0, 0.3);
+  // Three more packings, from the load-cell runs' grain_stress_amplitude
+  // (the grains run's stress amplitude, below).
+  double sum_of_ratios = measured / share;
+  for (const int seed : {2, 3, 4})
+    {
+      const Case other(prm + "subsection specimen\n  set seed = " +
+                       std::to_string(seed) + "\nend\n");
+      const cases::CyclicResult r = other.run_cyclic();
+      const double w = json_number(read_file(other.dir / "out" / "run.json"),
+                                   "consolidated_width");
+      const double ratio =
+        (r.backbone.stress_amplitude - r.backbone.grain_stress_amplitude) /
+        (share * width / b.backbone.strain_amplitude *
+         r.backbone.strain_amplitude / w);
+      std::cout << "seed " << seed << ": measured share / estimate " << ratio
+                << std::endl;
+      sum_of_ratios += ratio;
+    }
+  std::cout << "seed 1: measured share / estimate " << measured / share
+            << "; mean over 4 packings " << sum_of_ratios / 4 << std::endl;
+  EXPECT_NEAR(sum_of_ratios / 4, 1.0, 0.3);
   // The load-cell run reports the grains' amplitude beside its own
   // (grain_stress_amplitude, doc/design.md §2.6 item 6): the grains run's
   // stress amplitude, bit for bit, so one run shows the membranes' share.

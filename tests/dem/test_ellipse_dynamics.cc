@@ -793,7 +793,7 @@ TEST(OffCentreTorque, TwoEllipses)
 // per-pair table lookup). Every pair must have been tracked (fewer than
 // 10 % solved in full; observed none). Forces must agree to 1e-10 of the
 // largest and torques to 1e-10 of the largest force times the radius
-// (observed 1.5e-11 and 8.5e-12): the tracked normal errs by ~s² ≤ 1e-12
+// (observed 3.6e-11 and 1.5e-11): the tracked normal errs by ~s² ≤ 1e-12
 // rad, the full solve stops at Newton steps of 1e-10 rad, and the sums run
 // in another order. Dropping the R s t term of the tracked contact point
 // gives 5e-10 in the torques.
@@ -872,6 +872,38 @@ TEST(EllipseTracking, AgreesWithTheFullSolve)
     }
 }
 
+namespace
+{
+  // B (in `moved`) placed against A along `direction` so that they overlap
+  // by about 1 % of b: deep along the direction first, then along the
+  // common normal; `full` and `full_angle` are the full solve's result
+  // there (a cold start).
+  void
+  place_in_contact(const dem::Ellipse   &A,
+                   const double          direction,
+                   const double          b,
+                   dem::Ellipse         &moved,
+                   dem::ContactGeometry &full,
+                   double               &full_angle)
+  {
+    const dem::Vec2 u{std::cos(direction), std::sin(direction)};
+    const double    reach =
+      dem::support(A, u) + dem::support(moved, dem::Vec2{-u.x, -u.y});
+    moved.center = (reach - 0.2 * b) * u;
+    for (int k = 0; k < 4; ++k)
+      {
+        ASSERT_EQ(dem::ellipse_ellipse_contact(
+                    A, moved, std::nan(""), full, full_angle),
+                  dem::GeometryStatus::ok);
+        moved.center = moved.center + (full.overlap - 0.01 * b) * full.normal;
+      }
+    ASSERT_EQ(
+      dem::ellipse_ellipse_contact(A, moved, std::nan(""), full, full_angle),
+      dem::GeometryStatus::ok);
+    ASSERT_GT(full.overlap, 0.005 * b);
+  }
+} // namespace
+
 // The two forms of the tracking step against the full solve, pair by pair
 // (and track_warm_normal_either against them, bitwise):
 // 200 pairs of ellipses (semi-axes 1.2 and 0.8 mm, one in four a disk of
@@ -896,29 +928,14 @@ TEST(EllipseTracking, OneStepAndTwoStepsAgreeWithTheFullSolve)
   int    n_once = 0, n_twice = 0, n_full = 0;
   for (int pair = 0; pair < 200; ++pair)
     {
-      const bool         disk = pair % 4 == 3;
-      const dem::Ellipse A({0, 0}, a, b, angle(rng));
-      const dem::Ellipse B({0, 0}, disk ? r : a, disk ? r : b, angle(rng));
-      const double       direction = angle(rng);
-      const dem::Vec2    u{std::cos(direction), std::sin(direction)};
-      const double       reach =
-        dem::support(A, u) + dem::support(B, dem::Vec2{-u.x, -u.y});
-      // Deep along u first, then along the common normal to 1 % of b.
-      dem::Ellipse moved = B;
-      moved.center       = (reach - 0.2 * b) * u;
+      const bool           disk = pair % 4 == 3;
+      const dem::Ellipse   A({0, 0}, a, b, angle(rng));
+      const dem::Ellipse   B({0, 0}, disk ? r : a, disk ? r : b, angle(rng));
+      dem::Ellipse         moved = B;
       dem::ContactGeometry full;
       double               full_angle;
-      for (int k = 0; k < 4; ++k)
-        {
-          ASSERT_EQ(dem::ellipse_ellipse_contact(
-                      A, moved, std::nan(""), full, full_angle),
-                    dem::GeometryStatus::ok);
-          moved.center = moved.center + (full.overlap - 0.01 * b) * full.normal;
-        }
-      ASSERT_EQ(
-        dem::ellipse_ellipse_contact(A, moved, std::nan(""), full, full_angle),
-        dem::GeometryStatus::ok);
-      ASSERT_GT(full.overlap, 0.005 * b);
+      ASSERT_NO_FATAL_FAILURE(
+        place_in_contact(A, angle(rng), b, moved, full, full_angle));
       const dem::TrackedBody body_a{A.a, A.b, A.axis.x, A.axis.y};
       const dem::TrackedBody body_b{moved.a,
                                     moved.b,
@@ -1017,6 +1034,128 @@ TEST(EllipseTracking, OneStepAndTwoStepsAgreeWithTheFullSolve)
   EXPECT_EQ(n_once, 800);
   EXPECT_EQ(n_twice, 600);
   EXPECT_EQ(n_full, 400);
+  EXPECT_LT(worst_normal, 1e-11);
+  EXPECT_LT(worst_overlap, 1e-13 * b);
+  EXPECT_LT(worst_point, 1e-11 * a);
+  EXPECT_LT(worst_radius, 1e-5);
+}
+
+// A disk in the tracking step as a RoundBody (w = R = r, w' = 0, support
+// point c + r n, exactly), the form the stepper uses for the pairs of an
+// ellipse and a disk, on either side of the pair: 100 pairs of an ellipse
+// (semi-axes 1.2 and 0.8 mm) and a disk of 1 mm as in the test above,
+// overlapping by about 1 % of b. A TrackedBody with a = b = r has the same
+// terms to rounding: w' = 0 exactly (a² − b² = 0), w, R and the support
+// point within 16 ulp of r (cos²ψ + sin²ψ is 1 to 2 ulp, R = r⁴/w³ triples
+// w's error; observed 3.9 ulp). Against the
+// full solve, with the disk second and, swapped, first (normal and d
+// reversed, the point taken from the disk's centre), the bounds of the test
+// above hold: the normal and the point 1e-11 (rad, of a), the overlap
+// 1e-13 of b, the radii 1e-5 relative, and a tracked disk's radius is r
+// exactly. The flags are those of the TrackedBody form.
+TEST(EllipseTracking, ADiskAsARoundBodyAgreesWithTheFullSolve)
+{
+  std::mt19937                           rng(11);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  const double                           a = 1.2e-3, b = 0.8e-3, r = 1e-3;
+  double worst_normal = 0, worst_overlap = 0, worst_point = 0;
+  double worst_radius = 0, worst_terms = 0, worst_slope = 0;
+  int    n_tracked = 0;
+  for (int pair = 0; pair < 100; ++pair)
+    {
+      const dem::Ellipse   A({0, 0}, a, b, angle(rng));
+      const dem::Ellipse   B({0, 0}, r, r, angle(rng));
+      dem::Ellipse         moved = B;
+      dem::ContactGeometry full;
+      double               full_angle;
+      ASSERT_NO_FATAL_FAILURE(
+        place_in_contact(A, angle(rng), b, moved, full, full_angle));
+      const dem::TrackedBody ellipse{A.a, A.b, A.axis.x, A.axis.y};
+      const dem::TrackedBody disk_as_ellipse{r, r, moved.axis.x, moved.axis.y};
+      const dem::RoundBody   disk{r};
+      const double           dx = moved.center.x, dy = moved.center.y;
+      for (const double delta : {1e-8, -1e-7, 5e-7, 3e-6, -1e-5, 5e-5, 3e-3})
+        {
+          const double nx = std::cos(full_angle + delta);
+          const double ny = std::sin(full_angle + delta);
+          // The terms of the two forms of the disk.
+          const dem::BodyTerms round = dem::body_terms(nx, ny, disk);
+          const dem::BodyTerms axes  = dem::body_terms(nx, ny, disk_as_ellipse);
+          EXPECT_EQ(round.w, r);
+          EXPECT_EQ(round.radius, r);
+          EXPECT_EQ(round.dw, 0.0);
+          worst_terms = std::max({worst_terms,
+                                  std::abs(axes.w - r) / r,
+                                  std::abs(axes.radius - r) / r,
+                                  std::abs(axes.support_x - r * nx) / r,
+                                  std::abs(axes.support_y - r * ny) / r});
+          worst_slope = std::max(worst_slope, std::abs(axes.dw) / r);
+
+          bool                     turning_axes, turning_second, turning_first;
+          const dem::TrackedNormal by_axes = dem::track_warm_normal_once(
+            nx, ny, dx, dy, ellipse, disk_as_ellipse, turning_axes);
+          // The disk second, then first: from its centre, n and d reversed.
+          const dem::TrackedNormal second = dem::track_warm_normal_once(
+            nx, ny, dx, dy, ellipse, disk, turning_second);
+          const dem::TrackedNormal first = dem::track_warm_normal_once(
+            -nx, -ny, -dx, -dy, disk, ellipse, turning_first);
+          EXPECT_EQ(second.tracked, by_axes.tracked)
+            << "pair " << pair << " δ " << delta;
+          EXPECT_EQ(first.tracked, by_axes.tracked)
+            << "pair " << pair << " δ " << delta;
+          EXPECT_EQ(turning_second, turning_axes);
+          EXPECT_EQ(turning_first, turning_axes);
+          // A turning pair takes the two steps, as in the stepper.
+          const dem::TrackedNormal second_twice =
+            dem::track_warm_normal(nx, ny, dx, dy, ellipse, disk);
+          const dem::TrackedNormal first_twice =
+            dem::track_warm_normal(-nx, -ny, -dx, -dy, disk, ellipse);
+          const dem::TrackedNormal &s = turning_axes ? second_twice : second;
+          const dem::TrackedNormal &f = turning_axes ? first_twice : first;
+          if (!s.tracked)
+            {
+              EXPECT_FALSE(f.tracked);
+              continue;
+            }
+          ASSERT_TRUE(f.tracked);
+          ++n_tracked;
+          EXPECT_EQ(s.radius_b, r);
+          EXPECT_EQ(f.radius_a, r);
+          worst_normal = std::max(
+            {worst_normal,
+             std::abs(s.normal_x * full.normal.y - s.normal_y * full.normal.x),
+             std::abs(f.normal_x * full.normal.y -
+                      f.normal_y * full.normal.x)});
+          EXPECT_LT(f.normal_x * full.normal.x + f.normal_y * full.normal.y,
+                    -0.99);
+          worst_overlap = std::max({worst_overlap,
+                                    std::abs(s.overlap - full.overlap),
+                                    std::abs(f.overlap - full.overlap)});
+          worst_point   = std::max({worst_point,
+                                    std::abs(s.offset_x - full.point.x),
+                                    std::abs(s.offset_y - full.point.y),
+                                    std::abs(f.offset_x + dx - full.point.x),
+                                    std::abs(f.offset_y + dy - full.point.y)});
+          worst_radius =
+            std::max({worst_radius,
+                      std::abs(s.radius_a - full.radius_a) / full.radius_a,
+                      std::abs(f.radius_b - full.radius_a) / full.radius_a});
+        }
+    }
+  std::printf("%d ellipse-disk pairs tracked; the disk's terms with axes "
+              "within %.2e of r's (w' %.2e r); largest differences to the "
+              "full solve: normal %.2e rad, overlap %.2e of b, point %.2e of "
+              "a, radius %.2e relative\n",
+              n_tracked,
+              worst_terms,
+              worst_slope,
+              worst_normal,
+              worst_overlap / b,
+              worst_point / a,
+              worst_radius);
+  EXPECT_EQ(n_tracked, 600);
+  EXPECT_LT(worst_terms, 16 * std::numeric_limits<double>::epsilon());
+  EXPECT_EQ(worst_slope, 0.0);
   EXPECT_LT(worst_normal, 1e-11);
   EXPECT_LT(worst_overlap, 1e-13 * b);
   EXPECT_LT(worst_point, 1e-11 * a);

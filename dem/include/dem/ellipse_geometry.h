@@ -211,56 +211,85 @@ namespace dem
   constexpr double tracking_step = 1e-6;
 
   /// A body of the stepper's tracking step: semi-axes and unit major axis
-  /// (a disk: a = b = r, any axis).
+  /// (a disk: a = b = r, any axis; or a RoundBody).
   struct TrackedBody
   {
     double a, b, axis_x, axis_y;
   };
 
+  /// A disk in the stepper's tracking step: w = r, w' = 0, R = r and the
+  /// support point c + r n exactly, where a TrackedBody with a = b = r has
+  /// them to rounding, at the cost of a square root, a division and the
+  /// axis (doc/design.md §2.2).
+  struct RoundBody
+  {
+    double r;
+  };
+
+  /// One body's terms of the common-normal method at the unit normal n:
+  /// w(n), w'(n), R(n) and the support point minus the centre, in the world
+  /// frame (doc/verification.md §2).
+  struct BodyTerms
+  {
+    double w, dw, radius, support_x, support_y;
+  };
+
+  /// With ψ the angle of n in the body's frame: w = sqrt(a² cos²ψ + b² sin²ψ),
+  /// w' = −(a² − b²) cos ψ sin ψ / w, R = a²b²/w³, and the support point
+  /// R_θ (a² cos ψ, b² sin ψ) / w.
+  [[gnu::always_inline]] inline BodyTerms
+  body_terms(const double nx, const double ny, const TrackedBody &A)
+  {
+    const double cos_a = nx * A.axis_x + ny * A.axis_y;
+    const double sin_a = A.axis_x * ny - A.axis_y * nx;
+    const double a2    = A.a * A.a;
+    const double b2    = A.b * A.b;
+    const double w     = std::sqrt(a2 * cos_a * cos_a + b2 * sin_a * sin_a);
+    const double inv   = 1.0 / w;
+    const double px    = a2 * cos_a * inv;
+    const double py    = b2 * sin_a * inv;
+    return {w,
+            -(a2 - b2) * cos_a * sin_a * inv,
+            a2 * b2 * inv * inv * inv,
+            A.axis_x * px - A.axis_y * py,
+            A.axis_y * px + A.axis_x * py};
+  }
+
+  /// A disk's terms: w = R = r, w' = 0, the support point r n.
+  [[gnu::always_inline]] inline BodyTerms
+  body_terms(const double nx, const double ny, const RoundBody &A)
+  {
+    return {A.r, 0.0, A.r, A.r * nx, A.r * ny};
+  }
+
   /**
    * g, g', g'' of the common-normal method (doc/design.md §2.2) at the unit
-   * normal n for the bodies A and B, d = c_B − c_A, with each body's terms:
-   * ψ the angle of n in its frame, w = sqrt(a² cos²ψ + b² sin²ψ),
-   * w' = −(a² − b²) cos ψ sin ψ / w, R = a²b²/w³ (doc/verification.md §2).
+   * normal n for the bodies A and B (each a TrackedBody or a RoundBody),
+   * d = c_B − c_A: g = w_A + w_B − d·n, g' = w_A' + w_B' − d·t,
+   * g'' = R_A + R_B − g, t = (−n_y, n_x).
    */
   struct CommonNormalTerms
   {
-    CommonNormalTerms(const double       nx,
-                      const double       ny,
-                      const double       dx,
-                      const double       dy,
-                      const TrackedBody &A,
-                      const TrackedBody &B)
+    template <typename BodyA, typename BodyB>
+    [[gnu::always_inline]] CommonNormalTerms(const double nx,
+                                             const double ny,
+                                             const double dx,
+                                             const double dy,
+                                             const BodyA &A,
+                                             const BodyB &B)
       : nx(nx)
       , ny(ny)
-      , cos_a(nx * A.axis_x + ny * A.axis_y)
-      , sin_a(A.axis_x * ny - A.axis_y * nx)
-      , cos_b(nx * B.axis_x + ny * B.axis_y)
-      , sin_b(B.axis_x * ny - B.axis_y * nx)
-      , a2_a(A.a * A.a)
-      , b2_a(A.b * A.b)
-      , a2_b(B.a * B.a)
-      , b2_b(B.b * B.b)
+      , a(body_terms(nx, ny, A))
+      , b(body_terms(nx, ny, B))
     {
-      const double w_a = std::sqrt(a2_a * cos_a * cos_a + b2_a * sin_a * sin_a);
-      const double w_b = std::sqrt(a2_b * cos_b * cos_b + b2_b * sin_b * sin_b);
-      inv_a            = 1.0 / w_a;
-      inv_b            = 1.0 / w_b;
-      radius_a         = a2_a * b2_a * inv_a * inv_a * inv_a;
-      radius_b         = a2_b * b2_b * inv_b * inv_b * inv_b;
-      // g = w_A + w_B − d·n, g' = w_A' + w_B' − d·t, g'' = R_A + R_B − g,
-      // t = (−n_y, n_x).
-      g  = w_a + w_b - (dx * nx + dy * ny);
-      dg = -(a2_a - b2_a) * cos_a * sin_a * inv_a -
-           (a2_b - b2_b) * cos_b * sin_b * inv_b - (nx * dy - ny * dx);
-      d2g = radius_a + radius_b - g;
+      g   = a.w + b.w - (dx * nx + dy * ny);
+      dg  = a.dw + b.dw - (nx * dy - ny * dx);
+      d2g = a.radius + b.radius - g;
     }
 
-    double nx, ny;
-    double cos_a, sin_a, cos_b, sin_b;
-    double a2_a, b2_a, a2_b, b2_b;
-    double inv_a, inv_b, radius_a, radius_b;
-    double g, dg, d2g;
+    double    nx, ny;
+    BodyTerms a, b;
+    double    g, dg, d2g;
   };
 
   /// The outcome of track_warm_normal() and track_warm_normal_once(); the
@@ -291,9 +320,7 @@ namespace dem
   tracked_geometry(const CommonNormalTerms &x,
                    const double             step,
                    const double             dx,
-                   const double             dy,
-                   const TrackedBody       &A,
-                   const TrackedBody       &B)
+                   const double             dy)
   {
     TrackedNormal out;
     out.separated  = false;
@@ -302,22 +329,17 @@ namespace dem
     out.normal_x   = c * x.nx - step * x.ny;
     out.normal_y   = step * x.nx + c * x.ny;
     out.overlap    = x.g + 0.5 * x.dg * step;
-    // The support points s − c = R_θ (a² cos ψ, b² sin ψ) / w, then moved
-    // along t by R s.
-    const double pa_x      = x.a2_a * x.cos_a * x.inv_a;
-    const double pa_y      = x.b2_a * x.sin_a * x.inv_a;
-    const double pb_x      = x.a2_b * x.cos_b * x.inv_b;
-    const double pb_y      = x.b2_b * x.sin_b * x.inv_b;
-    const double ta        = x.radius_a * step;
-    const double tb        = x.radius_b * step;
-    const double offset_ax = A.axis_x * pa_x - A.axis_y * pa_y - ta * x.ny;
-    const double offset_ay = A.axis_y * pa_x + A.axis_x * pa_y + ta * x.nx;
-    const double offset_bx = B.axis_x * pb_x - B.axis_y * pb_y - tb * x.ny;
-    const double offset_by = B.axis_y * pb_x + B.axis_x * pb_y + tb * x.nx;
+    // The support points moved along t by R s.
+    const double ta        = x.a.radius * step;
+    const double tb        = x.b.radius * step;
+    const double offset_ax = x.a.support_x - ta * x.ny;
+    const double offset_ay = x.a.support_y + ta * x.nx;
+    const double offset_bx = x.b.support_x - tb * x.ny;
+    const double offset_by = x.b.support_y + tb * x.nx;
     out.offset_x           = 0.5 * (offset_ax + dx - offset_bx);
     out.offset_y           = 0.5 * (offset_ay + dy - offset_by);
-    out.radius_a           = x.radius_a;
-    out.radius_b           = x.radius_b;
+    out.radius_a           = x.a.radius;
+    out.radius_b           = x.b.radius;
     return out;
   }
 
@@ -332,18 +354,19 @@ namespace dem
    * vectorises over pairs. Always inlined: a call would keep the loop
    * scalar.
    */
+  template <typename BodyA, typename BodyB>
   [[gnu::always_inline]] inline TrackedNormal
-  track_warm_normal_once(const double       nx,
-                         const double       ny,
-                         const double       dx,
-                         const double       dy,
-                         const TrackedBody &A,
-                         const TrackedBody &B,
-                         bool              &turning)
+  track_warm_normal_once(const double nx,
+                         const double ny,
+                         const double dx,
+                         const double dy,
+                         const BodyA &A,
+                         const BodyB &B,
+                         bool        &turning)
   {
     const CommonNormalTerms start(nx, ny, dx, dy, A, B);
     const double            step = -start.dg / start.d2g;
-    TrackedNormal           out  = tracked_geometry(start, step, dx, dy, A, B);
+    TrackedNormal           out  = tracked_geometry(start, step, dx, dy);
     out.separated                = start.g < 0.0;
     // `&`, not `&&`: every comparison runs, so the loop has no branch (a
     // comparison that may run or not keeps GCC from vectorising).
@@ -365,13 +388,14 @@ namespace dem
    * set takes the full solve (ellipse_ellipse_contact(),
    * ellipse_disk_contact()).
    */
+  template <typename BodyA, typename BodyB>
   [[gnu::always_inline]] inline TrackedNormal
-  track_warm_normal(const double       nx,
-                    const double       ny,
-                    const double       dx,
-                    const double       dy,
-                    const TrackedBody &A,
-                    const TrackedBody &B)
+  track_warm_normal(const double nx,
+                    const double ny,
+                    const double dx,
+                    const double dy,
+                    const BodyA &A,
+                    const BodyB &B)
   {
     const CommonNormalTerms start(nx, ny, dx, dy, A, B);
     const double            first = -start.dg / start.d2g;
@@ -382,7 +406,7 @@ namespace dem
     const CommonNormalTerms x(
       c1 * nx - s1 * ny, s1 * nx + c1 * ny, dx, dy, A, B);
     const double  step = -x.dg / x.d2g;
-    TrackedNormal out  = tracked_geometry(x, step, dx, dy, A, B);
+    TrackedNormal out  = tracked_geometry(x, step, dx, dy);
     out.separated      = start.g < 0.0;
     out.tracked        = !out.separated & (start.d2g > 0.0) &
                   (std::abs(first) <= 1e-3) & (x.d2g > 0.0) &
@@ -397,14 +421,15 @@ namespace dem
    * `turning` as from track_warm_normal_once(). Branch-free, so that it
    * vectorises; it costs the two evaluations for every pair.
    */
+  template <typename BodyA, typename BodyB>
   [[gnu::always_inline]] inline TrackedNormal
-  track_warm_normal_either(const double       nx,
-                           const double       ny,
-                           const double       dx,
-                           const double       dy,
-                           const TrackedBody &A,
-                           const TrackedBody &B,
-                           bool              &turning)
+  track_warm_normal_either(const double nx,
+                           const double ny,
+                           const double dx,
+                           const double dy,
+                           const BodyA &A,
+                           const BodyB &B,
+                           bool        &turning)
   {
     const CommonNormalTerms start(nx, ny, dx, dy, A, B);
     const double            first = -start.dg / start.d2g;
@@ -416,8 +441,8 @@ namespace dem
       c1 * nx - s1 * ny, s1 * nx + c1 * ny, dx, dy, A, B);
     const double        step  = -x.dg / x.d2g;
     const bool          small = std::abs(first) <= tracking_step;
-    const TrackedNormal once  = tracked_geometry(start, first, dx, dy, A, B);
-    const TrackedNormal twice = tracked_geometry(x, step, dx, dy, A, B);
+    const TrackedNormal once  = tracked_geometry(start, first, dx, dy);
+    const TrackedNormal twice = tracked_geometry(x, step, dx, dy);
     TrackedNormal       out;
     out.separated         = start.g < 0.0;
     const bool converging = !out.separated & (start.d2g > 0.0);

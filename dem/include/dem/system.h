@@ -438,18 +438,22 @@ namespace dem
     double
     disk_pair_loop(double dt_spring);
 
-    /// The forces of the pairs with an ellipse (the second block): the
-    /// vectorised tracking step where it holds, else the full solve.
+    /// The forces of the pairs with an ellipse (the blocks after the disk
+    /// pairs, one kind each): the vectorised tracking step where it holds,
+    /// else the full solve.
     template <typename Normal, typename Damping, typename Tangential>
     double
     shape_pair_forces(double dt_spring);
 
+    /// The tracking step for the pairs of one kind with an ellipse, `many`
+    /// its blocks' entries of shape_block_turning.
     template <typename Normal,
               typename Damping,
               typename Tangential,
-              bool one_material>
+              bool one_material,
+              int  kind>
     double
-    tracked_pair_loop(double dt_spring);
+    tracked_pair_loop(double dt_spring, std::uint8_t *many);
 
     /// The pairs with an ellipse that tracked_pair_loop flagged: the full
     /// geometry solve, then the laws.
@@ -563,21 +567,41 @@ namespace dem
     std::vector<double>        pair_torque_j;    // torque on j
     std::vector<double>        pair_torque_i;    // torque on i
     std::vector<Vec2>          pair_point;       // contact point
-    // The disk pairs are [0, n_disk_pairs), the pairs with an ellipse the
-    // rest (build_pair_index); per step, those of the latter that need the
-    // full geometry solve (a flag per pair of the block, and their indices).
-    std::size_t                n_disk_pairs = 0;
-    std::vector<std::uint8_t>  shape_slow;
-    std::vector<std::uint32_t> slow_pairs;
+    // The kinds of pair, in the order of their blocks (build_pair_index):
+    // two disks, an ellipse and a disk (the disk the second member, or the
+    // first), two ellipses.
+    static constexpr int n_pair_kinds = 4;
+    enum PairKind : int
+    {
+      disk_disk       = 0,
+      ellipse_disk    = 1,
+      disk_ellipse    = 2,
+      ellipse_ellipse = 3
+    };
+    static constexpr int
+    pair_kind_of(const bool ellipse_i, const bool ellipse_j)
+    {
+      return ellipse_i ? (ellipse_j ? ellipse_ellipse : ellipse_disk) :
+                         (ellipse_j ? disk_ellipse : disk_disk);
+    }
+    // The pairs of kind c are [pair_kind_begin[c], pair_kind_begin[c+1]):
+    // the disk pairs [0, n_disk_pairs), the pairs with an ellipse the rest;
+    // per step, those of the latter that need the full geometry solve (a
+    // flag per pair of the block, and their indices).
+    std::array<std::size_t, n_pair_kinds + 1> pair_kind_begin{};
+    std::size_t                               n_disk_pairs = 0;
+    std::vector<std::uint8_t>                 shape_slow;
+    std::vector<std::uint32_t>                slow_pairs;
     // Per block of tracked_pair_loop: many of its pairs turned in the last
     // step, so it runs the two-step form vectorised (the choice of a path
     // only: a pair's result does not depend on it).
     std::vector<std::uint8_t> shape_block_turning;
-    // Own pairs of particle i: [pair_start[i], pair_start[i+1]) and
-    // [shape_pair_start[i], shape_pair_start[i+1]); pairs where a particle
-    // is the second member: j_pairs[j_pair_start[k] ...].
-    std::vector<std::uint32_t> pair_start, shape_pair_start, j_pair_start,
-      j_pairs;
+    // Own pairs of particle i: the disk pairs [pair_start[i],
+    // pair_start[i+1]), then those with an ellipse, kind by kind, in
+    // shape_own_pairs[shape_own_start[i] ...]; pairs where a particle is the
+    // second member: j_pairs[j_pair_start[k] ...].
+    std::vector<std::uint32_t> pair_start, shape_own_start, shape_own_pairs,
+      j_pair_start, j_pairs;
     // The ellipses' store indices (their axes follow θ in every step).
     std::vector<std::uint32_t> ellipse_index;
 
