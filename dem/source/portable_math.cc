@@ -378,13 +378,22 @@ namespace dem
       /// For the quadrant n, the value of sin given the kernels' sin and cos
       /// of the reduced argument: sin, cos, −sin, −cos for n = 0, 1, 2, 3
       /// (mod 4), selected with bit operations.
+      /// n: a quadrant count or, in its two lowest bits, one (sincos_many).
+      inline double
+      select_quadrant(const std::uint64_t n,
+                      const double        sin_r,
+                      const double        cos_r)
+      {
+        const std::uint64_t odd  = 0 - (n & 1);
+        const std::uint64_t sign = (n & 2) << 62;
+        return from_bits(((to_bits(cos_r) & odd) | (to_bits(sin_r) & ~odd)) ^
+                         sign);
+      }
+
       inline double
       select_quadrant(const int n, const double sin_r, const double cos_r)
       {
-        const std::uint64_t odd  = 0 - static_cast<std::uint64_t>(n & 1);
-        const std::uint64_t sign = static_cast<std::uint64_t>(n & 2) << 62;
-        return from_bits(((to_bits(cos_r) & odd) | (to_bits(sin_r) & ~odd)) ^
-                         sign);
+        return select_quadrant(static_cast<std::uint64_t>(n & 3), sin_r, cos_r);
       }
 
       /// sin of n·π/2 + hi + lo.
@@ -1112,26 +1121,38 @@ namespace dem
     sincos_many(const std::size_t n, const double *x, double *s, double *c)
     {
       // sincos() on its main path, every branch computed and selected:
-      // the same operations in the same order, so the same bits.
+      // the same operations in the same order, so the same bits. Every x
+      // takes that path; the loop after it gives the others (huge, tiny or
+      // not finite) sincos() itself, so what this one made of them does not
+      // matter. A select of the argument here (x, or 1 for the others) kept
+      // the loop scalar on SSE2: GCC split the product with 2/π into two
+      // branches. The quadrant comes from the bits of the shifted sum of
+      // round_to_integer(), whose low mantissa bits are the integer's
+      // (modulo 4, as in two's complement, for round_shift = 1.5·2⁵²):
+      // a conversion to int does not vectorise on SSE2 either.
 #pragma omp simd
       for (std::size_t k = 0; k < n; ++k)
         {
-          const double xk     = x[k];
-          const double ax     = abs_value(xk);
-          const bool   medium = (ax < medium_limit) & (ax >= 0x1p-26);
-          const double xm     = pick(medium, xk, 1.0);
-          const double kd     = round_to_integer(xm * inv_pio2);
-          const double t      = xm - kd * pio2_1;
-          double       r, e;
+          const double        xm      = x[k];
+          const double        shifted = xm * inv_pio2 + round_shift;
+          const double        kd      = shifted - round_shift;
+          const std::uint64_t q       = to_bits(shifted);
+          const double        t       = xm - kd * pio2_1;
+          double              r, e;
           two_sum(t, -(kd * pio2_2), r, e);
           double hi_far, lo_far, r2, e2, hi_near, lo_near;
           fast_two_sum(r, e - kd * pio2_3, hi_far, lo_far);
           two_sum(r, -(kd * pio2_3s), r2, e2);
           fast_two_sum(r2, (e + e2) - kd * pio2_4, hi_near, lo_near);
-          const bool   far   = abs_value(r) > 0x1p-30;
-          const double hi    = pick(far, hi_far, hi_near);
-          const double lo    = pick(far, lo_far, lo_near);
-          const int    q     = static_cast<int>(kd);
+          // `far` as a mask from the sign bit of 2⁻³⁰ − |r| (set exactly
+          // when |r| > 2⁻³⁰): pick()'s bool converted to 64 bits does not
+          // vectorise on SSE2, and GCC turns selects of the results into
+          // a branch that keeps the loop scalar.
+          const std::uint64_t mask = 0 - (to_bits(0x1p-30 - std::abs(r)) >> 63);
+          const double        hi =
+            from_bits((to_bits(hi_far) & mask) | (to_bits(hi_near) & ~mask));
+          const double lo =
+            from_bits((to_bits(lo_far) & mask) | (to_bits(lo_near) & ~mask));
           const double sin_r = sin_kernel(hi, lo);
           const double cos_r = cos_kernel(hi, lo);
           s[k]               = select_quadrant(q, sin_r, cos_r);
