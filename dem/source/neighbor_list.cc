@@ -466,7 +466,7 @@ namespace dem
   {
     // The pairs in blocks of one kind each (pair_kind_of), each block in the
     // order of the pairs' first members, so that each kernel runs over a
-    // contiguous range: two disks [0, n_disk_pairs), then an ellipse and a
+    // contiguous range: two disks [0, n_disk_pairs()), then an ellipse and a
     // disk (the disk second, then first), then two ellipses
     // (pair_kind_begin). Particle i's own disk pairs are [pair_start[i],
     // pair_start[i+1]); shape_own_pairs lists its own pairs with an ellipse
@@ -514,14 +514,14 @@ namespace dem
     std::partial_sum(pair_kind_begin.begin(),
                      pair_kind_begin.end(),
                      pair_kind_begin.begin());
-    n_disk_pairs = pair_kind_begin[disk_disk + 1];
+    const std::size_t first_shape = n_disk_pairs();
 
     pair_start.assign(n + 1, 0);
     shape_own_start.assign(n + 1, 0);
     j_pair_start.assign(n + 1, 0);
     for (std::size_t p = 0; p < n_pairs; ++p)
       {
-        ++(p < n_disk_pairs ? pair_start : shape_own_start)[pair_i[p] + 1];
+        ++(p < first_shape ? pair_start : shape_own_start)[pair_i[p] + 1];
         ++j_pair_start[pair_j[p] + 1];
       }
     for (std::vector<std::uint32_t> *start :
@@ -537,7 +537,7 @@ namespace dem
       for (std::size_t p = first; p < n_pairs; ++p)
         pairs[fill[member[p]]++] = static_cast<std::uint32_t>(p);
     };
-    list(shape_own_start, pair_i, n_disk_pairs, shape_own_pairs);
+    list(shape_own_start, pair_i, first_shape, shape_own_pairs);
     list(j_pair_start, pair_j, 0, j_pairs);
     pair_torque_i.assign(n_pairs, 0.0);
 

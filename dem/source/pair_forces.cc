@@ -277,7 +277,7 @@ namespace dem
     // same bits (and the same for any thread count: each pair writes its own
     // slots).
     const PairArrays  a        = pair_arrays();
-    const std::size_t n_pairs  = n_disk_pairs; // the first block
+    const std::size_t n_pairs  = n_disk_pairs(); // the first block
     const std::size_t n_blocks = (n_pairs + disk_block - 1) / disk_block;
     // One block; always inlined, or the loops stay scalar.
     const auto block = [a, dt_spring, n_pairs](const std::size_t b)
@@ -431,7 +431,7 @@ namespace dem
     constexpr bool    round_i     = kind == disk_ellipse;
     constexpr bool    round_j     = kind == ellipse_disk;
     const PairArrays  a           = pair_arrays();
-    const std::size_t first_shape = n_disk_pairs;
+    const std::size_t first_shape = n_disk_pairs();
     const std::size_t first       = pair_kind_begin[kind];
     const std::size_t n_shape     = pair_kind_begin[kind + 1] - first;
     const std::size_t n_blocks = (n_shape + tracked_block - 1) / tracked_block;
@@ -634,7 +634,7 @@ namespace dem
     // fast turns, cold starts. The full common-normal solve (§2.2), then the
     // laws; few pairs per step.
     const PairArrays  a           = pair_arrays();
-    const std::size_t first_shape = n_disk_pairs;
+    const std::size_t first_shape = n_disk_pairs();
     const std::size_t n_shape     = pair_i.size() - first_shape;
     slow_pairs.clear();
     for (std::size_t q = 0; q < n_shape; ++q)
@@ -698,7 +698,7 @@ namespace dem
   double
   System::shape_pair_forces(const double dt_spring)
   {
-    shape_slow.resize(pair_i.size() - n_disk_pairs);
+    shape_slow.resize(pair_i.size() - n_disk_pairs());
     if (shape_slow.empty())
       {
         slow_pairs.clear();

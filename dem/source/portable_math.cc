@@ -1105,18 +1105,6 @@ namespace dem
       c                  = select_quadrant(n + 1, sin_r, cos_r);
     }
 
-    namespace
-    {
-      /// condition ? a : b with bit operations (a select the vectoriser
-      /// takes where it does not take the conditional).
-      inline double
-      pick(const bool condition, const double a, const double b)
-      {
-        const std::uint64_t mask = 0 - static_cast<std::uint64_t>(condition);
-        return from_bits((to_bits(a) & mask) | (to_bits(b) & ~mask));
-      }
-    } // namespace
-
     void
     sincos_many(const std::size_t n, const double *x, double *s, double *c)
     {
@@ -1145,7 +1133,7 @@ namespace dem
           two_sum(r, -(kd * pio2_3s), r2, e2);
           fast_two_sum(r2, (e + e2) - kd * pio2_4, hi_near, lo_near);
           // `far` as a mask from the sign bit of 2⁻³⁰ − |r| (set exactly
-          // when |r| > 2⁻³⁰): pick()'s bool converted to 64 bits does not
+          // when |r| > 2⁻³⁰): a bool converted to a 64-bit mask does not
           // vectorise on SSE2, and GCC turns selects of the results into
           // a branch that keeps the loop scalar.
           const std::uint64_t mask = 0 - (to_bits(0x1p-30 - std::abs(r)) >> 63);

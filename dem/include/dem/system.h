@@ -303,7 +303,7 @@ namespace dem
     std::size_t
     n_ellipse_pairs() const
     {
-      return pair_i.size() - n_disk_pairs;
+      return pair_i.size() - n_disk_pairs();
     }
 
     /// Of those, the pairs that took the full common-normal solve in the
@@ -585,13 +585,17 @@ namespace dem
                          (ellipse_j ? disk_ellipse : disk_disk);
     }
     // The pairs of kind c are [pair_kind_begin[c], pair_kind_begin[c+1]):
-    // the disk pairs [0, n_disk_pairs), the pairs with an ellipse the rest;
-    // per step, those of the latter that need the full geometry solve (a
-    // flag per pair of the block, and their indices).
+    // the disk pairs [0, n_disk_pairs()), the pairs with an ellipse the
+    // rest; per step, those of the latter that need the full geometry solve
+    // (a flag per pair of the block, and their indices).
     std::array<std::size_t, n_pair_kinds + 1> pair_kind_begin{};
-    std::size_t                               n_disk_pairs = 0;
-    std::vector<std::uint8_t>                 shape_slow;
-    std::vector<std::uint32_t>                slow_pairs;
+    std::size_t
+    n_disk_pairs() const
+    {
+      return pair_kind_begin[disk_disk + 1];
+    }
+    std::vector<std::uint8_t>  shape_slow;
+    std::vector<std::uint32_t> slow_pairs;
     // Per block of tracked_pair_loop: many of its pairs turned in the last
     // step, so it runs the two-step form vectorised (the choice of a path
     // only: a pair's result does not depend on it).
