@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace
@@ -51,33 +52,58 @@ namespace
     return walls;
   }
 
-  /// Largest |E(t) − E(0)| / E(0) of an elastic frictionless gas over a
-  /// fixed simulated time.
-  double
-  energy_error(const std::string &law, const double dt, const double t_end)
+  /// The energy errors of an elastic frictionless gas over a fixed
+  /// simulated time.
+  struct EnergyErrors
+  {
+    /// Largest |E(t) − E(0)| / E(0).
+    double max_error = 0;
+    /// Σ over collision events of |ΔE| / E(0), and the number of events.
+    double      event_error = 0;
+    std::size_t events      = 0;
+  };
+
+  /// A collision event is a stretch of steps with a contact in touch
+  /// (particle pair or wall); between events E is the kinetic energy
+  /// exactly, so each event's energy change is measured exactly.
+  EnergyErrors
+  energy_errors(const std::string &law,
+                const double       dt,
+                const double       t_end,
+                const unsigned     seed)
   {
     dem::SystemParameters p = dem_test::parameters(law, dt);
     p.time_step_safety      = 1.0; // a convergence study, not production
-    dem::System   system(gas(10, 10, 3.0, 3),
+    dem::System  system(gas(10, 10, 3.0, seed),
                        {dem_test::glass(1.0, 0.0)},
                        gas_box(10, 10, false),
                        p);
-    const double  e0            = system.energies().total();
-    double        worst         = 0;
-    std::size_t   contacts_seen = 0;
-    std::uint64_t k             = 0;
+    EnergyErrors run;
+    const double e0       = system.energies().total();
+    double       e_before = e0;
+    bool         in_event = false;
     while (system.time() < t_end)
       {
         system.step();
-        if (++k % 8 == 0)
+        std::size_t contacts = system.n_contacts();
+        for (const dem::Wall &w : system.walls())
+          contacts += w.n_contacts;
+        const double e = system.energies().total();
+        run.max_error  = std::max(run.max_error, std::abs(e - e0) / e0);
+        if (contacts > 0)
           {
-            contacts_seen += system.n_contacts();
-            worst =
-              std::max(worst, std::abs(system.energies().total() - e0) / e0);
+            in_event = true;
+            continue;
           }
+        if (in_event)
+          {
+            run.event_error += std::abs(e - e_before) / e0;
+            ++run.events;
+          }
+        in_event = false;
+        e_before = e;
       }
-    EXPECT_GT(contacts_seen, 1000u) << "the gas must collide";
-    return worst;
+    return run;
   }
 } // namespace
 
@@ -120,20 +146,43 @@ TEST(Conservation, NewtonsThirdLawOnEveryContact)
     EXPECT_TRUE(std::isfinite(pair.force_on_b.x));
 }
 
-// e = 1, μ = 0: velocity Verlet conserves energy with an error O(Δt²);
-// halving Δt divides the largest error by ≈ 4 (accepted range [3, 5.5] for
-// the noise of many collisions). Δt resolves a contact (t_c ≈ 2.5 µs for
-// r = 1 mm) with 60–120 steps, inside the asymptotic range.
+// e = 1, μ = 0: velocity Verlet conserves energy with an error O(Δt²). Δt
+// resolves a contact (t_c ≈ 2.5 µs for r = 1 mm) with 60–120 steps, inside
+// the asymptotic range.
+//
+// What is compared: the energy error per collision, as in
+// EllipseGas.EnergyErrorIsSecondOrder. Each collision leaves an O(Δt²)
+// error whose size and sign depend on where in a step the contact opens and
+// closes, so the largest |E(t) − E(0)| of one run is a lottery in the
+// phases: over seeds 1–8 and the three laws its ratio for Δt → Δt/2 came
+// out between 2.15 and 7.86 (mean 4.17, sd 1.46; 10 of the 24 outside
+// [3, 5.5]). The sum over collision events of |ΔE| averages the phases over
+// 210–310 events a run; its ratio over the same 24 runs: mean 4.04, sd
+// 0.39, range 3.54–4.91 (seed 3, here: 4.19 paper, 3.94 linear, 4.68
+// hertz_line). Accepted [3, 5.5], 2.7 sd below and 3.8 above that mean.
+// The largest error of a run is still asserted small: < 10⁻³ (at most
+// 3.1·10⁻⁴ over those runs).
 TEST(Conservation, EnergyOfElasticGasIsSecondOrder)
 {
   for (const char *law : {"paper", "linear", "hertz_line"})
     {
-      const double t_end   = 4e-3;
-      const double e_big   = energy_error(law, 4e-8, t_end);
-      const double e_small = energy_error(law, 2e-8, t_end);
-      EXPECT_LT(e_big, 1e-3) << law;
-      EXPECT_GT(e_big / e_small, 3.0) << law;
-      EXPECT_LT(e_big / e_small, 5.5) << law;
+      const double       t_end = 4e-3;
+      const EnergyErrors big   = energy_errors(law, 4e-8, t_end, 3);
+      const EnergyErrors small = energy_errors(law, 2e-8, t_end, 3);
+      const double       ratio = big.event_error / small.event_error;
+      std::printf("%s: max error %.3e -> %.3e; per-event sum %.3e -> %.3e "
+                  "(ratio %.2f) over %zu events\n",
+                  law,
+                  big.max_error,
+                  small.max_error,
+                  big.event_error,
+                  small.event_error,
+                  ratio,
+                  big.events);
+      EXPECT_GT(big.events, 150u) << law << ": the gas must collide";
+      EXPECT_LT(big.max_error, 1e-3) << law;
+      EXPECT_GT(ratio, 3.0) << law;
+      EXPECT_LT(ratio, 5.5) << law;
     }
 }
 
