@@ -9,9 +9,11 @@
 #include "dem_test_helpers.h"
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <random>
 
 namespace
@@ -301,33 +303,92 @@ TEST(TimeStepGuard, LinearLawWithItsOwnStiffnessTakesTheSpringLimit)
     }
 }
 
-// The tangential history is keyed by persistent ids: a frictional pile run
-// with a spatial sort at every rebuild matches the run without sorting
-// (positions by id to 1e-9 relative of the box: only the summation order of
-// the force gathers differs), and history-carrying contacts exist.
+// The tangential history is keyed by persistent ids, so a spatial re-sort
+// of the particle arrays keeps every spring with its contact. A soft
+// frictional pile (seed 9), stored in a scrambled order, settles without
+// sorting (209 contacts, every one with a spring); from its state two runs
+// continue for 2000 steps, one whose neighbour rebuilds (the first at
+// once, refresh()) sort the arrays by cell, which moves 142 of the 144
+// particles, and one that keeps them. The two differ only in the order of
+// the force sums: the same contacts; over seeds 1–6 and 9 the springs
+// agree to 3.8·10⁻¹⁷ (at most 3.9·10⁻¹⁰ of the largest, 7·10⁻⁸–1.3·10⁻⁷)
+// and the positions to 5.1·10⁻¹⁵ of the box. Accepted: 10⁻⁸ of the
+// largest spring (a spring lost or given to another contact differs by its
+// whole size) and 10⁻¹² of the box.
 TEST(ContactHistory, SurvivesSpatialSorting)
 {
-  auto run = [](const unsigned sort_interval) {
-    dem::SystemParameters p = dem_test::parameters("paper");
-    p.gravity               = {0, -9.81};
-    p.sort_interval         = sort_interval;
-    dem::System system(gas(12, 12, 0.2, 9),
-                       {dem_test::glass(0.5, 0.5)},
-                       gas_box(12, 12, true),
-                       p);
-    system.advance(30000);
-    EXPECT_GT(system.n_rebuilds(), 5u);
-    std::vector<dem::Vec2> by_id(system.particles().size());
-    for (std::size_t k = 0; k < by_id.size(); ++k)
-      by_id[system.particles().id[k]] = system.particles().position(k);
-    return by_id;
+  const dem::ParticleStore grid = gas(12, 12, 0.2, 9);
+  std::vector<std::size_t> order(grid.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(4));
+  dem::ParticleStore scrambled;
+  for (const std::size_t k : order)
+    scrambled.add_disk(
+      grid.position(k), grid.radius[k], 2800, 0, grid.velocity(k), 0.0);
+  dem::SystemParameters p = dem_test::parameters("paper");
+  p.gravity               = {0, -9.81};
+  p.sort_interval         = 0;
+  dem::Material soft      = dem_test::glass(0.3, 0.5);
+  soft.young_modulus      = 1e7;
+  dem::System settling(scrambled, {soft}, gas_box(12, 12, true), p);
+  settling.advance(40000);
+  std::size_t springs = 0;
+  for (const dem::PairHistory &h : settling.pair_history())
+    springs += h.displacement != 0;
+  ASSERT_GT(settling.n_contacts(), 150u);
+  ASSERT_GT(springs, 150u) << "the pile must carry tangential springs";
+  const dem::SystemState state = settling.save_state();
+
+  struct Outcome
+  {
+    std::vector<dem::Vec2>        position_by_id;
+    std::vector<dem::PairHistory> history;
+    std::size_t                   moved = 0; // particles not at their id
   };
-  const auto sorted   = run(1);
-  const auto unsorted = run(0);
-  for (std::size_t k = 0; k < sorted.size(); ++k)
+  const auto run = [&](const unsigned sort_interval) {
+    p.sort_interval = sort_interval;
+    dem::System system(scrambled, {soft}, gas_box(12, 12, true), p);
+    system.restore_state(state);
+    system.refresh();
+    system.advance(2000);
+    const dem::ParticleStore &s = system.particles();
+    Outcome                   out;
+    out.position_by_id.resize(s.size());
+    for (std::size_t k = 0; k < s.size(); ++k)
+      {
+        out.position_by_id[s.id[k]] = s.position(k);
+        out.moved += s.id[k] != k;
+      }
+    out.history = system.pair_history();
+    return out;
+  };
+  const Outcome sorted   = run(1);
+  const Outcome unsorted = run(0);
+  EXPECT_GT(sorted.moved, 100u) << "the sort must permute the arrays";
+  EXPECT_EQ(unsorted.moved, 0u);
+
+  ASSERT_EQ(sorted.history.size(), unsorted.history.size());
+  double largest = 0;
+  for (const dem::PairHistory &h : unsorted.history)
+    largest = std::max(largest, std::abs(h.displacement));
+  for (std::size_t c = 0; c < sorted.history.size(); ++c)
     {
-      EXPECT_NEAR(sorted[k].x, unsorted[k].x, 1e-9 * 0.065);
-      EXPECT_NEAR(sorted[k].y, unsorted[k].y, 1e-9 * 0.065);
+      const dem::PairHistory &a = sorted.history[c];
+      const dem::PairHistory &b = unsorted.history[c];
+      ASSERT_EQ(a.id_a, b.id_a) << "contact " << c;
+      ASSERT_EQ(a.id_b, b.id_b) << "contact " << c;
+      EXPECT_NEAR(a.displacement, b.displacement, 1e-8 * largest)
+        << "contact " << a.id_a << "-" << a.id_b;
+    }
+  const double box = spacing * 13;
+  for (std::size_t k = 0; k < sorted.position_by_id.size(); ++k)
+    {
+      EXPECT_NEAR(sorted.position_by_id[k].x,
+                  unsorted.position_by_id[k].x,
+                  1e-12 * box);
+      EXPECT_NEAR(sorted.position_by_id[k].y,
+                  unsorted.position_by_id[k].y,
+                  1e-12 * box);
     }
 }
 
