@@ -193,9 +193,11 @@ TEST(CoupledTriaxial, TakeOverKeepsTheTangentialSprings)
   // evaluates its forces once (Δt = 0, as refresh() does), and a sliding
   // contact's ξ is capped anew at −(F_t + η v_t)/k_t with the grains'
   // velocities at the step's end instead of the half-step ones of the
-  // step's own evaluation. The others keep their ξ bit for bit (observed
-  // 64 of 68). Σ|ξ| then moves by the sliding contacts' share of that
-  // (observed 2e-6 and 1.0e-5 on two packings, the bound 1e-4), while one
+  // step's own evaluation. The others keep their ξ bit for bit: 64 of 68
+  // here; over this specimen with seeds 1–8, 94.1–100 % of the contacts
+  // (mean 98.0 %, sd 1.9 %; seed 1 the lowest), the bound 90 %. Σ|ξ| then
+  // moves by the sliding contacts' share of that (over seeds 1–8 at most
+  // 9.7e-6 relative, mean 3.2e-6; the bound 1e-4), while one
   // lost spring of average size would move it by 1/n, 1.5e-2 here, and
   // without the carried history Σ|ξ| would be 0.
   std::size_t n_found = 0, n_same = 0;
@@ -270,11 +272,13 @@ end
           frame   = std::max(frame, r.boundary_energy);
         }
       ASSERT_GT(scale, 0.);
-      // Quartz: measured 0.045 % (0.31 % with the end-of-step rule). The
-      // scaled grains: measured 2.8 %, the staggered exchange's energy
-      // error over the longer run (the coupled gas of
+      // Quartz: measured 0.045 % (0.31 % with the end-of-step rule); over
+      // this specimen with seeds 1–8, 0.045–0.15 % (mean 0.085 %), the
+      // bound 1 %. The scaled grains: measured 2.7 %, the staggered
+      // exchange's energy error over the longer run (the coupled gas of
       // CoupledDynamics.EnergyConservedByTheExplicitScheme drifts by
-      // 1.1 % over 10⁵ steps).
+      // 1.1 % over 10⁵ steps); over seeds 1–8, 2.0–3.2 % (mean 2.6 %,
+      // sd 0.41 %), the bound 5 %, 5.8 sd above that mean.
       EXPECT_LT(largest, (quartz ? 1e-2 : 5e-2) * scale);
       std::cout << (quartz ? "quartz" : "scaled") << " grains, no losses: "
                 << "largest |dissipated work| " << largest << " J/m of "
