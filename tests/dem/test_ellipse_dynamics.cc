@@ -246,12 +246,14 @@ namespace
 // for the same Δt, and exactly ×1/4 at Δt/2 with the same phase). Over a
 // run these add up like a random walk, so the largest |E(t) − E(0)| of one
 // run is a lottery in the phases: its ratio for Δt → Δt/2 came out between
-// 1.7 and 11 for the gases, seeds and laws tried (2.2 and 3.6 here). The
+// 1.7 and 11 for the gases, seeds and laws tried (3.2 and 2.8 here). The
 // sum over collision events of |ΔE| averages the phases over ~600 events
 // (about 100 with walls), and its ratio is 4 within the statistical spread
-// of ~200 effective events (observed 3.8–4.5, here 3.9–4.2); accepted
-// [3, 5.5]. The largest error of the run is still asserted small (< 2e-3;
-// observed 1.1e-3 paper, 4.7e-4 linear).
+// of ~200 effective events (observed 3.7–4.5, here 3.87 paper and 4.34 linear);
+// accepted [3, 5.5]. The largest error of the run is still asserted small, with
+// room for its lottery: < 10⁻² at Δt and < 2.5·10⁻³ at Δt/2 (here 1.4·10⁻³
+// and 4.2·10⁻⁴ paper, 6.0·10⁻⁴ and 2.1·10⁻⁴ linear; over seeds 1–8 at most
+// 3.5·10⁻³ and 4.4·10⁻⁴, paper, and the per-event ratio 3.7–4.5).
 //
 // The `paper` law depends on the curvature radii, which change as an
 // ellipse turns during a contact, so F·n is not exactly the gradient of its
@@ -280,8 +282,8 @@ TEST(EllipseGas, EnergyErrorIsSecondOrder)
       EXPECT_GT(big.events, 400u) << law;
       EXPECT_GT(big.wall_events, 50u) << law;
       EXPECT_GT(big.pair_events, 300u) << law;
-      EXPECT_LT(big.max_error, 2e-3) << law;
-      EXPECT_LT(small.max_error, 1e-3) << law;
+      EXPECT_LT(big.max_error, 1e-2) << law;
+      EXPECT_LT(small.max_error, 2.5e-3) << law;
       EXPECT_GT(ratio, 3.0) << law;
       EXPECT_LT(ratio, 5.5) << law;
     }
