@@ -64,7 +64,8 @@ assert len(profile) == 10, len(profile)
 # for the grains' overlaps into the walls: δ ≈ 2e-3 r per wall at κ ≈ 500
 # (cases/README.md, Particle stiffness), 2δ over the two walls in each
 # state, so |Δε| ≤ 2 · 2δ/L0, about 17 % of ε3 here. At least half of the
-# eight interior bins must qualify.
+# eight interior bins must qualify. Over this case with seeds 1–8: 5–7 bins
+# qualify (6 here), and the worst is 0.11–0.40 of the tolerance (0.27 here).
 L0, L_peak, r = run["consolidated_width"], float(peak["width"]), 1e-3
 tolerance = 2 * 2 * 2e-3 * r / L0
 worst, checked = 0, 0
