@@ -104,7 +104,8 @@ end
 // grains' forces are balanced to an unbalanced force ratio of 1e-4: the
 // default 0.01 bounds each grain's imbalance, not their sum, and lets the
 // column as a whole carry about 1 % of the load as inertia (measured: 1.0 %
-// at 0.01, 0.2 % at 1e-4).
+// at 0.01; at 1e-4 0.084 % here, and over this specimen with seeds 1–8
+// 0.001–0.088 %, mean 0.051 %).
 TEST(Triaxial, ConsolidatedSpecimenIsInForceBalance)
 {
   const Case                      c(random_specimen + R"(
@@ -216,7 +217,9 @@ end
 
 // A regular lattice with the linear law, e = 1 and μ = 0 is elastic under
 // small-amplitude cycling: D below 0.01, secant modulus stable to 1%
-// between cycles.
+// between cycles (measured: D 3.2·10⁻⁴, 9.0·10⁻⁴ and 1.06·10⁻³; the modulus
+// 0.43 % up from the first cycle to the second, 0.01 % to the third). The
+// lattice is regular, no random draw: one run.
 TEST(Triaxial, ElasticLatticeHasNoDampingAndAStableModulus)
 {
   const Case                c(elastic_lattice);
