@@ -6,6 +6,8 @@
 #include <dem/material.h>
 #include <dem/system.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace dem_test
@@ -50,6 +52,49 @@ namespace dem_test
       dem::make_straight_wall("left", {x0, y0}, {x0, y1}, 0, tangential),
       dem::make_straight_wall("right", {x1, y0}, {x1, y1}, 0, tangential)};
   }
+
+  /**
+   * The energy errors of an elastic frictionless run (e = 1, μ = 0), step
+   * by step: the largest |E − E₀| / E₀ and the sum over collision events of
+   * |ΔE| / E₀. A collision event is a stretch of steps with a contact in
+   * touch; between events E is the kinetic energy exactly, so each event's
+   * energy change is measured exactly.
+   */
+  struct CollisionEnergyErrors
+  {
+    explicit CollisionEnergyErrors(const double initial_energy)
+      : e0(initial_energy)
+      , e_before(initial_energy)
+    {}
+
+    /// After a step, its total energy and whether a contact touches;
+    /// returns true when the step ended an event.
+    bool
+    add_step(const double energy, const bool touching)
+    {
+      max_error = std::max(max_error, std::abs(energy - e0) / e0);
+      if (touching)
+        {
+          in_event = true;
+          return false;
+        }
+      const bool ended = in_event;
+      if (ended)
+        {
+          event_error += std::abs(energy - e_before) / e0;
+          ++events;
+        }
+      in_event = false;
+      e_before = energy;
+      return ended;
+    }
+
+    double      e0, e_before;
+    bool        in_event    = false;
+    double      max_error   = 0;
+    double      event_error = 0;
+    std::size_t events      = 0;
+  };
 } // namespace dem_test
 
 #endif

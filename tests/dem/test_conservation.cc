@@ -56,19 +56,7 @@ namespace
 
   /// The energy errors of an elastic frictionless gas over a fixed
   /// simulated time.
-  struct EnergyErrors
-  {
-    /// Largest |E(t) − E(0)| / E(0).
-    double max_error = 0;
-    /// Σ over collision events of |ΔE| / E(0), and the number of events.
-    double      event_error = 0;
-    std::size_t events      = 0;
-  };
-
-  /// A collision event is a stretch of steps with a contact in touch
-  /// (particle pair or wall); between events E is the kinetic energy
-  /// exactly, so each event's energy change is measured exactly.
-  EnergyErrors
+  dem_test::CollisionEnergyErrors
   energy_errors(const std::string &law,
                 const double       dt,
                 const double       t_end,
@@ -76,34 +64,18 @@ namespace
   {
     dem::SystemParameters p = dem_test::parameters(law, dt);
     p.time_step_safety      = 1.0; // a convergence study, not production
-    dem::System  system(gas(10, 10, 3.0, seed),
+    dem::System                     system(gas(10, 10, 3.0, seed),
                        {dem_test::glass(1.0, 0.0)},
                        gas_box(10, 10, false),
                        p);
-    EnergyErrors run;
-    const double e0       = system.energies().total();
-    double       e_before = e0;
-    bool         in_event = false;
+    dem_test::CollisionEnergyErrors run(system.energies().total());
     while (system.time() < t_end)
       {
         system.step();
         std::size_t contacts = system.n_contacts();
         for (const dem::Wall &w : system.walls())
           contacts += w.n_contacts;
-        const double e = system.energies().total();
-        run.max_error  = std::max(run.max_error, std::abs(e - e0) / e0);
-        if (contacts > 0)
-          {
-            in_event = true;
-            continue;
-          }
-        if (in_event)
-          {
-            run.event_error += std::abs(e - e_before) / e0;
-            ++run.events;
-          }
-        in_event = false;
-        e_before = e;
+        run.add_step(system.energies().total(), contacts > 0);
       }
     return run;
   }
@@ -168,10 +140,10 @@ TEST(Conservation, EnergyOfElasticGasIsSecondOrder)
 {
   for (const char *law : {"paper", "linear", "hertz_line"})
     {
-      const double       t_end = 4e-3;
-      const EnergyErrors big   = energy_errors(law, 4e-8, t_end, 3);
-      const EnergyErrors small = energy_errors(law, 2e-8, t_end, 3);
-      const double       ratio = big.event_error / small.event_error;
+      const double t_end = 4e-3;
+      const auto   big   = energy_errors(law, 4e-8, t_end, 3);
+      const auto   small = energy_errors(law, 2e-8, t_end, 3);
+      const double ratio = big.event_error / small.event_error;
       std::printf("%s: max error %.3e -> %.3e; per-event sum %.3e -> %.3e "
                   "(ratio %.2f) over %zu events\n",
                   law,

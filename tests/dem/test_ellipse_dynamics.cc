@@ -173,22 +173,20 @@ TEST(EllipseDrop, ComesToRestOnItsFlatSide)
 
 namespace
 {
+  /// The energy errors of a run, and how many of its collision events had
+  /// a wall or a particle pair in touch.
   struct EnergyRun
   {
-    /// max |E(t) − E(0)| / E(0) over the run.
-    double max_error = 0;
-    /// Σ over collision events of |ΔE| / E(0).
-    double      event_error = 0;
-    std::size_t events      = 0;
-    std::size_t wall_events = 0;
-    std::size_t pair_events = 0;
+    dem_test::CollisionEnergyErrors errors;
+    std::size_t                     wall_events = 0;
+    std::size_t                     pair_events = 0;
   };
 
   /**
    * A 3 cm box of 100 particles (half ellipses), e = 1, μ = 0, no gravity,
-   * run for 4 ms. A collision event is a stretch of steps with a contact in
-   * touch; between events E = kinetic energy exactly (free flight), so each
-   * event's energy change ΔE is measured exactly.
+   * run for 4 ms; the collision events as in
+   * dem_test::CollisionEnergyErrors (between events E is the kinetic energy
+   * of free flight).
    */
   EnergyRun
   energy_run(const std::string &law, const double dt)
@@ -200,10 +198,8 @@ namespace
                        dem_test::parameters(law, dt));
     EXPECT_LT(dt, 0.5 * system.time_step_limits().stable());
     EXPECT_TRUE(system.particles().has_ellipses());
-    EnergyRun    run;
-    const double e0       = system.energies().total();
-    double       e_before = e0;
-    bool         in_event = false, wall_seen = false, pair_seen = false;
+    EnergyRun run{dem_test::CollisionEnergyErrors(system.energies().total())};
+    bool      wall_seen = false, pair_seen = false;
     while (system.time() < 4e-3)
       {
         system.step();
@@ -211,24 +207,16 @@ namespace
         for (const dem::Wall &w : system.walls())
           wall_contacts += w.n_contacts;
         const std::size_t pair_contacts = system.n_contacts();
-        const double      e             = system.energies().total();
-        run.max_error = std::max(run.max_error, std::abs(e - e0) / e0);
-        if (wall_contacts + pair_contacts > 0)
+        wall_seen |= wall_contacts > 0;
+        pair_seen |= pair_contacts > 0;
+        const bool touching = wall_contacts + pair_contacts > 0;
+        if (run.errors.add_step(system.energies().total(), touching))
           {
-            in_event = true;
-            wall_seen |= wall_contacts > 0;
-            pair_seen |= pair_contacts > 0;
-            continue;
-          }
-        if (in_event)
-          {
-            run.event_error += std::abs(e - e_before) / e0;
-            ++run.events;
             run.wall_events += wall_seen;
             run.pair_events += pair_seen;
           }
-        in_event = wall_seen = pair_seen = false;
-        e_before                         = e;
+        if (!touching)
+          wall_seen = pair_seen = false;
       }
     return run;
   }
@@ -265,25 +253,25 @@ TEST(EllipseGas, EnergyErrorIsSecondOrder)
     {
       const EnergyRun big   = energy_run(law, 5e-8);
       const EnergyRun small = energy_run(law, 2.5e-8);
-      const double    ratio = big.event_error / small.event_error;
+      const double    ratio = big.errors.event_error / small.errors.event_error;
       std::printf("%s: max error %.3e -> %.3e (ratio %.2f); per-event sum "
                   "%.3e -> %.3e (ratio %.2f); %zu events (%zu with walls, "
                   "%zu with particle pairs)\n",
                   law.c_str(),
-                  big.max_error,
-                  small.max_error,
-                  big.max_error / small.max_error,
-                  big.event_error,
-                  small.event_error,
+                  big.errors.max_error,
+                  small.errors.max_error,
+                  big.errors.max_error / small.errors.max_error,
+                  big.errors.event_error,
+                  small.errors.event_error,
                   ratio,
-                  big.events,
+                  big.errors.events,
                   big.wall_events,
                   big.pair_events);
-      EXPECT_GT(big.events, 400u) << law;
+      EXPECT_GT(big.errors.events, 400u) << law;
       EXPECT_GT(big.wall_events, 50u) << law;
       EXPECT_GT(big.pair_events, 300u) << law;
-      EXPECT_LT(big.max_error, 1e-2) << law;
-      EXPECT_LT(small.max_error, 2.5e-3) << law;
+      EXPECT_LT(big.errors.max_error, 1e-2) << law;
+      EXPECT_LT(small.errors.max_error, 2.5e-3) << law;
       EXPECT_GT(ratio, 3.0) << law;
       EXPECT_LT(ratio, 5.5) << law;
     }
