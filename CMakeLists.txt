@@ -17,6 +17,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 option(DEMFEM_NATIVE "Optimise for the build machine (-march=native)" ON)
 set(DEMFEM_MARCH "" CACHE STRING
   "Target instruction set (-march=VALUE, e.g. x86-64-v3 for AVX2 and FMA); overrides DEMFEM_NATIVE")
+option(DEMFEM_AVX2_KERNELS
+  "In a build for the generic x86-64 (DEMFEM_NATIVE=OFF, no DEMFEM_MARCH), carry the pair kernels once more for AVX2, taken on CPUs that have it (dem/kernel_set.h)" ON)
 option(DEMFEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DEMFEM_BUILD_BENCHMARKS "Build the benchmarks in tests/bench" ON)
 

@@ -8,6 +8,7 @@
 #include <cases/scene.h>
 #include <cases/triaxial.h>
 #include <dem/exceptions.h>
+#include <dem/kernel_set.h>
 
 #include <cstring>
 #include <iostream>
@@ -86,6 +87,9 @@ main(int argc, char **argv)
 
   try
     {
+      // DEMFEM_KERNELS (dem/kernel_set.h) is checked before anything is
+      // read or written.
+      dem::selected_kernel_set();
       if (command == "scene")
         {
           if (print_parameters)

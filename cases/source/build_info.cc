@@ -1,6 +1,7 @@
 #include <deal.II/base/config.h>
 
 #include <cases/build_info.h>
+#include <dem/kernel_set.h>
 
 #include <Trilinos_version.h>
 #include <gnu/libc-version.h>
@@ -147,6 +148,7 @@ namespace cases
     info.target_level      = target_level();
     info.target_extensions = target_extensions();
     info.cpu_extensions    = cpu_extensions();
+    info.kernels           = dem::to_string(dem::selected_kernel_set());
     info.blas              = loaded_blas();
     info.threads           = omp_get_max_threads();
     int initialized        = 0;
@@ -174,6 +176,7 @@ namespace cases
       .text("blas", info.blas)
       .text("target", info.target_level)
       .texts("target_extensions", info.target_extensions)
+      .text("kernels", info.kernels)
       .texts("cpu_extensions", info.cpu_extensions)
       .integer("threads", info.threads)
       .integer("mpi_ranks", info.mpi_ranks)

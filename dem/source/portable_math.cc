@@ -2,6 +2,7 @@
 // integer manipulation of the bits of doubles (see the header for the
 // methods and their accuracy).
 
+#include <dem/kernel_set.h>
 #include <dem/portable_math.h>
 
 #include <cmath>
@@ -1105,47 +1106,81 @@ namespace dem
       c                  = select_quadrant(n + 1, sin_r, cos_r);
     }
 
+    namespace
+    {
+      /// sincos_many()'s vectorised loop (always inlined: into the baseline
+      /// and into the AVX2 copy below).
+      [[gnu::always_inline]] inline void
+      sincos_main_path(const std::size_t n,
+                       const double     *x,
+                       double           *s,
+                       double           *c)
+      {
+        // sincos() on its main path, every branch computed and selected:
+        // the same operations in the same order, so the same bits. Every x
+        // takes that path; the loop after it gives the others (huge, tiny or
+        // not finite) sincos() itself, so what this one made of them does not
+        // matter. A select of the argument here (x, or 1 for the others) kept
+        // the loop scalar on SSE2: GCC split the product with 2/π into two
+        // branches. The quadrant comes from the bits of the shifted sum of
+        // round_to_integer(), whose low mantissa bits are the integer's
+        // (modulo 4, as in two's complement, for round_shift = 1.5·2⁵²):
+        // a conversion to int does not vectorise on SSE2 either.
+#pragma omp simd
+        for (std::size_t k = 0; k < n; ++k)
+          {
+            const double        xm      = x[k];
+            const double        shifted = xm * inv_pio2 + round_shift;
+            const double        kd      = shifted - round_shift;
+            const std::uint64_t q       = to_bits(shifted);
+            const double        t       = xm - kd * pio2_1;
+            double              r, e;
+            two_sum(t, -(kd * pio2_2), r, e);
+            double hi_far, lo_far, r2, e2, hi_near, lo_near;
+            fast_two_sum(r, e - kd * pio2_3, hi_far, lo_far);
+            two_sum(r, -(kd * pio2_3s), r2, e2);
+            fast_two_sum(r2, (e + e2) - kd * pio2_4, hi_near, lo_near);
+            // `far` as a mask from the sign bit of 2⁻³⁰ − |r| (set exactly
+            // when |r| > 2⁻³⁰): a bool converted to a 64-bit mask does not
+            // vectorise on SSE2, and GCC turns selects of the results into
+            // a branch that keeps the loop scalar.
+            const std::uint64_t mask =
+              0 - (to_bits(0x1p-30 - std::abs(r)) >> 63);
+            const double hi =
+              from_bits((to_bits(hi_far) & mask) | (to_bits(hi_near) & ~mask));
+            const double lo =
+              from_bits((to_bits(lo_far) & mask) | (to_bits(lo_near) & ~mask));
+            const double sin_r = sin_kernel(hi, lo);
+            const double cos_r = cos_kernel(hi, lo);
+            s[k]               = select_quadrant(q, sin_r, cos_r);
+            c[k]               = select_quadrant(q + 1, sin_r, cos_r);
+          }
+      }
+
+#if defined(DEM_AVX2_KERNELS)
+      /// The same loop compiled for AVX2, in a build for the generic x86-64
+      /// (dem/kernel_set.h): no FMA, so the same bits.
+      __attribute__((target("avx2"))) void
+      sincos_main_path_avx2(const std::size_t n,
+                            const double     *x,
+                            double           *s,
+                            double           *c)
+      {
+        sincos_main_path(n, x, s, c);
+      }
+#endif
+    } // namespace
+
     void
     sincos_many(const std::size_t n, const double *x, double *s, double *c)
     {
-      // sincos() on its main path, every branch computed and selected:
-      // the same operations in the same order, so the same bits. Every x
-      // takes that path; the loop after it gives the others (huge, tiny or
-      // not finite) sincos() itself, so what this one made of them does not
-      // matter. A select of the argument here (x, or 1 for the others) kept
-      // the loop scalar on SSE2: GCC split the product with 2/π into two
-      // branches. The quadrant comes from the bits of the shifted sum of
-      // round_to_integer(), whose low mantissa bits are the integer's
-      // (modulo 4, as in two's complement, for round_shift = 1.5·2⁵²):
-      // a conversion to int does not vectorise on SSE2 either.
-#pragma omp simd
-      for (std::size_t k = 0; k < n; ++k)
-        {
-          const double        xm      = x[k];
-          const double        shifted = xm * inv_pio2 + round_shift;
-          const double        kd      = shifted - round_shift;
-          const std::uint64_t q       = to_bits(shifted);
-          const double        t       = xm - kd * pio2_1;
-          double              r, e;
-          two_sum(t, -(kd * pio2_2), r, e);
-          double hi_far, lo_far, r2, e2, hi_near, lo_near;
-          fast_two_sum(r, e - kd * pio2_3, hi_far, lo_far);
-          two_sum(r, -(kd * pio2_3s), r2, e2);
-          fast_two_sum(r2, (e + e2) - kd * pio2_4, hi_near, lo_near);
-          // `far` as a mask from the sign bit of 2⁻³⁰ − |r| (set exactly
-          // when |r| > 2⁻³⁰): a bool converted to a 64-bit mask does not
-          // vectorise on SSE2, and GCC turns selects of the results into
-          // a branch that keeps the loop scalar.
-          const std::uint64_t mask = 0 - (to_bits(0x1p-30 - std::abs(r)) >> 63);
-          const double        hi =
-            from_bits((to_bits(hi_far) & mask) | (to_bits(hi_near) & ~mask));
-          const double lo =
-            from_bits((to_bits(lo_far) & mask) | (to_bits(lo_near) & ~mask));
-          const double sin_r = sin_kernel(hi, lo);
-          const double cos_r = cos_kernel(hi, lo);
-          s[k]               = select_quadrant(q, sin_r, cos_r);
-          c[k]               = select_quadrant(q + 1, sin_r, cos_r);
-        }
+#if defined(DEM_AVX2_KERNELS)
+      if (selected_kernel_set() == KernelSet::avx2)
+        sincos_main_path_avx2(n, x, s, c);
+      else
+#endif
+        sincos_main_path(n, x, s, c);
+      // The arguments off the main path (huge, tiny or not finite).
       for (std::size_t k = 0; k < n; ++k)
         {
           const double ax = abs_value(x[k]);

@@ -15,107 +15,16 @@
 #include <limits>
 #include <string>
 
+// The loop helpers (for_each_index, max_over, simd_max_over,
+// simd_for_each_index): a loop on threads only above parallel_threshold.
+#define DEM_KERNEL_NAME(name) name
+#include "loop_helpers.h"
+#undef DEM_KERNEL_NAME
+
 namespace dem
 {
   namespace system_internals
   {
-    // Entering an OpenMP region costs about a microsecond even on one
-    // thread (libgomp sets up a team for it): a step of 75 particles ran
-    // about 45 % faster without them (bench_dem, lattice50). So the loops
-    // of a step enter a region only above parallel_threshold, through these
-    // helpers. Each thread takes its own copy of the body, and the serial
-    // branch one of its own: loads through a shared closure keep a loop
-    // scalar.
-
-    /// body(k) for k in [0, n), in an OpenMP loop when `parallel`.
-    template <typename Body>
-    inline void
-    for_each_index(const std::size_t n, const bool parallel, Body body)
-    {
-      if (parallel)
-        {
-#pragma omp parallel for schedule(static) firstprivate(body)
-          for (std::size_t k = 0; k < n; ++k)
-            body(k);
-        }
-      else
-        {
-          const Body own = body;
-          for (std::size_t k = 0; k < n; ++k)
-            own(k);
-        }
-    }
-
-    /// The largest of 0 and body(k) over k in [0, n), in an OpenMP loop
-    /// when `parallel`.
-    template <typename Body>
-    inline double
-    max_over(const std::size_t n, const bool parallel, Body body)
-    {
-      double largest = 0;
-      if (parallel)
-        {
-#pragma omp parallel for schedule(static) firstprivate(body) \
-  reduction(max                                              \
-            : largest)
-          for (std::size_t k = 0; k < n; ++k)
-            largest = std::max(largest, body(k));
-        }
-      else
-        {
-          const Body own = body;
-          for (std::size_t k = 0; k < n; ++k)
-            largest = std::max(largest, own(k));
-        }
-      return largest;
-    }
-
-    /// max_over, vectorised.
-    template <typename Body>
-    [[gnu::always_inline]] inline double
-    simd_max_over(const std::size_t n, const bool parallel, Body body)
-    {
-      double largest = 0;
-      if (parallel)
-        {
-#pragma omp parallel for simd schedule(static) firstprivate(body) \
-  reduction(max                                                   \
-            : largest)
-          for (std::size_t k = 0; k < n; ++k)
-            largest = std::max(largest, body(k));
-        }
-      else
-        {
-          const Body own = body;
-#pragma omp simd              reduction(max : largest)
-          for (std::size_t k = 0; k < n; ++k)
-            largest = std::max(largest, own(k));
-        }
-      return largest;
-                 }
-
-
-                 /// body(k) for k in [0, n), vectorised, in an OpenMP loop when
-                 /// `parallel`.
-                 template <typename Body>
-                 [[gnu::always_inline]] inline void
-                 simd_for_each_index(const std::size_t n, const bool parallel, Body body)
-                 {
-                   if (parallel)
-        {
-#pragma omp parallel for simd schedule(static) firstprivate(body)
-          for (std::size_t k = 0; k < n; ++k)
-            body(k);
-        }
-      else
-        {
-                       const Body own = body;
-#pragma omp simd
-          for (std::size_t k = 0; k < n; ++k)
-            own(k);
-        }
-    }
-
     /// The particle arrays the integration reads and writes, as plain
     /// pointers (a loop through the vectors' members reloads them on every
     /// particle and does not vectorise).

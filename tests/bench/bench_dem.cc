@@ -283,7 +283,8 @@ main(int argc, char **argv)
   std::string            cpu;
   for (const std::string &e : build.cpu_extensions)
     cpu += (cpu.empty() ? "" : ",") + e;
-  std::cout << " target_level " << build.target_level << " cpu_extensions "
+  std::cout << " target_level " << build.target_level << " kernels "
+            << build.kernels << " cpu_extensions "
             << (cpu.empty() ? "none" : cpu) << " flags " << build.flags << '\n';
 
   if (!o.lammps_data.empty())

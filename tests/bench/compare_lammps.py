@@ -169,7 +169,8 @@ def main():
                     pps, z, build = run_demfem(args.build, n, threads, args.steps, data)
                     if not announced:
                         # Which instruction set and flags the rows below used.
-                        print(f"# demfem build: {build['target_level']}, flags: {build['flags']}; "
+                        print(f"# demfem build: {build['target_level']}, pair kernels: "
+                              f"{build.get('kernels', 'baseline')}, flags: {build['flags']}; "
                               f"CPU vector extensions: {build['cpu_extensions']}")
                         print(f"{'N':>8} {'threads':>7} {'demfem':>12} {'hooke':>12} {'hertz':>12} "
                               f"{'demfem/hooke':>12} {'demfem/hertz':>12} {'contacts/particle':>17}", flush=True)

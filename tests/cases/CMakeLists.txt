@@ -129,6 +129,13 @@ add_test(NAME EnsembleBadSpecimensStop
           ${CMAKE_CURRENT_BINARY_DIR}/ensemble_bad_input)
 set_tests_properties(EnsembleBadSpecimensStop PROPERTIES LABELS case)
 
+# An unknown DEMFEM_KERNELS stops demfem before it reads or writes anything.
+add_test(NAME UnknownKernelSetStops
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kernel_set_bad_input_test.sh $<TARGET_FILE:demfem>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/small-ensemble.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/kernel_set_bad_input)
+set_tests_properties(UnknownKernelSetStops PROPERTIES LABELS case)
+
 # Reproducibility (README.md): no fused multiply-add in the project's code,
 # in this build and in the DEM core compiled for AVX-512, and no call of
 # libm's elementary functions.

@@ -11,7 +11,9 @@
 # Trilinos and libm are shared libraries and not part of it), and in the DEM
 # core compiled for AVX-512 with 512-bit vectors (-march=skylake-avx512
 # -mprefer-vector-width=512), which the machine running the test need not
-# have. (GCC 12's generic x86-64-v4 tuning takes minutes on system.cc.)
+# have (GCC 12's generic x86-64-v4 tuning takes minutes on system.cc), and
+# in the AVX2 copies of the pair kernels and of sincos_many that a generic
+# build carries.
 #   fused_operations_test.sh DEMFEM CXX WORKDIR SOURCE_DIR -- COMPILE_FLAGS...
 set -uo pipefail
 demfem=$1 cxx=$2 work=$3 source=$4
@@ -36,5 +38,21 @@ for file in "$source"/dem/source/*.cc; do
   n=$(objdump -d --no-show-raw-insn "$object" | grep -cE "$fused")
   [[ $n -eq 0 ]] || { echo "$(basename "$file") compiled for AVX-512 holds $n fused multiply-add instructions"; status=1; }
 done
-[[ $status -eq 0 ]] && { echo "no fused multiply-add in demfem, nor in dem/ compiled for AVX-512; no call of libm's elementary functions"; rm -rf "$work"; }
+# The pair kernels and sincos_many of a build for the generic x86-64 with
+# their AVX2 copies (dem/kernel_set.h): no fused operation, and the copies
+# do use the 256-bit registers.
+ymm=0
+for file in pair_forces portable_math; do
+  object="$work/${file}_avx2_copy.o"
+  if "$cxx" "$@" -DDEM_AVX2_KERNELS -c "$source/dem/source/$file.cc" -o "$object" 2> "$object.log"; then
+    n=$(objdump -d --no-show-raw-insn "$object" | grep -cE "$fused")
+    [[ $n -eq 0 ]] || { echo "$file.cc with its AVX2 copy holds $n fused multiply-add instructions"; status=1; }
+    y=$(objdump -d --no-show-raw-insn "$object" | grep -c ymm)
+    [[ $y -gt 0 ]] || { echo "$file.cc's AVX2 copy uses no 256-bit register"; status=1; }
+    ymm=$((ymm + y))
+  else
+    echo "cannot compile $file.cc with its AVX2 copy:"; cat "$object.log"; status=1
+  fi
+done
+[[ $status -eq 0 ]] && { echo "no fused multiply-add in demfem, nor in dem/ compiled for AVX-512, nor in the AVX2 copies of the pair kernels and sincos_many ($ymm instructions on 256-bit registers); no call of libm's elementary functions"; rm -rf "$work"; }
 exit $status

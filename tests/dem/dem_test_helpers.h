@@ -4,6 +4,7 @@
 // Small builders shared by the DEM tests.
 
 #include <dem/material.h>
+#include <dem/specimen.h>
 #include <dem/system.h>
 
 #include <algorithm>
@@ -24,6 +25,38 @@ namespace dem_test
     m.restitution   = restitution;
     m.friction      = friction;
     return m;
+  }
+
+  /// The paper's lattice of disks of radius 1 mm, `rows` × `columns` sites,
+  /// with half the site pairs ellipses (also in the boundary rows), the
+  /// lowest row's ellipses resting on y = 0; with two materials the particles
+  /// alternate between materials 0 and 1. `width` and `height`: the lattice's
+  /// extent.
+  struct HalfEllipseLattice
+  {
+    dem::ParticleStore particles;
+    double             width, height;
+  };
+
+  inline HalfEllipseLattice
+  half_ellipse_lattice(const unsigned rows,
+                       const unsigned columns,
+                       const bool     two_materials)
+  {
+    dem::RegularArrangementParameters lattice;
+    lattice.radius                    = 0.001;
+    lattice.rows                      = rows;
+    lattice.columns                   = columns;
+    lattice.ellipse_fraction          = 0.5;
+    lattice.ellipses_in_boundary_rows = true;
+    lattice.origin       = {0, dem::paper_ellipse_minor_axis(0.001) - 0.001};
+    dem::ParticleStore s = dem::make_regular_arrangement(lattice);
+    if (two_materials)
+      for (std::size_t i = 0; i < s.size(); ++i)
+        s.material[i] = i % 2;
+    return {s,
+            2 * lattice.radius * lattice.columns,
+            2 * lattice.radius * lattice.rows};
   }
 
   /// Parameters without gravity and with the given contact law.

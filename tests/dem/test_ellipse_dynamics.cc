@@ -791,19 +791,12 @@ TEST(EllipseTracking, AgreesWithTheFullSolve)
 {
   for (const bool two_materials : {false, true})
     {
-      dem::RegularArrangementParameters lattice;
-      lattice.radius                    = 0.001;
-      lattice.rows                      = 12;
-      lattice.columns                   = 16;
-      lattice.ellipse_fraction          = 0.5;
-      lattice.ellipses_in_boundary_rows = true;
-      lattice.origin       = {0, dem::paper_ellipse_minor_axis(0.001) - 0.001};
-      dem::ParticleStore s = dem::make_regular_arrangement(lattice);
-      if (two_materials)
-        for (std::size_t i = 0; i < s.size(); ++i)
-          s.material[i] = i % 2;
-      const double width  = 2 * lattice.radius * lattice.columns;
-      const double height = 2 * lattice.radius * lattice.rows;
+      const double radius = 0.001; // of the lattice's disks
+      const dem_test::HalfEllipseLattice lattice =
+        dem_test::half_ellipse_lattice(12, 16, two_materials);
+      const dem::ParticleStore &s      = lattice.particles;
+      const double              width  = lattice.width;
+      const double              height = lattice.height;
       // Settled with damping and friction first, then elastic and smooth.
       std::vector<dem::Material> materials{dem_test::glass(0.5, 0.3)};
       materials[0].young_modulus = 1e7;
@@ -856,9 +849,9 @@ TEST(EllipseTracking, AgreesWithTheFullSolve)
                   tracked.n_full_geometry_solves(),
                   tracked.n_ellipse_pairs(),
                   worst_force / largest,
-                  worst_torque / (largest * lattice.radius));
+                  worst_torque / (largest * radius));
       EXPECT_LT(worst_force, 1e-10 * largest);
-      EXPECT_LT(worst_torque, 1e-10 * largest * lattice.radius);
+      EXPECT_LT(worst_torque, 1e-10 * largest * radius);
     }
 }
 

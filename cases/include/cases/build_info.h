@@ -30,6 +30,10 @@ namespace cases
     /// extensions the compiler was allowed to use.
     std::string              target_level;
     std::vector<std::string> target_extensions;
+    /// The instruction set of the pair kernels the run's DEM used
+    /// (dem/kernel_set.h): "baseline" (the target's) or "avx2" (the AVX2
+    /// copy of a build for the generic x86-64).
+    std::string kernels;
     /// The vector extensions of the CPU that ran it.
     std::vector<std::string> cpu_extensions;
     /// The BLAS library loaded into the process (its path), if any.

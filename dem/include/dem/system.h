@@ -455,6 +455,32 @@ namespace dem
     double
     tracked_pair_loop(double dt_spring, std::uint8_t *many);
 
+    /// The kernels above once more, compiled for AVX2 (pair_forces.cc), in
+    /// a build for the generic x86-64: force_function_of() takes them on a
+    /// CPU with AVX2 (dem/kernel_set.h).
+    template <typename Normal, typename Damping, typename Tangential>
+    void
+    compute_forces_avx2(double dt_spring);
+    template <typename Normal, typename Damping, typename Tangential>
+    double
+    disk_pair_forces_avx2(double dt_spring);
+    template <typename Normal,
+              typename Damping,
+              typename Tangential,
+              bool one_material>
+    double
+    disk_pair_loop_avx2(double dt_spring);
+    template <typename Normal, typename Damping, typename Tangential>
+    double
+    shape_pair_forces_avx2(double dt_spring);
+    template <typename Normal,
+              typename Damping,
+              typename Tangential,
+              bool one_material,
+              int  kind>
+    double
+    tracked_pair_loop_avx2(double dt_spring, std::uint8_t *many);
+
     /// The pairs with an ellipse that tracked_pair_loop flagged: the full
     /// geometry solve, then the laws.
     template <typename Normal, typename Damping, typename Tangential>
