@@ -12,6 +12,8 @@
 // large packing settles once and both codes time the same state.
 
 #include <cases/build_info.h>
+#include <dem/exceptions.h>
+#include <dem/kernel_set.h>
 #include <dem/specimen.h>
 #include <dem/system.h>
 
@@ -177,6 +179,17 @@ main(int argc, char **argv)
           std::cerr << "unknown option " << key << '\n';
           return 2;
         }
+    }
+
+  // DEMFEM_KERNELS (dem/kernel_set.h) before any work.
+  try
+    {
+      dem::selected_kernel_set();
+    }
+  catch (const dem::Error &e)
+    {
+      std::cerr << "bench_dem: " << e.what() << '\n';
+      return 1;
     }
 
   std::size_t        nx = 0, ny = 0;

@@ -25,8 +25,10 @@ namespace
   // The paper's lattice (24 × 32 sites, half the site pairs ellipses) falling
   // from its initial state under gravity for 3000 steps, frictional and
   // damped: many normals turn, so the tracked pairs take every form of the
-  // tracking step and the full solve; then 1000 steps settling. With two
-  // materials the laws read the per-pair table.
+  // tracking step and the full solve (counted once, with one material:
+  // 2.5·10⁴ blocks ran both forms vectorised and 5·10³ turning pairs took
+  // the two steps one at a time in those steps); then 1000 steps settling. With
+  // two materials the laws read the per-pair table.
   State
   falling_lattice(const dem::KernelSet set, const bool two_materials)
   {

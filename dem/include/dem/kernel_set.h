@@ -37,16 +37,17 @@ namespace dem
   available_kernel_sets();
 
   /**
-   * The kernel set the Systems built from now on run: the one
-   * select_kernel_set() chose, else the one DEMFEM_KERNELS names (baseline or
-   * avx2), else the fastest available. Throws dem::Error if DEMFEM_KERNELS
-   * names an unknown set or one that this build or CPU lacks.
+   * The kernel set in use: the pair kernels of the Systems built from now on
+   * and portable::sincos_many from now on. The one select_kernel_set()
+   * chose, else the one DEMFEM_KERNELS names (baseline or avx2), else the
+   * fastest available. Throws dem::Error if DEMFEM_KERNELS names an unknown
+   * set or one that this build or CPU lacks.
    */
   KernelSet
   selected_kernel_set();
 
-  /// Makes the Systems built from now on run `set`; throws dem::Error if it
-  /// is not available (kernel_set_available()).
+  /// Makes `set` the one in use (selected_kernel_set()); throws dem::Error
+  /// if it is not available (kernel_set_available()).
   void
   select_kernel_set(KernelSet set);
 } // namespace dem
