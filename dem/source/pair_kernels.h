@@ -381,7 +381,7 @@ namespace dem
       return largest;
     };
     return DEM_KERNEL_NAME(
-      max_over)(n_blocks, n_shape > parallel_threshold, block);
+      max_over)(n_blocks, n_shape > tracked_parallel_threshold, block);
   }
 
 

@@ -380,7 +380,7 @@ namespace dem
     const std::size_t n_axis_blocks =
       (n_ellipses + axis_block - 1) / axis_block;
     for_each_index(n_axis_blocks,
-                   n_ellipses > parallel_threshold,
+                   n_ellipses > tracked_parallel_threshold,
                    [a, e = ellipse_index.data(), n_ellipses](
                      const std::size_t b) {
                      const std::size_t begin = b * axis_block;

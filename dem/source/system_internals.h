@@ -74,6 +74,10 @@ namespace dem
     /// Particle–wall candidates (heavier than a particle's update) that
     /// make the wall contact loop worth threads.
     inline constexpr std::size_t wall_parallel_threshold = 1024;
+    /// Tracked pairs (tracked_pair_loop, about 1.8 disk pairs of work each)
+    /// and ellipses (their axes' sincos in System::step) that make their
+    /// loops worth threads.
+    inline constexpr std::size_t tracked_parallel_threshold = 1024;
 
     /**
      * Calls f(Normal *, Damping *, Tangential *) (null pointers) with the
