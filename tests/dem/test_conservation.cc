@@ -405,6 +405,79 @@ TEST(Determinism, ThreadCountDoesNotChangeResults)
   EXPECT_EQ(one.id, two.id);
 }
 
+// The same with ellipses: the paper's lattice (60 × 100 sites, half the site
+// pairs ellipses) falling from its initial state for 1500 steps, frictional
+// and damped, so that the tracked pairs take every form of the tracking step
+// and some the full solve. Its pairs of an ellipse and a disk (two kinds,
+// the disk first or second) and its ellipses' axes are above the size from
+// which their loops run on threads (1024; the pairs counted in contact,
+// about 2000 of each kind). Its ellipses touch disks only.
+TEST(Determinism, ThreadCountDoesNotChangeEllipsePairs)
+{
+  struct Result
+  {
+    dem::ParticleStore                  particles;
+    std::vector<dem::System::PairForce> touching;
+  };
+  auto run = [](const int threads) {
+    omp_set_num_threads(threads);
+    const dem_test::HalfEllipseLattice lattice =
+      dem_test::half_ellipse_lattice(60, 100, false);
+    std::vector<dem::Material> materials{dem_test::glass(0.5, 0.3)};
+    materials[0].young_modulus = 1e7;
+    dem::SystemParameters p    = dem_test::parameters("paper");
+    p.gravity                  = {0, -9.81};
+    dem::System system(
+      lattice.particles,
+      materials,
+      dem_test::box(0, 0, lattice.width, 2 * lattice.height, false),
+      p);
+    system.advance(1500);
+    return Result{system.particles(), system.touching_pairs()};
+  };
+  const Result one = run(1);
+  const Result two = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  const dem::ParticleStore &s          = one.particles;
+  const auto                index      = s.index_by_id();
+  const auto                is_ellipse = [&](const std::uint32_t id) {
+    return s.semi_minor[index[id]] < s.radius[index[id]];
+  };
+  std::size_t ellipses = 0, two_ellipses = 0, ellipse_and_disk = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    ellipses += s.semi_minor[i] < s.radius[i];
+  for (const dem::System::PairForce &f : one.touching)
+    {
+      const int n = is_ellipse(f.id_a) + is_ellipse(f.id_b);
+      two_ellipses += n == 2;
+      ellipse_and_disk += n == 1;
+    }
+  std::printf("%zu particles, %zu ellipses; in contact: %zu pairs, %zu of "
+              "two ellipses, %zu of an ellipse and a disk\n",
+              s.size(),
+              ellipses,
+              one.touching.size(),
+              two_ellipses,
+              ellipse_and_disk);
+  EXPECT_GT(ellipses, 1024u);
+  EXPECT_EQ(two_ellipses, 0u);
+  EXPECT_GT(ellipse_and_disk, 2 * 1024u);
+  ASSERT_EQ(one.touching.size(), two.touching.size());
+  for (std::size_t k = 0; k < one.touching.size(); ++k)
+    {
+      EXPECT_EQ(one.touching[k].force_on_b.x, two.touching[k].force_on_b.x);
+      EXPECT_EQ(one.touching[k].force_on_b.y, two.touching[k].force_on_b.y);
+    }
+  ASSERT_EQ(s.size(), two.particles.size());
+  EXPECT_EQ(s.id, two.particles.id);
+  EXPECT_EQ(s.x, two.particles.x);
+  EXPECT_EQ(s.y, two.particles.y);
+  EXPECT_EQ(s.theta, two.particles.theta);
+  EXPECT_EQ(s.vx, two.particles.vx);
+  EXPECT_EQ(s.omega, two.particles.omega);
+  EXPECT_EQ(s.torque, two.particles.torque);
+}
+
 // The same with more than 1024 particle–wall candidates, where the wall
 // contact laws run in parallel too: a wide, four-row gas whose bottom and
 // top rows bounce on the floor and the lid. The wall forces agree bitwise.
