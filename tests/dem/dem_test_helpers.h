@@ -87,6 +87,35 @@ namespace dem_test
   }
 
   /**
+   * half_ellipse_lattice(rows, columns, two_materials) in a box twice its
+   * height under gravity, in its initial state (it falls): soft glass (E =
+   * 10 MPa, e = 0.5, μ = 0.3) with the `paper` law; with two materials the
+   * second has E = 20 MPa and μ = 0.5.
+   */
+  inline dem::System
+  falling_half_ellipse_lattice(const unsigned rows,
+                               const unsigned columns,
+                               const bool     two_materials)
+  {
+    const HalfEllipseLattice lattice =
+      half_ellipse_lattice(rows, columns, two_materials);
+    std::vector<dem::Material> materials{glass(0.5, 0.3)};
+    materials[0].young_modulus = 1e7;
+    if (two_materials)
+      {
+        materials.push_back(materials[0]);
+        materials[1].young_modulus = 2e7;
+        materials[1].friction      = 0.5;
+      }
+    dem::SystemParameters p = parameters("paper");
+    p.gravity               = {0, -9.81};
+    return dem::System(lattice.particles,
+                       materials,
+                       box(0, 0, lattice.width, 2 * lattice.height, false),
+                       p);
+  }
+
+  /**
    * The energy errors of an elastic frictionless run (e = 1, μ = 0), step
    * by step: the largest |E − E₀| / E₀ and the sum over collision events of
    * |ΔE| / E₀. A collision event is a stretch of steps with a contact in

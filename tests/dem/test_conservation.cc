@@ -421,17 +421,7 @@ TEST(Determinism, ThreadCountDoesNotChangeEllipsePairs)
   };
   auto run = [](const int threads) {
     omp_set_num_threads(threads);
-    const dem_test::HalfEllipseLattice lattice =
-      dem_test::half_ellipse_lattice(60, 100, false);
-    std::vector<dem::Material> materials{dem_test::glass(0.5, 0.3)};
-    materials[0].young_modulus = 1e7;
-    dem::SystemParameters p    = dem_test::parameters("paper");
-    p.gravity                  = {0, -9.81};
-    dem::System system(
-      lattice.particles,
-      materials,
-      dem_test::box(0, 0, lattice.width, 2 * lattice.height, false),
-      p);
+    dem::System system = dem_test::falling_half_ellipse_lattice(60, 100, false);
     system.advance(1500);
     return Result{system.particles(), system.touching_pairs()};
   };

@@ -33,23 +33,8 @@ namespace
   falling_lattice(const dem::KernelSet set, const bool two_materials)
   {
     dem::select_kernel_set(set);
-    const dem_test::HalfEllipseLattice lattice =
-      dem_test::half_ellipse_lattice(24, 32, two_materials);
-    std::vector<dem::Material> materials{dem_test::glass(0.5, 0.3)};
-    materials[0].young_modulus = 1e7;
-    if (two_materials)
-      {
-        materials.push_back(materials[0]);
-        materials[1].young_modulus = 2e7;
-        materials[1].friction      = 0.5;
-      }
-    dem::SystemParameters p = dem_test::parameters("paper");
-    p.gravity               = {0, -9.81};
-    dem::System system(
-      lattice.particles,
-      materials,
-      dem_test::box(0, 0, lattice.width, 2 * lattice.height, false),
-      p);
+    dem::System system =
+      dem_test::falling_half_ellipse_lattice(24, 32, two_materials);
     // The most pairs a step left to the full solve, every 10 steps.
     std::size_t full_solves = 0;
     for (int k = 0; k < 300; ++k)
