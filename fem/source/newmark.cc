@@ -271,9 +271,11 @@ namespace fem
          Utilities::MPI::all_gather(mpi_communicator, rows))
       for (const types::global_dof_index k : part)
         prescribed[k] = 1;
+    // (end(row) once per row: each call reads the next row's entries.)
     for (const types::global_dof_index row : locally_owned_dofs)
-      for (auto entry = effective_matrix.begin(row);
-           entry != effective_matrix.end(row);
+      for (auto entry = effective_matrix.begin(row),
+                end   = effective_matrix.end(row);
+           entry != end;
            ++entry)
         if (prescribed[entry->column()])
           entry->value() = entry->column() == row ? diagonal_scale : 0.;
