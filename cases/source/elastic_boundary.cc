@@ -26,6 +26,7 @@ namespace cases
     frame.degree   = f.degree;
     frame.platen_grading      = f.platen_grading;
     frame.guided_top          = f.guided_top;
+    frame.condensed_platens   = f.condensed_platens;
     frame.rayleigh_mass       = f.rayleigh_mass;
     frame.rayleigh_stiffness  = f.rayleigh_stiffness;
     frame.integration         = fem::TimeIntegration::newmark;

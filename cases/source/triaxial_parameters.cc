@@ -195,6 +195,14 @@ namespace cases
                         "through each platen from its inner face outwards (1 = "
                         "equal rows no higher than the element length): fine "
                         "next to the grains, coarse at the outer face.");
+      prm.declare_entry("platen model",
+                        "continuum",
+                        Patterns::Selection("continuum|condensed"),
+                        "continuum: the platens are the full dynamic "
+                        "continuum; condensed: their interiors follow their "
+                        "inner and outer faces by the static response (a Ritz "
+                        "reduction of the same continuum; the membranes stay "
+                        "whole), a cheaper FE step.");
       prm.declare_entry("sub steps",
                         "auto",
                         Patterns::Anything(),
@@ -615,6 +623,7 @@ namespace cases
     f.rayleigh_stiffness = prm.get_double("rayleigh stiffness");
     f.platen_grading     = prm.get_double("platen grading");
     f.guided_top         = prm.get_bool("guided top platen");
+    f.condensed_platens  = prm.get("platen model") == "condensed";
     f.sub_steps          = parse_sub_steps(prm, "sub steps");
     f.consolidation_sub_steps = parse_sub_steps(prm, "consolidation sub steps");
     f.ballistic_grains        = prm.get("grain motion") == "ballistic";

@@ -26,9 +26,22 @@ namespace fem
   {
     if (ghosts_valid)
       return;
-    ghosted_displacement = displacement;
-    ghosted_velocity     = velocity;
-    ghosts_valid         = true;
+    if (condensed_local.empty())
+      {
+        ghosted_displacement = displacement;
+        ghosted_velocity     = velocity;
+      }
+    else
+      {
+        // The continuum's field: u_c = T u_b (condensation.cc).
+        LA::MPI::Vector full(displacement);
+        expand_condensed(full);
+        ghosted_displacement = full;
+        full                 = velocity;
+        expand_condensed(full);
+        ghosted_velocity = full;
+      }
+    ghosts_valid = true;
   }
 
 

@@ -44,6 +44,12 @@ namespace fem
     d.from_canonical(state.load, d.load);
     d.from_canonical(state.point_load, d.previous_point_load);
     d.from_canonical(state.dirichlet_offset, d.dirichlet_offset);
+    // A condensed body's state is that of its retained DOFs, its load the
+    // reduced one (the same vectors for a state of a condensed body).
+    for (LA::MPI::Vector *v :
+         {&d.displacement, &d.velocity, &d.acceleration, &d.dirichlet_offset})
+      d.zero_condensed(*v);
+    d.project_onto_retained(d.load);
     std::fill(d.spring_load.begin(), d.spring_load.end(), 0.);
     d.spring_force.clear();
     d.time             = state.time;

@@ -130,6 +130,14 @@ namespace fem
             }
           node.interface[c] = it->second;
         }
+    std::vector<unsigned int> owned_nodes;
+    for (const auto &node : polyline.nodes)
+      for (unsigned int c = 0; c < dim; ++c)
+        if (node.local[c] >= 0)
+          owned_nodes.push_back(node.local[c]);
+    check_not_condensed(owned_nodes,
+                        "the polyline of boundary " +
+                          std::to_string(boundary_id));
     polylines.push_back(polyline);
     update_polylines();
     return polylines.size() - 1;

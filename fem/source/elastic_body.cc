@@ -89,6 +89,7 @@ namespace fem
     setup_system();
     assemble_system();
     assemble_boundary_loads();
+    condense();
     make_canonical_order();
   }
 
@@ -129,6 +130,15 @@ namespace fem
   ElasticBody<dim>::n_dofs() const
   {
     return impl->dof_handler.n_dofs();
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ElasticBody<dim>::n_condensed_dofs() const
+  {
+    return impl->condensed_local.size();
   }
 
 

@@ -20,6 +20,8 @@
 //                          the critical time step
 //   body_output.cc         DataOut, PVD and XDMF records
 //   body_state.cc          checkpoints (get_state(), set_state())
+//   condensation.cc        the static condensation of chosen materials'
+//                          interiors (condensed_materials)
 //   direct_solver.h/.cc    Amesos_Klu (TransposedDirectSolver)
 //   solve_thread.h/.cc     the worker thread (StepWorker)
 
@@ -154,6 +156,15 @@ namespace fem
       bool   newmark = false, step_mean = false;
     };
 
+    /// One group of connected condensed DOFs (a platen's interior): u_c =
+    /// T u_b on its interior DOFs c from the retained DOFs b next to them
+    /// (map = T, interior × boundary). (condensation.cc)
+    struct CondensedBlock
+    {
+      std::vector<unsigned int> interior, boundary;
+      Eigen::MatrixXd           map;
+    };
+
     /// M with the rows of the prescribed DOFs replaced by I, factorised:
     /// solves M x = b with x = 0 there (b must vanish there). (newmark.cc)
     struct MassSolver
@@ -197,6 +208,30 @@ namespace fem
                  const Tensor<1, dim>    &traction);
     void
     assemble_load(LA::MPI::Vector &load) const;
+
+    /// @}
+    /// @name Static condensation (condensation.cc)
+    /// @{
+
+    std::vector<char>
+    find_condensed_dofs() const;
+    /// Replaces K, M and the unit boundary loads by the reduced body's
+    /// (nothing without condensed_materials).
+    void
+    condense();
+    /// f_b += Tᵀ f_c, f_c = 0.
+    void
+    project_onto_retained(LA::MPI::Vector &f) const;
+    /// u_c = T u_b.
+    void
+    expand_condensed(LA::MPI::Vector &u) const;
+    void
+    zero_condensed(LA::MPI::Vector &u) const;
+    /// Throws if one of the locally owned DOFs is condensed (@p what names
+    /// them in the message).
+    void
+    check_not_condensed(const std::vector<unsigned int> &local_dofs,
+                        const std::string               &what) const;
 
     /// @}
     /// @name Dirichlet groups and the Newmark step (newmark.cc)
@@ -525,6 +560,12 @@ namespace fem
     Eigen::VectorXd cg_solution, cg_residual, cg_preconditioned, cg_direction,
       cg_product, compliance_product, polyline_part;
     LA::MPI::Vector correction;
+
+    /// The condensed DOFs (empty without condensed_materials): a flag per
+    /// DOF, their list, and their groups.
+    std::vector<char>           is_condensed;
+    std::vector<unsigned int>   condensed_local;
+    std::vector<CondensedBlock> condensed_blocks;
 
     std::vector<DirichletGroup> dirichlet_groups;
     /// Locally owned constrained DOFs and the group that prescribes each.

@@ -205,6 +205,14 @@ namespace fem
     body_parameters.load_timing        = prm.load_timing;
     body_parameters.overlap_solves     = prm.overlap_solves;
     body_parameters.solve_thread       = prm.solve_thread;
+    if (prm.condensed_platens)
+      {
+        body_parameters.condensed_materials = {frame_ids::platen};
+        body_parameters.retained_boundaries = {frame_ids::bottom_inner,
+                                               frame_ids::top_inner,
+                                               frame_ids::bottom,
+                                               frame_ids::top};
+      }
     body = std::make_unique<ElasticBody<2>>(triangulation,
                                             body_parameters,
                                             mpi_communicator);
@@ -252,6 +260,14 @@ namespace fem
   ElasticFrame::n_dofs() const
   {
     return impl->body->n_dofs();
+  }
+
+
+
+  unsigned int
+  ElasticFrame::n_condensed_dofs() const
+  {
+    return impl->body->n_condensed_dofs();
   }
 
 

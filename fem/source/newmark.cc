@@ -37,6 +37,9 @@ namespace fem
           }
     std::sort(local.begin(), local.end());
     local.erase(std::unique(local.begin(), local.end()), local.end());
+    check_not_condensed(local,
+                        "boundary " + std::to_string(boundary_id) +
+                          " (a prescribed displacement)");
     return local;
   }
 
@@ -86,6 +89,7 @@ namespace fem
                           mpi_communicator);
     AssertThrow(n_found == components.n_selected_components(),
                 ExcMessage("no mesh vertex at the given point"));
+    check_not_condensed(group.local_dofs, "a prescribed vertex");
     group.components = components;
     group.value      = value;
     double *offset   = dirichlet_offset.begin();
@@ -271,6 +275,10 @@ namespace fem
          Utilities::MPI::all_gather(mpi_communicator, rows))
       for (const types::global_dof_index k : part)
         prescribed[k] = 1;
+    // The condensed DOFs (one rank: local = global) as if prescribed at
+    // zero: their rows and columns are empty but for the diagonal.
+    for (const unsigned int k : condensed_local)
+      prescribed[k] = 1;
     // (end(row) once per row: each call reads the next row's entries.)
     for (const types::global_dof_index row : locally_owned_dofs)
       for (auto entry = effective_matrix.begin(row),
@@ -304,6 +312,8 @@ namespace fem
     std::vector<types::global_dof_index> rows;
     for (const unsigned int k : impl.constrained_local)
       rows.push_back(impl.locally_owned_dofs.nth_index_in_set(k));
+    for (const unsigned int k : impl.condensed_local)
+      rows.push_back(k);
     matrix.clear_rows(rows, 1.);
     direct.initialize(matrix);
   }
@@ -336,6 +346,9 @@ namespace fem
         u[k] = u0(d.owned_support_points[k])[d.owned_components[k]];
         v[k] = v0(d.owned_support_points[k])[d.owned_components[k]];
       }
+    // The retained DOFs carry the state of a condensed body.
+    d.zero_condensed(d.displacement);
+    d.zero_condensed(d.velocity);
     // M a = f − K u − C v, a = 0 where the displacement is prescribed.
     d.assemble_load(d.load);
     d.previous_point_load = d.point_load;

@@ -69,7 +69,8 @@ namespace
                                              {"springs", 0},
                                              {"steps", 200},
                                              {"repetitions", 5},
-                                             {"overlap", 1}};
+                                             {"overlap", 1},
+                                             {"condensed", 0}};
     for (int i = 1; i < argc; ++i)
       {
         const std::string arg = argv[i];
@@ -149,6 +150,7 @@ main(int argc, char **argv)
       prm.membrane_thickness       = o["t_m"];
       prm.platen_grading           = o["grading"];
       prm.overlap_solves           = o["overlap"] != 0.;
+      prm.condensed_platens        = o["condensed"] != 0.;
       prm.max_inner_element_length = o["r"];
       prm.degree                   = static_cast<unsigned int>(o["degree"]);
       prm.platen                   = {o["E_p"], o["nu_p"], o["rho_p"]};
@@ -162,16 +164,18 @@ main(int argc, char **argv)
 
       std::vector<double> t_setup, t_first, t_step, t_return, t_loads,
         t_polylines;
-      unsigned long n_dofs  = 0;
-      double        element = 0.;
+      unsigned long n_dofs      = 0;
+      unsigned int  n_condensed = 0;
+      double        element     = 0.;
       for (unsigned int rep = 0; rep < repetitions; ++rep)
         {
           MPI_Barrier(MPI_COMM_WORLD);
           auto              start = Clock::now();
           fem::ElasticFrame frame(prm, MPI_COMM_WORLD);
           t_setup.push_back(seconds_since(start));
-          n_dofs  = frame.n_dofs();
-          element = frame.inner_element_length();
+          n_dofs      = frame.n_dofs();
+          n_condensed = frame.n_condensed_dofs();
+          element     = frame.inner_element_length();
           frame.set_cell_pressure(1e5);
           frame.switch_top_to_displacement_control();
 
@@ -226,7 +230,8 @@ main(int argc, char **argv)
                     << " m, t_p = " << prm.platen_thickness
                     << " m, t_m = " << prm.membrane_thickness
                     << " m, inner element " << element << " m, Q" << prm.degree
-                    << ", " << n_dofs << " DOFs, "
+                    << ", " << n_dofs << " DOFs (" << n_condensed
+                    << " condensed), "
                     << dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
                     << " rank(s)\n"
                     << "medians of " << repetitions << " repetitions ("

@@ -125,6 +125,9 @@ namespace cases
     bool guided_top = true;
     /// Row height ratio through the platens (fem::FrameParameters).
     double platen_grading = 2;
+    /// The platens' interiors statically condensed ("platen model =
+    /// condensed"; fem::FrameParameters::condensed_platens).
+    bool condensed_platens = false;
     /// DEM steps per FE step m in the cyclic phase; 0 means the default of
     /// the coupler.
     unsigned sub_steps = 0;

@@ -85,6 +85,11 @@ namespace fem
     dealii::types::global_dof_index
     n_dofs() const;
 
+    /// How many of the DOFs follow the others by the static condensation
+    /// (ElasticBodyParameters::condensed_materials); 0 without it.
+    unsigned int
+    n_condensed_dofs() const;
+
     const ElasticBodyParameters &
     get_parameters() const;
 

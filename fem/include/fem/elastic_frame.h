@@ -79,6 +79,12 @@ namespace fem
     /// false: the top platen may translate and tilt (held only by the
     /// membranes).
     bool guided_top = false;
+    /// The platens' interiors statically condensed onto their inner and
+    /// outer faces and the membranes' ends (ElasticBodyParameters::
+    /// condensed_materials; doc/design.md §2.7, "Condensed platens"); the
+    /// membranes stay the full dynamic continuum. false: the whole frame
+    /// is the continuum.
+    bool condensed_platens = false;
   };
 
   /**
@@ -185,6 +191,10 @@ namespace fem
 
     unsigned long
     n_dofs() const;
+
+    /// ElasticBody::n_condensed_dofs().
+    unsigned int
+    n_condensed_dofs() const;
 
     /// The largest element length along the inner faces actually used.
     double

@@ -2,6 +2,7 @@
 #define fem_elastic_parameters_h
 
 #include <map>
+#include <set>
 
 namespace fem
 {
@@ -119,6 +120,18 @@ namespace fem
     /// it; false: at once, before advance() returns (the same arithmetic,
     /// the same results bit for bit).
     bool solve_thread = true;
+    /**
+     * Static (Guyan) condensation (doc/design.md §2.7, "Condensed
+     * platens"). The DOFs of the cells of these materials that lie neither
+     * on a boundary face with an id in retained_boundaries nor on a face
+     * shared with a cell of another material follow the retained DOFs b by
+     * the body's static response, u_c = T u_b with T = −K_cc⁻¹ K_cb, and the
+     * body is the Ritz reduction of the continuum onto that subspace
+     * (K̃ = PᵀKP, M̃ = PᵀMP, f̃ = Pᵀf). Empty: the full continuum. One MPI
+     * rank only.
+     */
+    std::set<unsigned int> condensed_materials;
+    std::set<unsigned int> retained_boundaries;
   };
 } // namespace fem
 
