@@ -6,6 +6,7 @@ sweeps' backbone_ensemble.csv and run.json files.
   summarize_study.py size OUT DIR:WxH ...
   summarize_study.py mesh OUT DIR:ELEMENT_LENGTH ...   (DIR: a compare's output)
   summarize_study.py platen OUT DIR:THICKNESS ...      (DIR: a compare's output)
+  summarize_study.py platen_model OUT DIR:MODEL ...    (DIR: a compare's output)
   summarize_study.py pool OUT DIR ...                  (DIR: a compare's output)
 
 pool: the specimens of several compares of one file with other seeds (e.g.
@@ -136,10 +137,10 @@ def cost_ratio(compare):
     return seconds["elastic"] / seconds["rigid"] if seconds["rigid"] > 0 else math.nan
 
 
-def compare_study(out, items, key, table):
+def compare_study(out, items, key, table, unit=" m"):
     """The elastic ensembles of the compares OUT/DIR, one per setting,
     paired to the first, and each compare's elastic over rigid cost."""
-    paired_study(out, items, key, table, " m",
+    paired_study(out, items, key, table, unit,
                  lambda d: os.path.join(out, d, "elastic"),
                  lambda d: ("elastic_over_rigid_seconds",
                             repr(cost_ratio(os.path.join(out, d)))))
@@ -153,6 +154,11 @@ def mesh(out, items):
 def platen(out, items):
     """The platen study: one compare per platen thickness."""
     compare_study(out, items, "platen_thickness", "platen_study.csv")
+
+
+def platen_model(out, items):
+    """The platen-model study: one compare per model of the platens."""
+    compare_study(out, items, "platen_model", "platen_model_study.csv", "")
 
 
 def size(out, items):
@@ -358,9 +364,10 @@ def pool(out, directories):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 4 or sys.argv[1] not in ("rate", "size", "mesh", "platen", "pool"):
+    if len(sys.argv) < 4 or sys.argv[1] not in ("rate", "size", "mesh", "platen", "platen_model", "pool"):
         sys.exit(__doc__)
     if sys.argv[1] == "pool":
         os.makedirs(sys.argv[2], exist_ok=True)
-    {"rate": rate, "size": size, "mesh": mesh, "platen": platen, "pool": pool}[sys.argv[1]](
+    {"rate": rate, "size": size, "mesh": mesh, "platen": platen,
+     "platen_model": platen_model, "pool": pool}[sys.argv[1]](
         sys.argv[2], sys.argv[3:])
