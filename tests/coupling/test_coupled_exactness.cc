@@ -201,55 +201,88 @@ TEST(CoupledExactness, ImpulseOfAGrainBouncingOnTheTopPlaten)
 
 
 
-// 98 grains (disks and ellipses, friction 0.5, restitution 0.5) falling
-// and bouncing under gravity in the frame, with random velocities: every
-// face, sliding and sticking contacts, springs that come and go. The
-// impulse balance holds at every step on every face.
+namespace
+{
+  /// 98 grains (disks and ellipses, friction 0.5, restitution 0.5) falling
+  /// and bouncing under gravity in the frame, with random velocities, for
+  /// 20 000 DEM steps: the exchange, and the largest mismatch of the frame's
+  /// received work against the faces' work on the grains.
+  Exchange
+  ninety_eight_grains(const bool condensed_platens, double &max_work_error)
+  {
+    fem::FrameParameters f = small_frame();
+    // A stiff membrane (E = 1 GPa, as the energy tests'): the 2 m/s
+    // impacts stay small-strain.
+    f.membrane                               = {1e9, 0.3, 1000.};
+    f.condensed_platens                      = condensed_platens;
+    const double                           r = 0.9e-3;
+    std::mt19937                           random(23);
+    std::uniform_real_distribution<double> velocity(-2., 2.);
+    dem::ParticleStore                     particles;
+    for (unsigned int i = 0; i < 7; ++i)
+      for (unsigned int j = 0; j < 14; ++j)
+        {
+          const dem::Vec2 x{(i + 0.5) * f.width / 7, (j + 0.5) * f.height / 14};
+          const dem::Vec2 v{velocity(random), velocity(random)};
+          if ((i + j) % 3 == 0)
+            particles.add_ellipse(x, r, 0.7 * r, 0.3 * j, 2650., 0, v);
+          else
+            particles.add_disk(x, r, 2650., 0, v);
+        }
+    EXPECT_EQ(particles.size(), 98u);
+    Coupled s(f,
+              coupling_parameters(),
+              particles,
+              dem_materials(f, 0.5, 0.5),
+              dem::SystemParameters{});
+    EXPECT_EQ(s.coupler.frame().n_condensed_dofs() > 0, condensed_platens);
+    s.coupler.set_cell_pressure(0.);
+    s.coupler.set_top_pressure(0.);
+
+    double max_work = 0;
+    max_work_error  = 0;
+    for (unsigned int k = 0; k < 20000; ++k)
+      {
+        run(s, 1);
+        max_work = std::max(max_work, std::abs(s.coupler.boundary_work()));
+        if (s.coupler.sub_step() == 0 && max_work > 0)
+          max_work_error = std::max(max_work_error, work_mismatch(s, max_work));
+      }
+    std::cout << "98 grains" << (condensed_platens ? ", condensed platens" : "")
+              << ": impulse error " << s.exchange.max_impulse_error
+              << ", largest owed " << largest_owed(s.exchange)
+              << ", frame work " << s.coupler.frame_work() << ", boundary work "
+              << s.coupler.boundary_work() << ", work mismatch "
+              << max_work_error << " of the largest work" << std::endl;
+    return s.exchange;
+  }
+} // namespace
+
+
+// The 98 grains touch every face, with sliding and sticking contacts and
+// springs that come and go: the impulse balance holds at every step on
+// every face.
 TEST(CoupledExactness, ImpulseOfNinetyEightGrains)
 {
-  fem::FrameParameters f = small_frame();
-  // A stiff membrane (E = 1 GPa, as the energy tests'): the 2 m/s impacts
-  // stay small-strain.
-  f.membrane                               = {1e9, 0.3, 1000.};
-  const double                           r = 0.9e-3;
-  std::mt19937                           random(23);
-  std::uniform_real_distribution<double> velocity(-2., 2.);
-  dem::ParticleStore                     particles;
-  for (unsigned int i = 0; i < 7; ++i)
-    for (unsigned int j = 0; j < 14; ++j)
-      {
-        const dem::Vec2 x{(i + 0.5) * f.width / 7, (j + 0.5) * f.height / 14};
-        const dem::Vec2 v{velocity(random), velocity(random)};
-        if ((i + j) % 3 == 0)
-          particles.add_ellipse(x, r, 0.7 * r, 0.3 * j, 2650., 0, v);
-        else
-          particles.add_disk(x, r, 2650., 0, v);
-      }
-  ASSERT_EQ(particles.size(), 98u);
-  Coupled s(f,
-            coupling_parameters(),
-            particles,
-            dem_materials(f, 0.5, 0.5),
-            dem::SystemParameters{});
-  s.coupler.set_cell_pressure(0.);
-  s.coupler.set_top_pressure(0.);
-
-  double max_work = 0, max_work_error = 0;
-  for (unsigned int k = 0; k < 20000; ++k)
-    {
-      run(s, 1);
-      max_work = std::max(max_work, std::abs(s.coupler.boundary_work()));
-      if (s.coupler.sub_step() == 0 && max_work > 0)
-        max_work_error = std::max(max_work_error, work_mismatch(s, max_work));
-    }
+  double         max_work_error;
+  const Exchange exchange = ninety_eight_grains(false, max_work_error);
   for (unsigned int f = 0; f < 4; ++f)
-    EXPECT_GT(s.exchange.scale[f], 0.) << "face " << f << " untouched";
-  EXPECT_LT(s.exchange.max_impulse_error, 1e-12);
-  std::cout << "98 grains: impulse error " << s.exchange.max_impulse_error
-            << ", largest owed " << largest_owed(s.exchange) << ", frame work "
-            << s.coupler.frame_work() << ", boundary work "
-            << s.coupler.boundary_work() << ", work mismatch " << max_work_error
-            << " of the largest work" << std::endl;
+    EXPECT_GT(exchange.scale[f], 0.) << "face " << f << " untouched";
+  EXPECT_LT(exchange.max_impulse_error, 1e-12);
+}
+
+
+// The same with the platens condensed (doc/design.md §2.7, "Condensed
+// platens"): the reduced frame takes part in the same exact exchange.
+// (Its run is another sample of the packing's chaos; the loops compare as
+// ensembles, cases/README.md, "Platen model".)
+TEST(CoupledExactness, ImpulseOfNinetyEightGrainsWithCondensedPlatens)
+{
+  double         max_work_error;
+  const Exchange exchange = ninety_eight_grains(true, max_work_error);
+  for (unsigned int f = 0; f < 4; ++f)
+    EXPECT_GT(exchange.scale[f], 0.) << "face " << f << " untouched";
+  EXPECT_LT(exchange.max_impulse_error, 1e-12);
 }
 
 
