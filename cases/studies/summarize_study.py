@@ -6,7 +6,9 @@ sweeps' backbone_ensemble.csv and run.json files.
   summarize_study.py size OUT DIR:WxH ...
   summarize_study.py mesh OUT DIR:ELEMENT_LENGTH ...   (DIR: a compare's output)
   summarize_study.py platen OUT DIR:THICKNESS ...      (DIR: a compare's output)
-  summarize_study.py platen_model OUT DIR:MODEL ...    (DIR: a compare's output)
+  summarize_study.py platen_model OUT DIR:MODEL ...    (DIR: a compare's output;
+                                                        DIR+DIR+...: the specimens
+                                                        of several compares pooled)
   summarize_study.py pool OUT DIR ...                  (DIR: a compare's output)
 
 pool: the specimens of several compares of one file with other seeds (e.g.
@@ -157,8 +159,62 @@ def platen(out, items):
 
 
 def platen_model(out, items):
-    """The platen-model study: one compare per model of the platens."""
-    compare_study(out, items, "platen_model", "platen_model_study.csv", "")
+    """The platen-model study: one compare per model of the platens, or
+    (DIR+DIR+...:MODEL) the specimens of several compares of each model
+    pooled, in the same order for every model."""
+    if any("+" in item.split(":")[0] for item in items):
+        pooled_pairs(out, items, "platen_model", "platen_model_pooled.csv")
+    else:
+        compare_study(out, items, "platen_model", "platen_model_study.csv", "")
+
+
+def pooled_pairs(out, items, key, table):
+    """Per setting (items DIR+DIR+...:VALUE, compares' outputs) and amplitude
+    the elastic specimens of all its compares: the mean and 95 % interval of
+    the stress amplitude and damping ratio, and their paired relative
+    differences to the first setting's specimens, specimen by specimen."""
+    quantities = ("stress_amplitude", "damping_ratio")
+    header = [key, "amplitude", "n_specimens"]
+    for q in quantities:
+        header += [f"{q}_mean", f"{q}_ci_low", f"{q}_ci_high"]
+    for q in quantities:
+        header += [f"{q}_paired_difference_mean", f"{q}_paired_difference_ci_low",
+                   f"{q}_paired_difference_ci_high"]
+
+    def specimens(item):
+        tables = []
+        for d in item.split(":")[0].split("+"):
+            tables += specimen_backbones(os.path.join(out, d, "elastic"))
+        return tables
+
+    reference = specimens(items[0])
+    rows = []
+    for item in items:
+        value = item.split(":")[1]
+        tables = specimens(item)
+        if len(tables) != len(reference):
+            sys.exit(f"{key}: {item} has {len(tables)} specimens, "
+                     f"{items[0]} {len(reference)}")
+        for k, row in enumerate(tables[0]):
+            values = [value, row["amplitude"], str(len(tables))]
+            for q in quantities:
+                values += [repr(v) for v in mean_interval([float(t[k][q]) for t in tables])]
+            for q in quantities:
+                if item == items[0]:
+                    values += ["", "", ""]
+                    continue
+                d = [float(t[k][q]) / float(r[k][q]) - 1 for t, r in zip(tables, reference)]
+                values += [repr(v) for v in mean_interval(d)]
+            rows.append(values)
+    write(os.path.join(out, table), header, rows)
+    print(f"{key:>14} {'s0 (m)':>8} {'K':>3}   paired to {items[0].split(':')[1]}:"
+          f" d sigma_a (%), d D (%), 95 % CI")
+    for r in rows:
+        if r[9]:
+            print(f"{r[0]:>14} {float(r[1]):8.2g} {r[2]:>3}   "
+                  f"{100*float(r[9]):+6.2f} [{100*float(r[10]):+6.2f}, {100*float(r[11]):+6.2f}] "
+                  f"{100*float(r[12]):+6.2f} [{100*float(r[13]):+6.2f}, {100*float(r[14]):+6.2f}]")
+    return rows
 
 
 def size(out, items):

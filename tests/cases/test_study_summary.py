@@ -138,8 +138,22 @@ with tempfile.TemporaryDirectory() as out:
     check(float(p[2]["stress_amplitude_paired_difference_ci_high"]) ==
           float(r[2]["stress_amplitude_paired_difference_ci_high"]) and
           float(p[3]["elastic_over_rigid_seconds"]) == 1.5, f"platen pairs and cost: {p}")
+    # The platen-model study pools the specimens of several compares: the
+    # same pairs twice are four pairs with the same mean (0 at the first
+    # amplitude) and a t(3) interval of the sd 0.1155.
+    subprocess.run([sys.executable, script, "platen_model", out, "mesh-r+mesh-r:continuum",
+                    "mesh-2r+mesh-2r:condensed"], check=True, capture_output=True)
+    m = rows(os.path.join(out, "platen_model_pooled.csv"))
+    check(len(m) == 4 and m[2]["platen_model"] == "condensed" and m[2]["n_specimens"] == "4",
+          f"platen_model pooled: {m}")
+    check(abs(float(m[2]["stress_amplitude_paired_difference_mean"])) < 1e-15,
+          f"platen_model pooled mean: {m[2]}")
+    half4 = 3.182446305284263 * math.sqrt(0.04 / 3) / 2
+    check(math.isclose(float(m[2]["stress_amplitude_paired_difference_ci_high"]), half4,
+                       rel_tol=1e-12), f"platen_model pooled interval: {m[2]}")
+    check(float(m[0]["stress_amplitude_mean"]) == 200.0, f"platen_model pooled means: {m[0]}")
 
 if failures:
     print("\n".join(failures))
     sys.exit(1)
-print("study summaries: rate, size, mesh and platen tables, the N^-1/2 exponent and the cost ratios as constructed")
+print("study summaries: rate, size, mesh, platen and pooled platen-model tables, the N^-1/2 exponent and the cost ratios as constructed")

@@ -1,8 +1,8 @@
 // The condensed platens (doc/design.md §2.7, "Condensed platens"): which DOFs
 // are condensed, the static response that is the continuum's exactly, the
 // energy balance of the reduced dynamics, the dynamic response against the
-// full continuum, checkpoints, and the errors for a boundary inside a
-// condensed interior.
+// full continuum, and the errors for a boundary inside a condensed interior.
+// (Checkpoints: Frame.CheckpointRestoresTheRun, test_frame.cc.)
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/grid/tria.h>
@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include "frame_test_support.h"
+
 #include <cmath>
 #include <iostream>
 #include <string>
@@ -22,7 +24,10 @@ using namespace dealii;
 
 namespace
 {
-  using Vec = std::array<double, 2>;
+  using frame_test::add_loads;
+  using frame_test::faces;
+  using frame_test::max_difference;
+  using frame_test::Vec;
 
   // 2 mm elements, equal platen rows (as test_frame.cc).
   fem::FrameParameters
@@ -32,35 +37,6 @@ namespace
     prm.max_inner_element_length = 0.002;
     prm.condensed_platens        = condensed;
     return prm;
-  }
-
-  double
-  max_difference(const std::vector<Vec> &a, const std::vector<Vec> &b)
-  {
-    double d = 0.;
-    for (unsigned int i = 0; i < a.size(); ++i)
-      d = std::max(d, std::hypot(a[i][0] - b[i][0], a[i][1] - b[i][1]));
-    return d;
-  }
-
-  constexpr fem::FrameFace faces[] = {fem::FrameFace::bottom,
-                                      fem::FrameFace::top,
-                                      fem::FrameFace::left,
-                                      fem::FrameFace::right};
-
-  // Grain-like loads on all four inner faces.
-  void
-  add_loads(fem::ElasticFrame &frame, const double scale)
-  {
-    for (const fem::FrameFace face : faces)
-      {
-        const unsigned int n = frame.inner_face_polyline(face).n_segments();
-        for (unsigned int k = 1; k < n; k += 7)
-          frame.add_point_load(face,
-                               k,
-                               0.3,
-                               {{scale * std::sin(k), scale * std::cos(k)}});
-      }
   }
 
   // The largest displacement of the inner faces, and the largest difference
@@ -117,7 +93,7 @@ TEST(Condensation, StaticResponseIsTheContinuums)
     fem::FrameParameters prm = coarse_frame(condensed);
     prm.integration          = fem::TimeIntegration::quasi_static;
     prm.membrane             = {2e11, 0.3, 7850.};
-    prm.guided_top = prm.guided_top = true;
+    prm.guided_top           = true;
     ;
     auto frame = std::make_unique<fem::ElasticFrame>(prm, MPI_COMM_SELF);
     frame->set_top_pressure(2e5);
@@ -216,41 +192,6 @@ TEST(Condensation, DynamicResponseAgreesWithTheContinuum)
   EXPECT_GT(u_max, 0.);
   EXPECT_LE(d, 3e-7 * u_max);
   EXPECT_NEAR(r_b[1], r_a[1], 5e-4 * std::abs(r_a[1]));
-}
-
-// A checkpoint of a condensed frame restores its run bit for bit (the same
-// operations; tested to 1e-14 as the continuum's in test_frame.cc).
-TEST(Condensation, CheckpointRestoresTheRun)
-{
-  const auto run = [](fem::ElasticFrame &frame, const unsigned int n0) {
-    for (unsigned int n = n0; n < n0 + 5; ++n)
-      {
-        frame.clear_point_loads();
-        add_loads(frame, 20. + n);
-        if (frame.top_control() == fem::TopControl::displacement)
-          frame.set_top_displacement(-1e-6 * n);
-        frame.advance(1e-5);
-      }
-  };
-  fem::FrameParameters prm = coarse_frame(true);
-  prm.rayleigh_stiffness   = 1e-7;
-  fem::ElasticFrame frame(prm, MPI_COMM_SELF);
-  frame.set_cell_pressure(1e4);
-  frame.set_top_pressure(2e4);
-  run(frame, 0);
-  frame.switch_top_to_displacement_control();
-  run(frame, 5);
-  const fem::FrameState state = frame.get_state();
-  run(frame, 10);
-
-  fem::ElasticFrame restored(prm, MPI_COMM_SELF);
-  restored.set_state(state);
-  run(restored, 10);
-  EXPECT_LE(largest_difference(frame, restored), 1e-14 * 1e-3);
-  EXPECT_NEAR(restored.top_displacement(), frame.top_displacement(), 1e-20);
-  const Vec r1 = frame.reaction_force(fem::FrameFace::bottom);
-  const Vec r2 = restored.reaction_force(fem::FrameFace::bottom);
-  EXPECT_NEAR(r1[1], r2[1], 1e-12 * std::abs(r1[1]));
 }
 
 // A prescribed displacement or a polyline inside a condensed interior is a

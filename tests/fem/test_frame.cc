@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "frame_test_support.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -22,7 +24,9 @@ using namespace dealii;
 
 namespace
 {
-  using Vec = std::array<double, 2>;
+  using frame_test::add_loads;
+  using frame_test::max_difference;
+  using frame_test::Vec;
 
   // Coarser than the default (2 mm elements) to keep the suite fast.
   fem::FrameParameters
@@ -31,33 +35,6 @@ namespace
     fem::FrameParameters prm;
     prm.max_inner_element_length = 0.002;
     return prm;
-  }
-
-  double
-  max_difference(const std::vector<Vec> &a, const std::vector<Vec> &b)
-  {
-    double d = 0.;
-    for (unsigned int i = 0; i < a.size(); ++i)
-      d = std::max(d, std::hypot(a[i][0] - b[i][0], a[i][1] - b[i][1]));
-    return d;
-  }
-
-  // Some grain-like loads on all four inner faces.
-  void
-  add_loads(fem::ElasticFrame &frame, const double scale)
-  {
-    for (const fem::FrameFace face : {fem::FrameFace::bottom,
-                                      fem::FrameFace::top,
-                                      fem::FrameFace::left,
-                                      fem::FrameFace::right})
-      {
-        const unsigned int n = frame.inner_face_polyline(face).n_segments();
-        for (unsigned int k = 1; k < n; k += 7)
-          frame.add_point_load(face,
-                               k,
-                               0.3,
-                               {{scale * std::sin(k), scale * std::cos(k)}});
-      }
   }
 
   constexpr double L = 0.04, h = 0.08, t_p = 0.01, t_m = 0.001;
@@ -371,50 +348,47 @@ TEST(Frame, EnergyBalanceAndLoadSums)
 // A checkpoint taken after a switch to displacement control restores the run
 // exactly: a fresh frame continued from the state gives the same polylines,
 // top displacement and reactions as the original (same rank count, same
-// operations: bitwise, tested to 1e-14).
+// operations: bitwise, tested to 1e-14), with the continuum platens and with
+// the condensed ones (doc/design.md §2.7, "Condensed platens").
 TEST(Frame, CheckpointRestoresTheRun)
 {
-  const auto run = [](fem::ElasticFrame &frame, const unsigned int n0) {
-    for (unsigned int n = n0; n < n0 + 5; ++n)
-      {
-        frame.clear_point_loads();
-        add_loads(frame, 20. + n);
-        if (frame.top_control() == fem::TopControl::displacement)
-          frame.set_top_displacement(-1e-6 * n);
-        frame.advance(1e-5);
-      }
-  };
-  fem::FrameParameters prm = coarse_frame();
-  prm.rayleigh_stiffness   = 1e-7;
-  fem::ElasticFrame frame(prm, MPI_COMM_SELF);
-  frame.set_cell_pressure(1e4);
-  frame.set_top_pressure(2e4);
-  run(frame, 0);
-  frame.switch_top_to_displacement_control();
-  run(frame, 5);
-  const fem::FrameState state = frame.get_state();
-  run(frame, 10);
-
-  fem::ElasticFrame restored(prm, MPI_COMM_SELF);
-  restored.set_state(state);
-  EXPECT_EQ(restored.top_control(), fem::TopControl::displacement);
-  EXPECT_EQ(restored.time(), state.body.time);
-  run(restored, 10);
-  for (const fem::FrameFace face :
-       {fem::FrameFace::bottom, fem::FrameFace::left})
+  const auto run = frame_test::run_loaded_steps;
+  for (const bool condensed : {false, true})
     {
-      const auto a = frame.inner_face_polyline(face);
-      const auto b = restored.inner_face_polyline(face);
-      EXPECT_LE(max_difference(a.positions, b.positions), 1e-14 * 1e-3);
-      EXPECT_LE(max_difference(a.velocities, b.velocities), 1e-14);
+      SCOPED_TRACE(condensed ? "condensed platens" : "continuum platens");
+      fem::FrameParameters prm = coarse_frame();
+      prm.rayleigh_stiffness   = 1e-7;
+      prm.condensed_platens    = condensed;
+      fem::ElasticFrame frame(prm, MPI_COMM_SELF);
+      frame.set_cell_pressure(1e4);
+      frame.set_top_pressure(2e4);
+      run(frame, 0);
+      frame.switch_top_to_displacement_control();
+      run(frame, 5);
+      const fem::FrameState state = frame.get_state();
+      run(frame, 10);
+
+      fem::ElasticFrame restored(prm, MPI_COMM_SELF);
+      restored.set_state(state);
+      EXPECT_EQ(restored.top_control(), fem::TopControl::displacement);
+      EXPECT_EQ(restored.time(), state.body.time);
+      run(restored, 10);
+      for (const fem::FrameFace face :
+           {fem::FrameFace::bottom, fem::FrameFace::left})
+        {
+          const auto a = frame.inner_face_polyline(face);
+          const auto b = restored.inner_face_polyline(face);
+          EXPECT_LE(max_difference(a.positions, b.positions), 1e-14 * 1e-3);
+          EXPECT_LE(max_difference(a.velocities, b.velocities), 1e-14);
+        }
+      EXPECT_NEAR(restored.top_displacement(), frame.top_displacement(), 1e-20);
+      const Vec r1 = frame.reaction_force(fem::FrameFace::bottom);
+      const Vec r2 = restored.reaction_force(fem::FrameFace::bottom);
+      EXPECT_NEAR(r1[1], r2[1], 1e-12 * std::abs(r1[1]));
+      EXPECT_NEAR(frame.point_load_work(),
+                  restored.point_load_work(),
+                  1e-12 * std::abs(frame.point_load_work()));
     }
-  EXPECT_NEAR(restored.top_displacement(), frame.top_displacement(), 1e-20);
-  const Vec r1 = frame.reaction_force(fem::FrameFace::bottom);
-  const Vec r2 = restored.reaction_force(fem::FrameFace::bottom);
-  EXPECT_NEAR(r1[1], r2[1], 1e-12 * std::abs(r1[1]));
-  EXPECT_NEAR(frame.point_load_work(),
-              restored.point_load_work(),
-              1e-12 * std::abs(frame.point_load_work()));
 }
 
 // write_output: VTU pieces with a PVD record of every time written, and
