@@ -151,13 +151,15 @@ set_tests_properties(NoFusedOperationsNorLibmCalls PROPERTIES LABELS case)
 
 # The same bits from a build for the generic x86-64 instruction set
 # (-DDEMFEM_NATIVE=OFF, built by the test in its own folder) as from this
-# one: a shipped rigid case and a short elastic case, checkpoint, history
-# and loops. It builds with every core: it runs alone.
+# one: a shipped rigid case and a short elastic case, with the continuum and
+# with the condensed platens, checkpoint, history and loops. It builds with
+# every core: it runs alone.
 add_test(NAME GenericBuildGivesTheSameBits
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build_identity_test.sh $<TARGET_FILE:demfem>
           ${PROJECT_SOURCE_DIR} ${CMAKE_BUILD_TYPE} ${CMAKE_CURRENT_BINARY_DIR}/build_identity
           ${PROJECT_SOURCE_DIR}/cases/rigid-backbone.prm
-          ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm)
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-condensed.prm)
 set_tests_properties(GenericBuildGivesTheSameBits PROPERTIES LABELS case
   RUN_SERIAL TRUE TIMEOUT 1800)
 
