@@ -202,7 +202,9 @@ namespace cases
                         "continuum; condensed: their interiors follow their "
                         "inner and outer faces by the static response (a Ritz "
                         "reduction of the same continuum; the membranes stay "
-                        "whole), a cheaper FE step.");
+                        "whole): a cheaper FE step for narrow specimens (the "
+                        "default case), a dearer one for wide ones, whose "
+                        "platens' faces couple densely.");
       prm.declare_entry("sub steps",
                         "auto",
                         Patterns::Anything(),
