@@ -158,9 +158,20 @@ namespace fem
           condensed_blocks.push_back(std::move(block));
         }
 
+    // The new matrices' rows (column → K, M): the retained rows and columns
+    // as they were, a zero diagonal in every condensed row; each group's
+    // b × b block, full, gets its change below.
+    std::vector<std::map<unsigned int, std::pair<double, double>>> rows(n);
+    for (unsigned int row = 0; row < n; ++row)
+      if (is_condensed[row])
+        rows[row][row] = {0., 0.};
+      else
+        for (unsigned int e = 0; e < columns[row].size(); ++e)
+          if (!is_condensed[columns[row][e]])
+            rows[row][columns[row][e]] = {k_values[row][e], m_values[row][e]};
+
     // Per group: T = −K_cc⁻¹ K_cb and the changes of the b × b blocks.
-    std::vector<int>             position(n, -1);
-    std::vector<Eigen::MatrixXd> k_change, m_change;
+    std::vector<int> position(n, -1);
     for (CondensedBlock &block : condensed_blocks)
       {
         const unsigned int n_c = block.interior.size(),
@@ -204,39 +215,26 @@ namespace fem
         // M: M_bc T + Tᵀ M_cb + Tᵀ M_cc T. K: K_cc T = −K_cb makes the
         // last two cancel, K_bc T, taken as ½ (K_bc T + Tᵀ K_cb). Both made
         // exactly symmetric.
-        const Eigen::MatrixXd k_cross = k_cb.transpose() * block.map;
-        k_change.emplace_back(0.5 * (k_cross + k_cross.transpose()));
-        const Eigen::MatrixXd m_cross = m_cb.transpose() * block.map;
+        const Eigen::MatrixXd k_cross  = k_cb.transpose() * block.map;
+        const Eigen::MatrixXd k_change = 0.5 * (k_cross + k_cross.transpose());
+        const Eigen::MatrixXd m_cross  = m_cb.transpose() * block.map;
         Eigen::MatrixXd m_inner = block.map.transpose() * (mcc * block.map);
         m_inner                 = 0.5 * (m_inner + m_inner.transpose()).eval();
-        m_change.emplace_back(m_cross + m_cross.transpose() + m_inner);
+        const Eigen::MatrixXd m_change =
+          m_cross + m_cross.transpose() + m_inner;
+        for (unsigned int x = 0; x < n_b; ++x)
+          for (unsigned int y = 0; y < n_b; ++y)
+            {
+              auto &entry = rows[block.boundary[x]][block.boundary[y]];
+              entry.first += k_change(x, y);
+              entry.second += m_change(x, y);
+            }
         for (const unsigned int i : block.interior)
           position[i] = -1;
         for (const unsigned int i : block.boundary)
           position[i] = -1;
       }
 
-    // The new sparsity: the retained rows and columns as they were, each
-    // group's b × b block full, a diagonal in every condensed row.
-    std::vector<std::map<unsigned int, std::pair<double, double>>> rows(n);
-    for (unsigned int row = 0; row < n; ++row)
-      if (is_condensed[row])
-        rows[row][row] = {0., 0.};
-      else
-        for (unsigned int e = 0; e < columns[row].size(); ++e)
-          if (!is_condensed[columns[row][e]])
-            rows[row][columns[row][e]] = {k_values[row][e], m_values[row][e]};
-    for (unsigned int g = 0; g < condensed_blocks.size(); ++g)
-      {
-        const std::vector<unsigned int> &b = condensed_blocks[g].boundary;
-        for (unsigned int x = 0; x < b.size(); ++x)
-          for (unsigned int y = 0; y < b.size(); ++y)
-            {
-              auto &entry = rows[b[x]][b[y]];
-              entry.first += k_change[g](x, y);
-              entry.second += m_change[g](x, y);
-            }
-      }
     TrilinosWrappers::SparsityPattern sparsity(locally_owned_dofs,
                                                locally_owned_dofs,
                                                locally_relevant_dofs,
@@ -291,8 +289,7 @@ namespace fem
             sum += block.map(a, x) * values[block.interior[a]];
           values[block.boundary[x]] = sum;
         }
-    for (const unsigned int k : condensed_local)
-      values[k] = 0.;
+    zero_condensed(f);
   }
 
 
