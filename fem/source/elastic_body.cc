@@ -276,6 +276,30 @@ namespace fem
 
   template <int dim>
   void
+  ElasticBody<dim>::set_rayleigh_damping(const double mass,
+                                         const double stiffness)
+  {
+    AssertThrow(mass >= 0. && stiffness >= 0.,
+                ExcMessage("Rayleigh damping needs alpha_M >= 0 and "
+                           "alpha_K >= 0"));
+    impl->finish_step();
+    Impl &d = *impl;
+    if (mass == d.parameters.rayleigh_mass &&
+        stiffness == d.parameters.rayleigh_stiffness)
+      return;
+    d.parameters.rayleigh_mass      = mass;
+    d.parameters.rayleigh_stiffness = stiffness;
+    // A = (1 + c1 α_K) K + (c0 + c1 α_M) M, the shift z and M w, and the
+    // residual's C v̄ all hold the old values.
+    d.needs_factorization = true;
+    d.mass_terms_valid    = false;
+    d.residual_valid      = false;
+  }
+
+
+
+  template <int dim>
+  void
   ElasticBody<dim>::set_traction(const types::boundary_id boundary_id,
                                  const Tensor<1, dim>    &traction)
   {

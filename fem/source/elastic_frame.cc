@@ -424,6 +424,16 @@ namespace fem
 
 
 
+  void
+  ElasticFrame::set_rayleigh_damping(const double mass, const double stiffness)
+  {
+    impl->body->set_rayleigh_damping(mass, stiffness);
+    impl->parameters.rayleigh_mass      = mass;
+    impl->parameters.rayleigh_stiffness = stiffness;
+  }
+
+
+
   // The top face keeps its shape: u_y = (u_y now − s) + s, s the mean.
   void
   ElasticFrame::switch_top_to_displacement_control()

@@ -391,6 +391,78 @@ TEST(Frame, CheckpointRestoresTheRun)
     }
 }
 
+// set_rayleigh_damping() takes effect at the next step and leaves nothing of
+// the old damping behind (the factorisation, the shift z and M w that the
+// worker forms at the end of a step with springs): a frame whose α_K changes
+// from 10⁻⁷ to 10⁻⁶ s after ten steps goes on as a frame built with 10⁻⁶ s
+// and given the first one's state there (the same operations: bitwise,
+// tested to 1e-14), with the continuum and the condensed platens. Kept at
+// 10⁻⁷ s it moves elsewhere (measured: faces 1e-3 of the step's motion and
+// more apart), and setting the same values again refactorises nothing.
+TEST(Frame, NewDampingTakesEffectAtTheNextStep)
+{
+  const auto run = frame_test::run_loaded_steps;
+  // Implicit springs on the bottom face, so that steps are deferred to the
+  // worker (overlap solves).
+  const auto add_springs = [](fem::ElasticFrame &frame) {
+    const unsigned int n =
+      frame.inner_face_polyline(fem::FrameFace::bottom).n_segments();
+    for (unsigned int k = 2; k < n; k += 5)
+      frame.add_point_spring(
+        fem::FrameFace::bottom, k, 0.4, {{0., 1.}}, 2e7, 20., 1e-7, 0.);
+  };
+  for (const bool condensed : {false, true})
+    {
+      SCOPED_TRACE(condensed ? "condensed platens" : "continuum platens");
+      fem::FrameParameters prm = coarse_frame();
+      prm.rayleigh_stiffness   = 1e-7;
+      prm.condensed_platens    = condensed;
+      fem::ElasticFrame frame(prm, MPI_COMM_SELF);
+      fem::ElasticFrame kept(prm, MPI_COMM_SELF);
+      for (fem::ElasticFrame *f : {&frame, &kept})
+        {
+          f->set_cell_pressure(1e4);
+          f->set_top_pressure(2e4);
+          add_springs(*f);
+          run(*f, 0);
+          f->switch_top_to_displacement_control();
+          run(*f, 5);
+        }
+      const fem::FrameState state = frame.get_state();
+      const unsigned int    n     = frame.n_factorizations();
+      frame.set_rayleigh_damping(0., 1e-6);
+      EXPECT_EQ(frame.parameters().rayleigh_stiffness, 1e-6);
+      run(frame, 10);
+      EXPECT_EQ(frame.n_factorizations(), n + 1);
+      kept.set_rayleigh_damping(0., 1e-7);
+      run(kept, 10);
+      EXPECT_EQ(kept.n_factorizations(), n);
+
+      prm.rayleigh_stiffness = 1e-6;
+      fem::ElasticFrame built(prm, MPI_COMM_SELF);
+      add_springs(built);
+      built.set_state(state);
+      run(built, 10);
+      double moved = 0.;
+      for (const fem::FrameFace face :
+           {fem::FrameFace::bottom, fem::FrameFace::left})
+        {
+          const auto a = frame.inner_face_polyline(face);
+          const auto b = built.inner_face_polyline(face);
+          const auto c = kept.inner_face_polyline(face);
+          EXPECT_LE(max_difference(a.positions, b.positions), 1e-14 * 1e-3);
+          EXPECT_LE(max_difference(a.velocities, b.velocities), 1e-14);
+          moved = std::max(moved, max_difference(a.velocities, c.velocities));
+        }
+      std::cout << "velocity difference to the kept damping " << moved << " m/s"
+                << std::endl;
+      EXPECT_GT(moved, 1e-9);
+      const Vec r1 = frame.reaction_force(fem::FrameFace::bottom);
+      const Vec r2 = built.reaction_force(fem::FrameFace::bottom);
+      EXPECT_NEAR(r1[1], r2[1], 1e-12 * std::abs(r1[1]));
+    }
+}
+
 // write_output: VTU pieces with a PVD record of every time written, and
 // HDF5 with an XDMF file listing each step.
 TEST(Frame, OutputFiles)

@@ -168,6 +168,15 @@ namespace fem
     set_pressure(const dealii::types::boundary_id boundary_id,
                  const double                     pressure);
 
+    /**
+     * Rayleigh damping C = α_M M + α_K K from the next step on
+     * (doc/design.md §2.7): the effective matrix is refactorised there and
+     * the terms of the step that depend on C are formed anew. The same
+     * values change nothing.
+     */
+    void
+    set_rayleigh_damping(const double mass, const double stiffness);
+
     /// Traction vector on the faces with this id.
     void
     set_traction(const dealii::types::boundary_id boundary_id,

@@ -280,6 +280,11 @@ namespace fem
     void
     set_top_pressure(const double pressure);
 
+    /// Rayleigh damping α_M, α_K from the next step on
+    /// (ElasticBody::set_rayleigh_damping()).
+    void
+    set_rayleigh_damping(const double mass, const double stiffness);
+
     /**
      * Switch the top face to displacement control, starting from where it
      * is: the top face keeps its current shape and moves rigidly in y, its
