@@ -36,7 +36,9 @@ namespace cases
     coupling::CouplingParameters c;
     if (f.sub_steps > 0)
       c.sub_steps = f.sub_steps;
-    cyclic_sub_steps = c.sub_steps;
+    cyclic_sub_steps          = c.sub_steps;
+    cyclic_rayleigh_mass      = f.rayleigh_mass;
+    cyclic_rayleigh_stiffness = f.cyclic_rayleigh_stiffness;
     if (f.consolidation_sub_steps > 0)
       c.sub_steps = f.consolidation_sub_steps;
     c.first_wall        = 0;
@@ -60,6 +62,8 @@ namespace cases
     , cyclic_start(other.cyclic_start)
     , function_installed(other.function_installed)
     , cyclic_sub_steps(other.cyclic_sub_steps)
+    , cyclic_rayleigh_mass(other.cyclic_rayleigh_mass)
+    , cyclic_rayleigh_stiffness(other.cyclic_rayleigh_stiffness)
   {}
 
 
@@ -84,6 +88,10 @@ namespace cases
         coupler->switch_top_to_displacement_control(
           [start, lowering](const double t) { return start - lowering(t); });
         coupler->set_sub_steps(cyclic_sub_steps);
+        // The FE step of this window is behind; the next, the first of
+        // the cycles' m, takes the cycles' damping.
+        coupler->frame().set_rayleigh_damping(cyclic_rayleigh_mass,
+                                              cyclic_rayleigh_stiffness);
         cyclic_started     = true;
         function_installed = true;
       }
@@ -140,9 +148,11 @@ namespace cases
     return " The elastic frame exchanges forces with the grains every m = " +
            std::to_string(m) +
            " DEM steps here ('elastic frame/sub steps' in the cycles, "
-           "'consolidation sub steps' before): a smaller m (4, or 1) "
-           "steadies a grain against a soft membrane (cases/README.md, "
-           "\"Sub-stepping\").";
+           "'consolidation sub steps' before): a smaller m (8, 4 or 1), "
+           "or more stiffness-proportional damping of the frame in the "
+           "cycles ('elastic frame/cyclic rayleigh stiffness'; 1e-5 s "
+           "steadies m = 16 in the shipped cases), steadies a grain "
+           "against a soft membrane (cases/README.md, \"Sub-stepping\").";
   }
 
 
@@ -174,6 +184,11 @@ namespace cases
         io::load_field(group, name, value, where);
       });
     function_installed = false;
+    // A checkpoint of the cycles: their damping (the file's, as the m the
+    // coupler restores was).
+    if (cyclic_started)
+      coupler->frame().set_rayleigh_damping(cyclic_rayleigh_mass,
+                                            cyclic_rayleigh_stiffness);
   }
 
 

@@ -181,6 +181,17 @@ namespace cases
                         "0",
                         Patterns::Double(0),
                         "alpha_K of the Rayleigh damping, in s.");
+      prm.declare_entry("cyclic rayleigh stiffness",
+                        "auto",
+                        Patterns::Anything(),
+                        "alpha_K (s, >= 0) from the first FE window of the "
+                        "cyclic phase on, or auto (= rayleigh stiffness). "
+                        "The shipped coupled cases set 1e-5 with sub steps "
+                        "= 16: it damps the membrane's fast modes that "
+                        "windows of 16 DEM steps leave unresolved (zeta > "
+                        "0.5 above 1e5 1/s, 9.4e-4 at 30 Hz); the "
+                        "consolidation keeps rayleigh stiffness "
+                        "(cases/README.md, Sub-stepping).");
       prm.declare_entry("guided top platen",
                         "true",
                         Patterns::Bool(),
@@ -209,9 +220,10 @@ namespace cases
                         "auto",
                         Patterns::Anything(),
                         "DEM steps per FE step m (>= 1) in the cyclic phase, "
-                        "or auto (4). The shipped coupled cases set 8, which "
-                        "agrees with m = 1 over 16 random specimens; 10 and "
-                        "more stop on the lattice (cases/README.md, "
+                        "or auto (4). The shipped coupled cases set 16 with "
+                        "cyclic rayleigh stiffness = 1e-5, which agrees with "
+                        "m = 1 over 16 random specimens; with alpha_K = 1e-6 "
+                        "s, 10 and more stop on the lattice (cases/README.md, "
                         "Sub-stepping).");
       prm.declare_entry("consolidation sub steps",
                         "1",
@@ -623,10 +635,22 @@ namespace cases
     f.degree             = static_cast<unsigned>(prm.get_integer("degree"));
     f.rayleigh_mass      = prm.get_double("rayleigh mass");
     f.rayleigh_stiffness = prm.get_double("rayleigh stiffness");
-    f.platen_grading     = prm.get_double("platen grading");
-    f.guided_top         = prm.get_bool("guided top platen");
-    f.condensed_platens  = prm.get("platen model") == "condensed";
-    f.sub_steps          = parse_sub_steps(prm, "sub steps");
+    {
+      const std::string text = prm.get("cyclic rayleigh stiffness");
+      const double      value =
+        parse_auto_or_number(text,
+                             "elastic frame/cyclic rayleigh stiffness",
+                             0,
+                             std::numeric_limits<double>::max());
+      // 'auto' reads as 0, which is also a value; a number has no 'a'.
+      const bool is_auto =
+        value == 0 && text.find_first_of("aA") != std::string::npos;
+      f.cyclic_rayleigh_stiffness = is_auto ? f.rayleigh_stiffness : value;
+    }
+    f.platen_grading          = prm.get_double("platen grading");
+    f.guided_top              = prm.get_bool("guided top platen");
+    f.condensed_platens       = prm.get("platen model") == "condensed";
+    f.sub_steps               = parse_sub_steps(prm, "sub steps");
     f.consolidation_sub_steps = parse_sub_steps(prm, "consolidation sub steps");
     f.ballistic_grains        = prm.get("grain motion") == "ballistic";
     f.overlap_solves          = prm.get_bool("overlap solves");

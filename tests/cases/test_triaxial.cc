@@ -402,6 +402,26 @@ end
       << fragment << " in '" << message << "'";
 }
 
+// `cyclic rayleigh stiffness`: auto takes `rayleigh stiffness`, and 0 is a
+// value of its own (not auto).
+TEST(Triaxial, CyclicRayleighStiffnessIsAutoOrANumber)
+{
+  const auto cyclic = [](const std::string &value) {
+    return Case("subsection elastic frame\n  set rayleigh stiffness = 2e-6\n" +
+                (value.empty() ?
+                   std::string() :
+                   "  set cyclic rayleigh stiffness = " + value + "\n") +
+                "end\n")
+      .parameters()
+      .frame.cyclic_rayleigh_stiffness;
+  };
+  EXPECT_EQ(cyclic(""), 2e-6);
+  EXPECT_EQ(cyclic("auto"), 2e-6);
+  EXPECT_EQ(cyclic(" Auto "), 2e-6);
+  EXPECT_EQ(cyclic("0"), 0.);
+  EXPECT_EQ(cyclic("1e-5"), 1e-5);
+}
+
 // Bad input stops with a clear message before anything runs (nothing is
 // written).
 TEST(Triaxial, BadInputStopsBeforeAnythingRuns)
@@ -432,6 +452,17 @@ TEST(Triaxial, BadInputStopsBeforeAnythingRuns)
      "'elastic frame/consolidation sub steps'",
      false},
     {"elastic frame", "consolidation sub steps", "2.5", "whole number", false},
+    {"elastic frame",
+     "cyclic rayleigh stiffness",
+     "-1e-5",
+     "'elastic frame/cyclic rayleigh stiffness' = '-1e-5': expected 'auto' or "
+     "a number in [0,",
+     false},
+    {"elastic frame",
+     "cyclic rayleigh stiffness",
+     "same",
+     "'elastic frame/cyclic rayleigh stiffness'",
+     false},
     {"output", "snapshot specimens", "-1", "'output/snapshot specimens'", true},
     {"output", "snapshot specimens", "1.5", "'all' or a whole number", true},
     {"output", "snapshot specimens", "first", "'all' or a whole number", true},

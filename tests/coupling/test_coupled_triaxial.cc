@@ -34,7 +34,8 @@ namespace
   coupled_case(const std::string &specimen,
                const unsigned     cycles,
                const std::string &sub_steps,
-               const std::string &element_length = "auto")
+               const std::string &element_length            = "auto",
+               const std::string &cyclic_rayleigh_stiffness = "auto")
   {
     return specimen + R"(
 subsection boundary
@@ -42,6 +43,8 @@ subsection boundary
 end
 subsection elastic frame
   set rayleigh stiffness = 1e-6
+  set cyclic rayleigh stiffness = )" +
+           cyclic_rayleigh_stiffness + R"(
   set element length     = )" +
            element_length + R"(
   set sub steps          = )" +
@@ -387,10 +390,38 @@ TEST(CoupledTriaxial, SubSteppingChangesTheStressAmplitudeByLessThanTwoPercent)
 }
 
 
-// A window too long for the lattice of the test above (m = 16 in the
-// cycles stops with a grain 0.10 radii into the right membrane): the
-// stability guard's message keeps its advice and names the sub-steps
-// entries, since a smaller m is what steadies it.
+// The shipped windows: with the frame's stiffness-proportional damping in
+// the cycles of cases/coupled-backbone.prm (`cyclic rayleigh stiffness =
+// 1e-5`: ζ = α_K ω/2 = 1.6e-3 at the 50 Hz of this test, 0.5 at ω = 10⁵
+// 1/s, the grains' contact frequencies against the membrane) windows of 16
+// DEM steps run on the lattice, where they stop with α_K = 1e-6 s (below),
+// and agree with m = 1 at the same damping; both consolidate with 1e-6 s.
+// Measured: +0.02 % (m = 16). With 1e-5 s in both phases m = 16 gave
+// −0.02 % and m = 24 −0.43 %, and m = 32 stopped.
+TEST(CoupledTriaxial, SixteenStepWindowsWithTheShippedDampingAgreeWithOneStep)
+{
+  double      amplitude[2] = {0, 0};
+  const char *m[2]         = {"1", "16"};
+  for (unsigned k = 0; k < 2; ++k)
+    {
+      const cases::CyclicResult r =
+        Case(coupled_case(lattice_specimen, 2, m[k], "0.0007", "1e-5"))
+          .run_cyclic();
+      amplitude[k] = r.backbone.stress_amplitude;
+      std::cout << "alpha_K = 1e-5 s, m = " << m[k] << ": stress amplitude "
+                << amplitude[k] << " Pa, D = " << r.backbone.damping_ratio
+                << std::endl;
+    }
+  EXPECT_GT(amplitude[0], 1e3);
+  EXPECT_NEAR(amplitude[1] / amplitude[0], 1.0, 0.02);
+}
+
+
+// A window too long for the lattice of the tests above at α_K = 1e-6 s
+// (m = 16 in the cycles stops with a grain 0.10 radii into the right
+// membrane): the stability guard's message keeps its advice and names the
+// sub-steps entries and the frame's damping, since a smaller m or more
+// damping of the membrane's fast modes is what steadies it.
 TEST(CoupledTriaxial, UnstableWindowNamesTheSubSteps)
 {
   std::string message;
@@ -409,7 +440,8 @@ TEST(CoupledTriaxial, UnstableWindowNamesTheSubSteps)
         std::string("Lower the time step"),
         std::string("every m = 16 DEM steps"),
         std::string("'elastic frame/sub steps'"),
-        std::string("'consolidation sub steps'")})
+        std::string("'consolidation sub steps'"),
+        std::string("'elastic frame/cyclic rayleigh stiffness'")})
     EXPECT_NE(message.find(fragment), std::string::npos) << fragment;
 }
 

@@ -132,6 +132,9 @@ namespace cases
     /// m of the cyclic phase; the consolidation against the frame runs
     /// its own (TriaxialParameters: consolidation_sub_steps).
     unsigned int cyclic_sub_steps = 4;
+    /// Rayleigh damping of the cyclic phase (α_M, α_K), from its first
+    /// window; the consolidation runs with the frame's own.
+    double cyclic_rayleigh_mass = 0, cyclic_rayleigh_stiffness = 0;
   };
 } // namespace cases
 

@@ -121,6 +121,9 @@ namespace cases
     /// Rayleigh damping C = α_M M + α_K K.
     double rayleigh_mass      = 0;
     double rayleigh_stiffness = 0;
+    /// α_K of the cyclic phase (`cyclic rayleigh stiffness`; auto: the
+    /// same as rayleigh_stiffness), from the first window of the cycles.
+    double cyclic_rayleigh_stiffness = 0;
     /// The top platen cannot move sideways (fem::FrameParameters).
     bool guided_top = true;
     /// Row height ratio through the platens (fem::FrameParameters).
