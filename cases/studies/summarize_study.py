@@ -6,6 +6,8 @@ sweeps' backbone_ensemble.csv and run.json files.
   summarize_study.py size OUT DIR:WxH ...
   summarize_study.py mesh OUT DIR:ELEMENT_LENGTH ...   (DIR: a compare's output)
   summarize_study.py platen OUT DIR:THICKNESS ...      (DIR: a compare's output)
+  summarize_study.py window OUT DIR:SETTING ...        (DIR: a compare's output;
+                                                        DIR+DIR+...: pooled)
   summarize_study.py platen_model OUT DIR:MODEL ...    (DIR: a compare's output;
                                                         DIR+DIR+...: the specimens
                                                         of several compares pooled)
@@ -166,6 +168,16 @@ def platen_model(out, items):
         pooled_pairs(out, items, "platen_model", "platen_model_pooled.csv")
     else:
         compare_study(out, items, "platen_model", "platen_model_study.csv", "")
+
+
+def window(out, items):
+    """The window study: one compare per FE window m and frame damping,
+    or (DIR+DIR+...:SETTING) the specimens of several compares of each
+    setting pooled, in the same order for every setting."""
+    if any("+" in item.split(":")[0] for item in items):
+        pooled_pairs(out, items, "window", "window_pooled.csv")
+    else:
+        compare_study(out, items, "window", "window_study.csv", "")
 
 
 def pooled_pairs(out, items, key, table):
@@ -420,10 +432,10 @@ def pool(out, directories):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 4 or sys.argv[1] not in ("rate", "size", "mesh", "platen", "platen_model", "pool"):
+    if len(sys.argv) < 4 or sys.argv[1] not in ("rate", "size", "mesh", "platen", "platen_model", "window", "pool"):
         sys.exit(__doc__)
     if sys.argv[1] == "pool":
         os.makedirs(sys.argv[2], exist_ok=True)
     {"rate": rate, "size": size, "mesh": mesh, "platen": platen,
-     "platen_model": platen_model, "pool": pool}[sys.argv[1]](
+     "platen_model": platen_model, "window": window, "pool": pool}[sys.argv[1]](
         sys.argv[2], sys.argv[3:])

@@ -152,8 +152,23 @@ with tempfile.TemporaryDirectory() as out:
     check(math.isclose(float(m[2]["stress_amplitude_paired_difference_ci_high"]), half4,
                        rel_tol=1e-12), f"platen_model pooled interval: {m[2]}")
     check(float(m[0]["stress_amplitude_mean"]) == 200.0, f"platen_model pooled means: {m[0]}")
+    # The window study: the same compares under its own key and tables,
+    # one compare per setting and pooled.
+    subprocess.run([sys.executable, script, "window", out, "mesh-r:m1/1e-5",
+                    "mesh-2r:m16/1e-5"], check=True, capture_output=True)
+    w = rows(os.path.join(out, "window_study.csv"))
+    check(len(w) == 4 and w[2]["window"] == "m16/1e-5" and
+          float(w[2]["stress_amplitude_paired_difference_ci_high"]) ==
+          float(r[2]["stress_amplitude_paired_difference_ci_high"]) and
+          float(w[3]["elastic_over_rigid_seconds"]) == 1.5, f"window: {w}")
+    subprocess.run([sys.executable, script, "window", out, "mesh-r+mesh-r:m1/1e-5",
+                    "mesh-2r+mesh-2r:m16/1e-5"], check=True, capture_output=True)
+    wp = rows(os.path.join(out, "window_pooled.csv"))
+    check(len(wp) == 4 and wp[2]["n_specimens"] == "4" and
+          math.isclose(float(wp[2]["stress_amplitude_paired_difference_ci_high"]), half4,
+                       rel_tol=1e-12), f"window pooled: {wp}")
 
 if failures:
     print("\n".join(failures))
     sys.exit(1)
-print("study summaries: rate, size, mesh, platen and pooled platen-model tables, the N^-1/2 exponent and the cost ratios as constructed")
+print("study summaries: rate, size, mesh, platen, window and pooled platen-model and window tables, the N^-1/2 exponent and the cost ratios as constructed")
