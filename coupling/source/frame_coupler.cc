@@ -208,7 +208,13 @@ namespace coupling
   std::unique_ptr<FrameCoupler>
   FrameCoupler::clone() const
   {
-    auto copy = std::make_unique<FrameCoupler>(impl->frame_parameters,
+    // The frame's damping as it is now (ElasticFrame::set_rayleigh_damping()
+    // may have changed it since the construction).
+    fem::FrameParameters frame_parameters = impl->frame_parameters;
+    frame_parameters.rayleigh_mass = impl->frame.parameters().rayleigh_mass;
+    frame_parameters.rayleigh_stiffness =
+      impl->frame.parameters().rayleigh_stiffness;
+    auto copy = std::make_unique<FrameCoupler>(frame_parameters,
                                                impl->parameters,
                                                impl->mpi_communicator);
     copy->set_state(get_state());

@@ -245,6 +245,24 @@ TEST(FrameCoupler, WallsAreTheInnerFaces)
 }
 
 
+// A copy (FrameCoupler::clone(), as a copied specimen state makes) has the
+// frame's damping as it is, not as it was built: a run copied in the cycles
+// goes on with the cycles' α_K (`cyclic rayleigh stiffness`).
+TEST(FrameCoupler, CloneKeepsTheFramesDamping)
+{
+  fem::FrameParameters f = small_frame();
+  f.rayleigh_stiffness   = 1e-6;
+  coupling::FrameCoupler coupler(f,
+                                 coupling::CouplingParameters(),
+                                 MPI_COMM_SELF);
+  coupler.frame().set_rayleigh_damping(2., 1e-5);
+  const std::unique_ptr<coupling::FrameCoupler> copy = coupler.clone();
+  EXPECT_EQ(copy->frame().parameters().rayleigh_mass, 2.);
+  EXPECT_EQ(copy->frame().parameters().rayleigh_stiffness, 1e-5);
+  EXPECT_EQ(coupler.frame().parameters().rayleigh_stiffness, 1e-5);
+}
+
+
 TEST(FrameCoupler, PendingLoadsBalanceContactForcesSegment)
 {
   check_force_balance(fem::PointInterpolation::segment);
