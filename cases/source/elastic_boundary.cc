@@ -184,8 +184,8 @@ namespace cases
         io::load_field(group, name, value, where);
       });
     function_installed = false;
-    // A checkpoint of the cycles: their damping (the file's, as the m the
-    // coupler restores was).
+    // A checkpoint of the cycles: the frame was built with the
+    // consolidation's damping; the cycles' is the file's.
     if (cyclic_started)
       coupler->frame().set_rayleigh_damping(cyclic_rayleigh_mass,
                                             cyclic_rayleigh_stiffness);
