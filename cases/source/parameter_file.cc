@@ -486,13 +486,20 @@ namespace cases
   }
 
 
+  bool
+  is_auto(const std::string &text)
+  {
+    return lower(trim(text)) == "auto";
+  }
+
+
   double
   parse_auto_or_number(const std::string &text,
                        const std::string &entry,
                        const double       min,
                        const double       max)
   {
-    if (lower(trim(text)) == "auto")
+    if (is_auto(text))
       return 0;
     double value;
     if (!parse_double(text, value) || !std::isfinite(value) || value < min ||

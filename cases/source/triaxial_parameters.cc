@@ -635,18 +635,15 @@ namespace cases
     f.degree             = static_cast<unsigned>(prm.get_integer("degree"));
     f.rayleigh_mass      = prm.get_double("rayleigh mass");
     f.rayleigh_stiffness = prm.get_double("rayleigh stiffness");
-    {
-      const std::string text = prm.get("cyclic rayleigh stiffness");
-      const double      value =
-        parse_auto_or_number(text,
+    // (parse_auto_or_number() reads auto as 0, which is a value here.)
+    const std::string cyclic_damping = prm.get("cyclic rayleigh stiffness");
+    f.cyclic_rayleigh_stiffness =
+      is_auto(cyclic_damping) ?
+        f.rayleigh_stiffness :
+        parse_auto_or_number(cyclic_damping,
                              "elastic frame/cyclic rayleigh stiffness",
                              0,
                              std::numeric_limits<double>::max());
-      // 'auto' reads as 0, which is also a value; a number has no 'a'.
-      const bool is_auto =
-        value == 0 && text.find_first_of("aA") != std::string::npos;
-      f.cyclic_rayleigh_stiffness = is_auto ? f.rayleigh_stiffness : value;
-    }
     f.platen_grading          = prm.get_double("platen grading");
     f.guided_top              = prm.get_bool("guided top platen");
     f.condensed_platens       = prm.get("platen model") == "condensed";

@@ -87,6 +87,10 @@ namespace cases
   print_documented_parameters(std::ostream                   &out,
                               const dealii::ParameterHandler &prm);
 
+  /// The text is `auto` (any case, blanks around it).
+  bool
+  is_auto(const std::string &text);
+
   /// `auto` → 0, otherwise a number in [min, max]; errors name the entry.
   double
   parse_auto_or_number(const std::string &text,
