@@ -123,6 +123,12 @@ namespace fem
     data_out.add_data_vector(subdomain, "subdomain");
     data_out.build_patches(d.mapping, d.parameters.degree);
 
+    // zlib's fastest level: deal.II's default (best compression) cost the
+    // default case 0.15 s a cycle, a quarter of its FE windows, for .vtu
+    // files 3 % smaller.
+    DataOutBase::VtkFlags vtk_flags;
+    vtk_flags.compression_level = DataOutBase::VtkFlags::best_speed;
+    data_out.set_flags(vtk_flags);
     const std::string pvtu = data_out.write_vtu_with_pvtu_record(
       directory + "/", basename, step, d.mpi_communicator, 6);
     auto &pvd = d.pvd_records[basename];
