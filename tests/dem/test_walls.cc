@@ -8,6 +8,8 @@
 #include "dem_test_helpers.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 namespace
 {
@@ -166,4 +168,92 @@ TEST(Walls, SegmentForcesAndRecordedContacts)
   EXPECT_NEAR(w.force.y,
               w.segment_forces[0].y + w.segment_forces[1].y,
               1e-12 * std::abs(w.force.y));
+}
+
+// A disk clear of a segment's line, or of a vertex, by its radius skips the
+// geometry (wall_contacts.cc). The skip must decide as the full computation
+// does: disks placed around a polyline with slight (5e-5 rad) and sharp
+// (45°) bends, at r (1 + δ) from a segment or a vertex with δ down to
+// ±1e-12, touch exactly as the same circles do as ellipses of equal axes,
+// whose path computes every candidate, and feel the same force (to 1e-9:
+// the two paths round differently, by ~1e-16 of r).
+TEST(Walls, DiskShortcutsDecideAsTheFullComputation)
+{
+  const std::vector<dem::Vec2> points{{0, 0},
+                                      {0.5 * r, 0},
+                                      {r, 2.5e-5 * r},
+                                      {1.5 * r, 0},
+                                      {2 * r, 0},
+                                      {2.5 * r, 0.5 * r},
+                                      {3 * r, 0.5 * r}};
+  const dem::Wall wall = polyline(points);
+  const auto force_on = [&](const dem::Vec2 center, const bool as_ellipse) {
+    dem::ParticleStore particles;
+    if (as_ellipse)
+      particles.add_ellipse(center, r, r, 0.3, 2800, 0);
+    else
+      particles.add_disk(center, r, 2800, 0);
+    dem::System s(particles,
+                  {dem_test::glass(0.5, 0.4)},
+                  {wall},
+                  dem_test::parameters("paper"));
+    return std::make_pair(s.walls()[0].n_contacts, s.walls()[0].force);
+  };
+  unsigned int n_placed = 0, n_touching = 0;
+  const auto   compare  = [&](const dem::Vec2 center) {
+    // Placed too deep into a neighbouring segment (inside a bend): both
+    // stop at the initial-overlap guard, or neither does.
+    bool deep_disk = false, deep_ellipse = false;
+    try
+      {
+        force_on(center, false);
+      }
+    catch (const std::exception &)
+      {
+        deep_disk = true;
+      }
+    try
+      {
+        force_on(center, true);
+      }
+    catch (const std::exception &)
+      {
+        deep_ellipse = true;
+      }
+    EXPECT_EQ(deep_disk, deep_ellipse) << center.x << " " << center.y;
+    if (deep_disk || deep_ellipse)
+      return;
+    const auto [n_disk, f_disk]       = force_on(center, false);
+    const auto [n_ellipse, f_ellipse] = force_on(center, true);
+    ++n_placed;
+    n_touching += n_disk > 0;
+    EXPECT_EQ(n_disk, n_ellipse) << center.x << " " << center.y;
+    const double scale = std::abs(f_ellipse.x) + std::abs(f_ellipse.y);
+    EXPECT_NEAR(f_disk.x, f_ellipse.x, 1e-9 * scale) << center.x;
+    EXPECT_NEAR(f_disk.y, f_ellipse.y, 1e-9 * scale) << center.x;
+  };
+  const std::vector<double> deltas{
+    -0.05, -1e-3, -1e-6, -1e-9, -1e-12, 1e-12, 1e-9, 1e-6, 1e-3, 0.05};
+  for (std::size_t k = 0; k + 1 < points.size(); ++k)
+    {
+      const dem::Vec2 a = points[k], b = points[k + 1];
+      const dem::Vec2 unit_normal =
+        (1.0 / dem::norm(b - a)) * dem::perp(b - a);
+      for (const double u : {0.13, 0.5, 0.91})
+        for (const double side : {1.0, -1.0})
+          for (const double delta : deltas)
+            compare(a + u * (b - a) +
+                    (side * r * (1 + delta)) * unit_normal);
+      // Around the vertex a: directions all round, the same distances.
+      for (int j = 0; j < 12; ++j)
+        for (const double delta : deltas)
+          {
+            const double angle = 0.5236 * j + 0.1;
+            compare(a + (r * (1 + delta)) *
+                          dem::Vec2{std::cos(angle), std::sin(angle)});
+          }
+    }
+  // Both outcomes occur, many at the edge of touching.
+  EXPECT_GT(n_touching, n_placed / 4);
+  EXPECT_LT(n_touching, 3 * n_placed / 4);
 }
