@@ -36,22 +36,7 @@ namespace dem
     const Vec2 a    = wall.segment_start(k);
     const Vec2 b    = wall.segment_end(k);
     const bool disk = store.shape[i] == Shape::disk;
-    // A disk that stays clear of the segment's line touches neither the
-    // segment nor its vertices: no geometry. Many candidates of a polyline
-    // face are such, or vertices farther than r (below). The margin of
-    // 10⁻⁹ r keeps every decision of the full computation, bit for bit.
-    // (An ellipse's vertex contact keeps a warm normal from call to call,
-    // so its calls are all made.)
-    const double reach_clear = store.radius[i] * (1. + 1e-9);
-    if (disk)
-      {
-        const double lever     = cross(b - a, c - a),
-                     length_sq = norm_squared(b - a);
-        if (length_sq > 0 &&
-            lever * lever >= reach_clear * reach_clear * length_sq)
-          return false;
-      }
-    Ellipse e;
+    Ellipse    e;
     if (!disk)
       e = ellipse_of(store, i);
     // Parameter along segment q of the particle's projection: the centre for
@@ -75,29 +60,6 @@ namespace dem
     Vec2 vertex;
     if (t > 0 && t < 1)
       {
-        // The contact itself; the shares below matter only for one.
-        if (!disk)
-          {
-            g = line;
-            if (!(g.overlap > 0))
-              return false;
-          }
-        else
-          {
-            // Interior: the distance along the segment's unit normal
-            // (better conditioned than the difference to the projected
-            // point).
-            const Vec2   unit_normal = (1.0 / norm(b - a)) * perp(b - a);
-            const double side        = dot(c - a, unit_normal);
-            const double r           = store.radius[i];
-            if (!(std::abs(side) < r))
-              return false;
-            g.normal   = side > 0 ? -unit_normal : unit_normal;
-            g.overlap  = r - std::abs(side);
-            g.point    = c + (r - 0.5 * g.overlap) * g.normal;
-            g.radius_a = r;
-            g.radius_b = infinity;
-          }
         // A vertex where the polyline bends by less than 10° towards the
         // particle: the particle may project into the interior of both
         // segments there, and both would press it with nearly the same
@@ -135,13 +97,27 @@ namespace dem
                      wall.segment_end(k + 1 == wall.n_segments() ? 0 : k + 1),
                      (1 - t) * length,
                      false);
+        if (!disk)
+          {
+            g = line;
+            return g.overlap > 0;
+          }
+        // Interior: the distance along the segment's unit normal (better
+        // conditioned than the difference to the projected point).
+        const Vec2   unit_normal = (1.0 / norm(b - a)) * perp(b - a);
+        const double side        = dot(c - a, unit_normal);
+        const double r           = store.radius[i];
+        if (!(std::abs(side) < r))
+          return false;
+        g.normal   = side > 0 ? -unit_normal : unit_normal;
+        g.overlap  = r - std::abs(side);
+        g.point    = c + (r - 0.5 * g.overlap) * g.normal;
+        g.radius_a = r;
+        g.radius_b = infinity;
         return true;
       }
     else if (t <= 0)
       {
-        // A vertex farther than a disk's radius touches nothing.
-        if (disk && norm_squared(a - c) >= reach_clear * reach_clear)
-          return false;
         if (wall.has_previous(k))
           {
             const std::size_t kp = k == 0 ? wall.n_segments() - 1 : k - 1;

@@ -170,14 +170,15 @@ TEST(Walls, SegmentForcesAndRecordedContacts)
               1e-12 * std::abs(w.force.y));
 }
 
-// A disk clear of a segment's line, or of a vertex, by its radius skips the
-// geometry (wall_contacts.cc). The skip must decide as the full computation
-// does: disks placed around a polyline with slight (5e-5 rad) and sharp
-// (45°) bends, at r (1 + δ) from a segment or a vertex with δ down to
-// ±1e-12, touch exactly as the same circles do as ellipses of equal axes,
-// whose path computes every candidate, and feel the same force (to 1e-9:
-// the two paths round differently, by ~1e-16 of r).
-TEST(Walls, DiskShortcutsDecideAsTheFullComputation)
+// The disk's path through the vertex rule (the centre's projection, the
+// distance to the segment's line or vertex) and the ellipse's (the support
+// point, ellipse_segment_contact, ellipse_point_contact) decide alike:
+// disks placed around a polyline with slight (5e-5 rad) and sharp (45°)
+// bends, at r (1 + δ) from a segment or a vertex with δ down to ±1e-12,
+// touch exactly as the same circles do as ellipses of equal axes, and feel
+// the same force (to 1e-9: the two paths round differently, by ~1e-16 of
+// r).
+TEST(Walls, DiskTouchesAsTheEqualAxesEllipse)
 {
   const std::vector<dem::Vec2> points{{0, 0},
                                       {0.5 * r, 0},
