@@ -187,7 +187,7 @@ TEST(Walls, DiskTouchesAsTheEqualAxesEllipse)
                                       {2 * r, 0},
                                       {2.5 * r, 0.5 * r},
                                       {3 * r, 0.5 * r}};
-  const dem::Wall wall = polyline(points);
+  const dem::Wall              wall = polyline(points);
   const auto force_on = [&](const dem::Vec2 center, const bool as_ellipse) {
     dem::ParticleStore particles;
     if (as_ellipse)
@@ -201,7 +201,7 @@ TEST(Walls, DiskTouchesAsTheEqualAxesEllipse)
     return std::make_pair(s.walls()[0].n_contacts, s.walls()[0].force);
   };
   unsigned int n_placed = 0, n_touching = 0;
-  const auto   compare  = [&](const dem::Vec2 center) {
+  const auto   compare = [&](const dem::Vec2 center) {
     // Placed too deep into a neighbouring segment (inside a bend): both
     // stop at the initial-overlap guard, or neither does.
     bool deep_disk = false, deep_ellipse = false;
@@ -238,13 +238,11 @@ TEST(Walls, DiskTouchesAsTheEqualAxesEllipse)
   for (std::size_t k = 0; k + 1 < points.size(); ++k)
     {
       const dem::Vec2 a = points[k], b = points[k + 1];
-      const dem::Vec2 unit_normal =
-        (1.0 / dem::norm(b - a)) * dem::perp(b - a);
+      const dem::Vec2 unit_normal = (1.0 / dem::norm(b - a)) * dem::perp(b - a);
       for (const double u : {0.13, 0.5, 0.91})
         for (const double side : {1.0, -1.0})
           for (const double delta : deltas)
-            compare(a + u * (b - a) +
-                    (side * r * (1 + delta)) * unit_normal);
+            compare(a + u * (b - a) + (side * r * (1 + delta)) * unit_normal);
       // Around the vertex a: directions all round, the same distances.
       for (int j = 0; j < 12; ++j)
         for (const double delta : deltas)
