@@ -67,6 +67,16 @@ add_test(NAME RunOutputsInertialNumberAndLateralProfile
 set_tests_properties(RunOutputsInertialNumberAndLateralProfile PROPERTIES
   LABELS case)
 
+# The ParaView files of an elastic run (frame .pvd and .xdmf, particles
+# .xdmf) read by ParaView's own readers through pvpython (Debian paraview
+# and python3-paraview, installed by tests/run).
+find_program(DEMFEM_PVPYTHON NAMES pvpython pvpython3.11 pvpython3)
+add_test(NAME ParaViewReadsTheRunsFiles
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview_readers_test.sh $<TARGET_FILE:demfem>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/restart-elastic.prm
+          ${CMAKE_CURRENT_BINARY_DIR}/paraview_readers ${DEMFEM_PVPYTHON})
+set_tests_properties(ParaViewReadsTheRunsFiles PROPERTIES LABELS "case;coupling")
+
 # SIGKILL at random moments, restart, bitwise identical results (rigid).
 add_test(NAME RestartAfterKillRigid
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:demfem>
