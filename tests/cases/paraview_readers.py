@@ -61,7 +61,7 @@ check(cells > 0 and all(finite(r) for r in pvd_fields.values()),
       f"{pvd_path}: {points} points, {cells} cells, displacement, velocity and material_id finite at t = {last}")
 check(pvd_fields["displacement"] is not None and max(abs(v) for c in pvd_fields["displacement"] for v in c) > 0,
       f"{pvd_path}: the frame has deformed at the last step")
-x_points, x_cells, xdmf_fields = ranges(xdmf, xdmf.TimestepValues[-1], ["displacement", "velocity"])
+_, x_cells, xdmf_fields = ranges(xdmf, xdmf.TimestepValues[-1], ["displacement", "velocity"])
 check(x_cells == cells, f"{xdmf_path}: {x_cells} cells, as the .pvd")
 for name in ("displacement", "velocity"):
     a, b = pvd_fields[name], xdmf_fields[name]

@@ -8,6 +8,7 @@
 #include "dem_test_helpers.h"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -200,32 +201,30 @@ TEST(Walls, DiskTouchesAsTheEqualAxesEllipse)
                   dem_test::parameters("paper"));
     return std::make_pair(s.walls()[0].n_contacts, s.walls()[0].force);
   };
+  // Placed too deep into a neighbouring segment (inside a bend), a System
+  // stops at the initial-overlap guard: no result.
+  const auto result_on = [&](const dem::Vec2 center, const bool as_ellipse)
+    -> std::optional<decltype(force_on(center, as_ellipse))> {
+    try
+      {
+        return force_on(center, as_ellipse);
+      }
+    catch (const std::exception &)
+      {
+        return std::nullopt;
+      }
+  };
   unsigned int n_placed = 0, n_touching = 0;
   const auto   compare = [&](const dem::Vec2 center) {
-    // Placed too deep into a neighbouring segment (inside a bend): both
-    // stop at the initial-overlap guard, or neither does.
-    bool deep_disk = false, deep_ellipse = false;
-    try
-      {
-        force_on(center, false);
-      }
-    catch (const std::exception &)
-      {
-        deep_disk = true;
-      }
-    try
-      {
-        force_on(center, true);
-      }
-    catch (const std::exception &)
-      {
-        deep_ellipse = true;
-      }
-    EXPECT_EQ(deep_disk, deep_ellipse) << center.x << " " << center.y;
-    if (deep_disk || deep_ellipse)
+    const auto disk    = result_on(center, false);
+    const auto ellipse = result_on(center, true);
+    // Both stop at the guard, or neither does.
+    EXPECT_EQ(disk.has_value(), ellipse.has_value())
+      << center.x << " " << center.y;
+    if (!disk || !ellipse)
       return;
-    const auto [n_disk, f_disk]       = force_on(center, false);
-    const auto [n_ellipse, f_ellipse] = force_on(center, true);
+    const auto [n_disk, f_disk]       = *disk;
+    const auto [n_ellipse, f_ellipse] = *ellipse;
     ++n_placed;
     n_touching += n_disk > 0;
     EXPECT_EQ(n_disk, n_ellipse) << center.x << " " << center.y;
