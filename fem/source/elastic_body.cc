@@ -182,6 +182,15 @@ namespace fem
 
 
   template <int dim>
+  unsigned int
+  ElasticBody<dim>::n_threaded_woodbury_steps() const
+  {
+    return impl->n_threaded_woodbury_steps;
+  }
+
+
+
+  template <int dim>
   bool
   ElasticBody<dim>::has_solve_thread() const
   {

@@ -353,6 +353,8 @@ namespace fem
                        const double           shift_factor = 0.);
     void
     update_touched_compliance();
+    void
+    fill_spring_compliance(const unsigned int d);
     /// Replace spring_y = Wᵀ x₀ by y = G⁻¹ Wᵀ x₀ (see solve_with_springs).
     void
     solve_woodbury_directly(const std::vector<double> &kappa);
@@ -374,26 +376,19 @@ namespace fem
           spring.weight[e] * slot_values[slot_position[spring.interface[e]]];
       return sum;
     }
-    /// The lower triangle of G = K⁻¹ + Wᵀ S W for the springs spring(0), …,
-    /// spring(n − 1), column-major n × n into g: G(i, j) = w_i · E e_j +
-    /// δ_ij / κ_j.
-    template <typename SpringIndex>
+    /// Column j of the lower triangle of G = K⁻¹ + Wᵀ S W, r × r
+    /// column-major into g: G(i, j) = w_i · E e_j + δ_ij / κ_j.
     void
-    woodbury_lower_triangle(const unsigned int         n,
-                            const SpringIndex         &spring,
-                            const std::vector<double> &kappa,
-                            double                    *g) const
+    woodbury_column(const unsigned int         j,
+                    const std::vector<double> &kappa,
+                    double                    *g) const
     {
-      for (unsigned int j = 0; j < n; ++j)
-        {
-          const double *column = spring_compliance.col(spring(j)).data();
-          for (unsigned int i = j; i < n; ++i)
-            g[static_cast<std::size_t>(j) * n + i] =
-              spring_dot(springs[spring(i)], column);
-          g[static_cast<std::size_t>(j) * n + j] += 1. / kappa[spring(j)];
-        }
+      const unsigned int r      = springs.size();
+      const double      *column = spring_compliance.col(j).data();
+      for (unsigned int i = j; i < r; ++i)
+        g[static_cast<std::size_t>(j) * r + i] = spring_dot(springs[i], column);
+      g[static_cast<std::size_t>(j) * r + j] += 1. / kappa[j];
     }
-
     /// @}
     /// @name Boundary polylines (boundary_polylines.cc)
     /// @{
@@ -550,15 +545,21 @@ namespace fem
     std::vector<int>          slot_position;
     std::vector<unsigned int> touched_scratch;
     Eigen::MatrixXd           touched_compliance, spring_compliance;
+    /// The springs by their first interface DOF (the order E is built in).
+    std::vector<unsigned int> spring_order;
     /// The springs of each polyline and their blocks of the Woodbury
     /// matrix, factorised (the preconditioner of solve_woodbury_iteratively).
     std::vector<std::vector<unsigned int>>   polyline_springs;
     std::vector<Eigen::LLT<Eigen::MatrixXd>> polyline_woodbury;
-    /// Work space of solve_woodbury_iteratively (kept: no allocation per
-    /// window once the sizes have settled).
-    Eigen::MatrixXd woodbury_block;
+    /// Work space of solve_woodbury_iteratively, the blocks among it (kept:
+    /// no allocation per window once the sizes have settled).
+    std::vector<Eigen::MatrixXd> polyline_blocks;
+    /// Whether this window's Woodbury step runs on the OpenMP threads: when
+    /// E has more than parallel_woodbury_size entries, on one rank.
+    bool                    woodbury_in_parallel   = false;
+    static constexpr double parallel_woodbury_size = 1e5;
     Eigen::VectorXd cg_solution, cg_residual, cg_preconditioned, cg_direction,
-      cg_product, compliance_product, polyline_part;
+      cg_product, polyline_part;
     LA::MPI::Vector correction;
 
     /// The condensed DOFs (empty without condensed_materials): a flag per
@@ -577,8 +578,9 @@ namespace fem
     double                    diagonal_scale      = 1.;
     /// A = c_k K + c_m M before the prescribed rows are replaced.
     double       effective_stiffness_factor = 1., effective_mass_factor = 0.;
-    unsigned int n_factorizations = 0;
-    unsigned int n_deferred_steps = 0;
+    unsigned int n_factorizations          = 0;
+    unsigned int n_deferred_steps          = 0;
+    unsigned int n_threaded_woodbury_steps = 0;
     std::unique_ptr<TransposedDirectSolver> solver;
 
     std::vector<Polyline>     polylines;

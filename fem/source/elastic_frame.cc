@@ -524,6 +524,14 @@ namespace fem
 
 
 
+  unsigned int
+  ElasticFrame::n_threaded_woodbury_steps() const
+  {
+    return impl->body->n_threaded_woodbury_steps();
+  }
+
+
+
   bool
   ElasticFrame::has_solve_thread() const
   {

@@ -4,6 +4,10 @@
 
 #include "elastic_body_impl.h"
 
+#ifdef _OPENMP
+#  include <omp.h>
+#endif
+
 #include <algorithm>
 #include <cstddef>
 #include <utility>
@@ -11,6 +15,36 @@
 
 namespace fem
 {
+  namespace
+  {
+    /// The OpenMP threads a parallel region would have (1 without OpenMP).
+    int
+    available_threads()
+    {
+#ifdef _OPENMP
+      return omp_get_max_threads();
+#else
+      return 1;
+#endif
+    }
+
+    /// The part [first, last) of 0, …, n − 1 of this thread of a parallel
+    /// region (all of it outside one).
+    void
+    thread_share(const unsigned int n, unsigned int &first, unsigned int &last)
+    {
+#ifdef _OPENMP
+      const unsigned long threads = omp_get_num_threads();
+      const unsigned long thread  = omp_get_thread_num();
+      first                       = n * thread / threads;
+      last                        = n * (thread + 1) / threads;
+#else
+      first = 0;
+      last  = n;
+#endif
+    }
+  } // namespace
+
   // @sect4{Point loads (doc/design.md §2.8)}
 
   template <int dim>
@@ -290,14 +324,30 @@ namespace fem
     update_touched_compliance();
     const unsigned int d = slot_dofs.size();
     spring_compliance.setZero(d, r);
+    // Column by column in the springs' order along the faces, so that the
+    // columns of H that neighbouring springs share are read while they are
+    // in the cache (each column is the same sum in any order).
+    spring_order.resize(r);
     for (unsigned int c = 0; c < r; ++c)
-      {
-        const PointSpring &sc = springs[c];
-        for (unsigned int e = 0; e < sc.weight.size(); ++e)
-          spring_compliance.col(c) +=
-            sc.weight[e] *
-            touched_compliance.col(slot_position[sc.interface[e]]).head(d);
-      }
+      spring_order[c] = c;
+    const auto first_dof = [this](const unsigned int c) {
+      const PointVector<unsigned int> &dofs = springs[c].interface;
+      return dofs.empty() ? 0u : *std::min_element(dofs.begin(), dofs.end());
+    };
+    std::stable_sort(spring_order.begin(),
+                     spring_order.end(),
+                     [&](const unsigned int a, const unsigned int b) {
+                       return first_dof(a) < first_dof(b);
+                     });
+    // On the OpenMP threads (the DEM's, idle during the FE step) when E is
+    // large (the 5253-grain frame: r ≈ 360, d ≈ 1600); each column, entry
+    // of G and block is the same sum on any number of threads.
+    woodbury_in_parallel =
+      static_cast<double>(d) * r > parallel_woodbury_size &&
+      Utilities::MPI::n_mpi_processes(mpi_communicator) == 1;
+    n_threaded_woodbury_steps +=
+      woodbury_in_parallel && available_threads() > 1 ? 1 : 0;
+    fill_spring_compliance(d);
     if (r <= direct_woodbury_limit)
       solve_woodbury_directly(kappa);
     else
@@ -357,6 +407,27 @@ namespace fem
     for (unsigned int i = 0; i < n; ++i)
       interface_increment[i] = x[interface_local[i]] - sw[i];
     return true;
+  }
+
+
+
+  // E = H W, column by column in spring_order (threads as
+  // woodbury_in_parallel says).
+  template <int dim>
+  void
+  ElasticBody<dim>::Impl::fill_spring_compliance(const unsigned int d)
+  {
+    const unsigned int r = springs.size();
+#pragma omp parallel for schedule(static) if (woodbury_in_parallel)
+    for (unsigned int q = 0; q < r; ++q)
+      {
+        const unsigned int c  = spring_order[q];
+        const PointSpring &sc = springs[c];
+        for (unsigned int e = 0; e < sc.weight.size(); ++e)
+          spring_compliance.col(c) +=
+            sc.weight[e] *
+            touched_compliance.col(slot_position[sc.interface[e]]).head(d);
+      }
   }
 
 
@@ -430,8 +501,8 @@ namespace fem
   {
     const unsigned int r = springs.size();
     woodbury.resize(static_cast<std::size_t>(r) * r);
-    woodbury_lower_triangle(
-      r, [](const unsigned int c) { return c; }, kappa, woodbury.data());
+    for (unsigned int j = 0; j < r; ++j)
+      woodbury_column(j, kappa, woodbury.data());
     {
       Eigen::Map<Eigen::MatrixXd>             g(woodbury.data(), r, r);
       Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> cholesky(g);
@@ -462,35 +533,60 @@ namespace fem
       group.clear();
     for (unsigned int c = 0; c < r; ++c)
       polyline_springs[springs[c].polyline].push_back(c);
+    // G itself (r × r: its lower triangle as the direct solve has it,
+    // then the upper one column by column, so that each thread writes whole
+    // columns): a product with it reads r² entries, against d × r of E.
+    woodbury.resize(static_cast<std::size_t>(r) * r);
+    double *g = woodbury.data();
+#pragma omp parallel for schedule(dynamic, 8) if (woodbury_in_parallel)
+    for (unsigned int j = 0; j < r; ++j)
+      woodbury_column(j, kappa, g);
+#pragma omp parallel for schedule(dynamic, 8) if (woodbury_in_parallel)
+    for (unsigned int i = 1; i < r; ++i)
+      for (unsigned int j = 0; j < i; ++j)
+        g[static_cast<std::size_t>(i) * r + j] =
+          g[static_cast<std::size_t>(j) * r + i];
     polyline_woodbury.resize(polylines.size());
+    polyline_blocks.resize(polylines.size());
+#pragma omp parallel for schedule(dynamic, 1) if (woodbury_in_parallel)
     for (unsigned int p = 0; p < polylines.size(); ++p)
       {
         const std::vector<unsigned int> &group = polyline_springs[p];
         const unsigned int               n     = group.size();
         if (n == 0)
           continue;
-        woodbury_block.resize(n, n);
-        woodbury_lower_triangle(
-          n,
-          [&group](const unsigned int k) { return group[k]; },
-          kappa,
-          woodbury_block.data());
-        polyline_woodbury[p].compute(woodbury_block);
-        AssertThrow(polyline_woodbury[p].info() == Eigen::Success,
-                    ExcMessage("a block of the Woodbury matrix of the point "
-                               "springs is not positive definite"));
+        Eigen::MatrixXd &block = polyline_blocks[p];
+        block.resize(n, n);
+        for (unsigned int j = 0; j < n; ++j)
+          for (unsigned int i = j; i < n; ++i)
+            block(i, j) = g[static_cast<std::size_t>(group[j]) * r + group[i]];
+        polyline_woodbury[p].compute(block);
       }
+    for (unsigned int p = 0; p < polylines.size(); ++p)
+      AssertThrow(polyline_springs[p].empty() ||
+                    polyline_woodbury[p].info() == Eigen::Success,
+                  ExcMessage("a block of the Woodbury matrix of the point "
+                             "springs is not positive definite"));
 
-    // G v = v/κ + Wᵀ E v, E v column by column, so that each entry is the
-    // same sum whatever the slots' order (checkpoints rebuild them in
-    // another).
+    // G v column by column, each thread on its share of the rows: every
+    // entry the same sum whatever the slots' order (checkpoints rebuild
+    // them in another) and the number of threads.
     const auto apply_g = [&](const Eigen::VectorXd &v, Eigen::VectorXd &out) {
-      compliance_product.setZero(spring_compliance.rows());
-      for (unsigned int c = 0; c < r; ++c)
-        compliance_product += v[c] * spring_compliance.col(c);
-      for (unsigned int c = 0; c < r; ++c)
-        out[c] =
-          spring_dot(springs[c], compliance_product.data(), v[c] / kappa[c]);
+      out.setZero(r);
+      double *__restrict o = out.data();
+#pragma omp parallel if (woodbury_in_parallel)
+      {
+        unsigned int first, last;
+        thread_share(r, first, last);
+        for (unsigned int c = 0; c < r; ++c)
+          {
+            const double *__restrict column =
+              g + static_cast<std::size_t>(c) * r;
+            const double vc = v[c];
+            for (unsigned int i = first; i < last; ++i)
+              o[i] += column[i] * vc;
+          }
+      }
     };
     const auto precondition = [&](const Eigen::VectorXd &v,
                                   Eigen::VectorXd       &out) {
@@ -588,6 +684,9 @@ namespace fem
 
   template void
   ElasticBody<2>::Impl::update_touched_compliance();
+
+  template void
+  ElasticBody<2>::Impl::fill_spring_compliance(const unsigned int);
 
   template void
   ElasticBody<2>::Impl::solve_woodbury_directly(const std::vector<double> &);

@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <array>
 #include <cmath>
 #include <iostream>
@@ -46,8 +48,9 @@ namespace
     // The polylines' displacements and velocities after every step, the
     // body's displacement, velocity and acceleration at the end.
     std::array<std::vector<double>, 5> trace;
-    unsigned int                       n_deferred_steps = 0;
-    bool                               solve_thread     = false;
+    unsigned int                       n_deferred_steps          = 0;
+    unsigned int                       n_threaded_woodbury_steps = 0;
+    bool                               solve_thread              = false;
   };
 
   /// ElasticBodyParameters::overlap_solves and solve_thread.
@@ -136,13 +139,14 @@ namespace
   check_springs(const fem::TimeIntegration integration,
                 const unsigned int         n_springs,
                 const double               stiffness_scale,
-                const unsigned int         n_steps = 1,
-                const Overlap              overlap = {})
+                const unsigned int         n_steps        = 1,
+                const Overlap              overlap        = {},
+                const double               element_length = 0.004)
   {
     fem::FrameParameters prm;
     prm.overlap_solves           = overlap.deferred;
     prm.solve_thread             = overlap.thread;
-    prm.max_inner_element_length = 0.004;
+    prm.max_inner_element_length = element_length;
     prm.membrane                 = {2e11, 0.3, 7850.};
     prm.integration              = integration;
     prm.initial_top_control      = fem::TopControl::displacement;
@@ -208,12 +212,13 @@ namespace
                 }
           }
       }
-    const fem::FrameState state = frame.get_state();
-    check.trace[2]              = state.body.displacement;
-    check.trace[3]              = state.body.velocity;
-    check.trace[4]              = state.body.acceleration;
-    check.n_deferred_steps      = frame.n_deferred_steps();
-    check.solve_thread          = frame.has_solve_thread();
+    const fem::FrameState state     = frame.get_state();
+    check.trace[2]                  = state.body.displacement;
+    check.trace[3]                  = state.body.velocity;
+    check.trace[4]                  = state.body.acceleration;
+    check.n_deferred_steps          = frame.n_deferred_steps();
+    check.n_threaded_woodbury_steps = frame.n_threaded_woodbury_steps();
+    check.solve_thread              = frame.has_solve_thread();
     std::cout << (dynamic ? "Newmark" : "quasi-static") << ", " << n_springs
               << " springs: |ΣF| = " << check.force_scale
               << " N/m, force error " << check.force_error << ", moment error "
@@ -314,6 +319,38 @@ TEST(PointSpring, DeferredCorrectionAgreesWithTheWholeSolve)
       EXPECT_GT(scale, 0.);
       EXPECT_EQ(n_different, 0u);
       EXPECT_LT(difference, 1e-11 * scale);
+    }
+}
+
+// Many springs on a finer frame (400 springs, 2 mm elements: E = H W has
+// more than 10⁵ entries) solve their Woodbury system on the OpenMP threads
+// (ElasticBody::n_threaded_woodbury_steps): one thread and two give the
+// same bits in every step, polylines and state, and the laws hold. Two
+// threads are asked for even on one core, so the threaded path runs
+// wherever the test does.
+TEST(PointSpring, ThreadCountDoesNotChangeTheWoodburyStep)
+{
+  const int  threads = omp_get_max_threads();
+  const auto run     = [](const int n_threads) {
+    omp_set_num_threads(n_threads);
+    return check_springs(
+      fem::TimeIntegration::newmark, 400, 1e9, 4, {false, false}, 0.002);
+  };
+  const Check one = run(1);
+  const Check two = run(2);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(one.n_threaded_woodbury_steps, 0u);
+  EXPECT_EQ(two.n_threaded_woodbury_steps, 4u);
+  EXPECT_LT(two.force_error, 1e-9);
+  EXPECT_LT(two.moment_error, 1e-9);
+  for (unsigned int k = 0; k < 5; ++k)
+    {
+      ASSERT_EQ(one.trace[k].size(), two.trace[k].size());
+      ASSERT_FALSE(one.trace[k].empty());
+      std::size_t n_different = 0;
+      for (std::size_t i = 0; i < one.trace[k].size(); ++i)
+        n_different += one.trace[k][i] != two.trace[k][i];
+      EXPECT_EQ(n_different, 0u) << "trace " << k;
     }
 }
 

@@ -105,6 +105,11 @@ namespace fem
     unsigned int
     n_deferred_steps() const;
 
+    /// How many steps solved their springs' Woodbury system on the OpenMP
+    /// threads (many springs on one rank; the same bits on any number).
+    unsigned int
+    n_threaded_woodbury_steps() const;
+
     /// Whether the deferred solves run on a worker thread
     /// (ElasticBodyParameters::solve_thread, and a core free for it).
     bool

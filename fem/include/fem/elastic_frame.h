@@ -329,6 +329,10 @@ namespace fem
     unsigned int
     n_deferred_steps() const;
 
+    /// ElasticBody::n_threaded_woodbury_steps().
+    unsigned int
+    n_threaded_woodbury_steps() const;
+
     /// ElasticBody::has_solve_thread().
     bool
     has_solve_thread() const;
