@@ -28,20 +28,49 @@ namespace fem
 #endif
     }
 
-    /// The part [first, last) of 0, …, n − 1 of this thread of a parallel
-    /// region (all of it outside one).
+    /// body(i) for i = 0, …, n − 1: on the OpenMP threads in chunks of
+    /// @p chunk if @p parallel, else in a plain loop (no OpenMP region,
+    /// whose entry costs about a microsecond even for one thread).
+    template <typename Body>
     void
-    thread_share(const unsigned int n, unsigned int &first, unsigned int &last)
+    for_each_index(const unsigned int n,
+                   const bool         parallel,
+                   const int          chunk,
+                   const Body        &body)
     {
+      if (!parallel)
+        {
+          for (unsigned int i = 0; i < n; ++i)
+            body(i);
+          return;
+        }
+#pragma omp parallel for schedule(dynamic, chunk)
+      for (unsigned int i = 0; i < n; ++i)
+        body(i);
+    }
+
+    /// body(first, last) for the parts [first, last) of 0, …, n − 1, one
+    /// a thread if @p parallel, else body(0, n).
+    template <typename Body>
+    void
+    for_each_share(const unsigned int n, const bool parallel, const Body &body)
+    {
+      if (!parallel)
+        {
+          body(0u, n);
+          return;
+        }
+#pragma omp parallel
+      {
 #ifdef _OPENMP
-      const unsigned long threads = omp_get_num_threads();
-      const unsigned long thread  = omp_get_thread_num();
-      first                       = n * thread / threads;
-      last                        = n * (thread + 1) / threads;
+        const unsigned long threads = omp_get_num_threads();
+        const unsigned long thread  = omp_get_thread_num();
 #else
-      first = 0;
-      last  = n;
+        const unsigned long threads = 1, thread = 0;
 #endif
+        body(static_cast<unsigned int>(n * thread / threads),
+             static_cast<unsigned int>(n * (thread + 1) / threads));
+      }
     }
   } // namespace
 
@@ -418,16 +447,14 @@ namespace fem
   ElasticBody<dim>::Impl::fill_spring_compliance(const unsigned int d)
   {
     const unsigned int r = springs.size();
-#pragma omp parallel for schedule(static) if (woodbury_in_parallel)
-    for (unsigned int q = 0; q < r; ++q)
-      {
-        const unsigned int c  = spring_order[q];
-        const PointSpring &sc = springs[c];
-        for (unsigned int e = 0; e < sc.weight.size(); ++e)
-          spring_compliance.col(c) +=
-            sc.weight[e] *
-            touched_compliance.col(slot_position[sc.interface[e]]).head(d);
-      }
+    for_each_index(r, woodbury_in_parallel, 8, [&](const unsigned int q) {
+      const unsigned int c  = spring_order[q];
+      const PointSpring &sc = springs[c];
+      for (unsigned int e = 0; e < sc.weight.size(); ++e)
+        spring_compliance.col(c) +=
+          sc.weight[e] *
+          touched_compliance.col(slot_position[sc.interface[e]]).head(d);
+    });
   }
 
 
@@ -538,30 +565,29 @@ namespace fem
     // columns): a product with it reads r² entries, against d × r of E.
     woodbury.resize(static_cast<std::size_t>(r) * r);
     double *g = woodbury.data();
-#pragma omp parallel for schedule(dynamic, 8) if (woodbury_in_parallel)
-    for (unsigned int j = 0; j < r; ++j)
+    for_each_index(r, woodbury_in_parallel, 8, [&](const unsigned int j) {
       woodbury_column(j, kappa, g);
-#pragma omp parallel for schedule(dynamic, 8) if (woodbury_in_parallel)
-    for (unsigned int i = 1; i < r; ++i)
+    });
+    for_each_index(r, woodbury_in_parallel, 8, [&](const unsigned int i) {
       for (unsigned int j = 0; j < i; ++j)
         g[static_cast<std::size_t>(i) * r + j] =
           g[static_cast<std::size_t>(j) * r + i];
+    });
     polyline_woodbury.resize(polylines.size());
     polyline_blocks.resize(polylines.size());
-#pragma omp parallel for schedule(dynamic, 1) if (woodbury_in_parallel)
-    for (unsigned int p = 0; p < polylines.size(); ++p)
-      {
+    for_each_index(
+      polylines.size(), woodbury_in_parallel, 1, [&](const unsigned int p) {
         const std::vector<unsigned int> &group = polyline_springs[p];
         const unsigned int               n     = group.size();
         if (n == 0)
-          continue;
+          return;
         Eigen::MatrixXd &block = polyline_blocks[p];
         block.resize(n, n);
         for (unsigned int j = 0; j < n; ++j)
           for (unsigned int i = j; i < n; ++i)
             block(i, j) = g[static_cast<std::size_t>(group[j]) * r + group[i]];
         polyline_woodbury[p].compute(block);
-      }
+      });
     for (unsigned int p = 0; p < polylines.size(); ++p)
       AssertThrow(polyline_springs[p].empty() ||
                     polyline_woodbury[p].info() == Eigen::Success,
@@ -574,19 +600,18 @@ namespace fem
     const auto apply_g = [&](const Eigen::VectorXd &v, Eigen::VectorXd &out) {
       out.setZero(r);
       double *__restrict o = out.data();
-#pragma omp parallel if (woodbury_in_parallel)
-      {
-        unsigned int first, last;
-        thread_share(r, first, last);
-        for (unsigned int c = 0; c < r; ++c)
-          {
-            const double *__restrict column =
-              g + static_cast<std::size_t>(c) * r;
-            const double vc = v[c];
-            for (unsigned int i = first; i < last; ++i)
-              o[i] += column[i] * vc;
-          }
-      }
+      for_each_share(r,
+                     woodbury_in_parallel,
+                     [&](const unsigned int first, const unsigned int last) {
+                       for (unsigned int c = 0; c < r; ++c)
+                         {
+                           const double *__restrict column =
+                             g + static_cast<std::size_t>(c) * r;
+                           const double vc = v[c];
+                           for (unsigned int i = first; i < last; ++i)
+                             o[i] += column[i] * vc;
+                         }
+                     });
     };
     const auto precondition = [&](const Eigen::VectorXd &v,
                                   Eigen::VectorXd       &out) {
