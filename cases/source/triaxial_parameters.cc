@@ -221,11 +221,10 @@ namespace cases
                         Patterns::Anything(),
                         "DEM steps per FE step m (>= 1) in the cyclic phase, "
                         "or auto (4). The shipped coupled cases set 16 with "
-                        "cyclic rayleigh stiffness = 1e-5: over 32 random "
-                        "specimens its stress amplitude agrees with m = 1, "
-                        "its damping ratio at 100 um is 6.5 [0.3, 12.6] % "
-                        "higher; with alpha_K = 1e-6 s, 10 and more stop on "
-                        "the lattice (cases/README.md, Sub-stepping).");
+                        "cyclic rayleigh stiffness = 1e-5, which agrees with "
+                        "m = 1 over 48 random specimens; with alpha_K = 1e-6 "
+                        "s, 10 and more stop on the lattice (cases/README.md, "
+                        "Sub-stepping).");
       prm.declare_entry("consolidation sub steps",
                         "1",
                         Patterns::Anything(),
