@@ -23,6 +23,7 @@
 //   condensation.cc        the static condensation of chosen materials'
 //                          interiors (condensed_materials)
 //   direct_solver.h/.cc    Amesos_Klu (TransposedDirectSolver)
+//   compact_rows.h/.cc     M without its stored zeros (CompactRows)
 //   solve_thread.h/.cc     the worker thread (StepWorker)
 
 #include <deal.II/base/data_out_base.h>
@@ -43,6 +44,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "compact_rows.h"
 #include "direct_solver.h"
 #include "solve_thread.h"
 #include <boost/container/small_vector.hpp>
@@ -492,6 +494,9 @@ namespace fem
     std::vector<types::global_dof_index> canonical_of_owned;
 
     LA::MPI::SparseMatrix mass_matrix;
+    /// M without its stored zeros, for compute_mass_terms() on one rank
+    /// (empty otherwise); formed with the factorisation.
+    CompactRows           compact_mass;
     LA::MPI::SparseMatrix stiffness_matrix;
     LA::MPI::SparseMatrix effective_matrix;
 

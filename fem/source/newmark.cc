@@ -291,6 +291,7 @@ namespace fem
 
     solver = std::make_unique<TransposedDirectSolver>();
     solver->initialize(effective_matrix);
+    compact_mass.reinit(mass_matrix.trilinos_matrix());
     factorized_dt       = dt;
     needs_factorization = false;
     compliance_valid    = false;
@@ -589,7 +590,10 @@ namespace fem
         scratch.add(k.c3 + alpha_m * k.c5, acceleration);
       }
     scratch.add(s * c_m, *shift);
-    mass_matrix.vmult(mass_terms, scratch);
+    if (compact_mass.empty())
+      mass_matrix.vmult(mass_terms, scratch);
+    else
+      compact_mass.vmult(mass_terms.begin(), scratch.begin());
     mass_terms_valid = true;
     mass_terms_dt    = k.dt;
   }

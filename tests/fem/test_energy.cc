@@ -3,14 +3,28 @@
 // the work of the applied loads balances the energy.
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
 
 #include <fem/elastic_body.h>
 
+// The private product of fem/source that the Newmark step uses for M.
 #include <gtest/gtest.h>
+
+#include "../../fem/source/compact_rows.h"
 
 #include <cmath>
 #include <iostream>
+#include <random>
 
 using namespace dealii;
 
@@ -114,6 +128,70 @@ TEST(Energy, WorkOfLoadsBalancesEnergy)
       else
         EXPECT_LT(beam.energy(), 0.99 * W);
     }
+}
+
+// The Newmark step's product with M leaves out M's stored zeros
+// (fem/source/compact_rows.h): the consistent mass of a Q2 displacement on
+// K's sparsity, assembled as the body does (same component only), on a
+// distorted 5×3 mesh. Every entry of the 1D Q2 mass matrix is non-zero, so
+// exactly the cross-component half of the stored entries is left out, and
+// each row sums the same products in the same order as Epetra's product:
+// the results must agree bit for bit, for any x.
+TEST(Energy, MassProductWithoutStoredZerosIsEpetrasBitForBit)
+{
+  Triangulation<2> tria;
+  GridGenerator::subdivided_hyper_rectangle(tria,
+                                            {5, 3},
+                                            Point<2>(0., 0.),
+                                            Point<2>(0.05, 0.02));
+  GridTools::distort_random(0.2, tria, true, 7);
+  const FESystem<2> fe(FE_Q<2>(2), 2);
+  DoFHandler<2>     dofs(tria);
+  dofs.distribute_dofs(fe);
+  DynamicSparsityPattern pattern(dofs.n_dofs());
+  DoFTools::make_sparsity_pattern(dofs, pattern);
+  TrilinosWrappers::SparseMatrix mass;
+  mass.reinit(dofs.locally_owned_dofs(), pattern, MPI_COMM_SELF);
+  const QGauss<2>    quadrature(3);
+  FEValues<2>        values(fe, quadrature, update_values | update_JxW_values);
+  FullMatrix<double> cell_mass(fe.n_dofs_per_cell());
+  std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell());
+  for (const auto &cell : dofs.active_cell_iterators())
+    {
+      values.reinit(cell);
+      cell_mass = 0.;
+      for (unsigned int q = 0; q < quadrature.size(); ++q)
+        for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+          for (unsigned int j = 0; j < fe.n_dofs_per_cell(); ++j)
+            if (fe.system_to_component_index(i).first ==
+                fe.system_to_component_index(j).first)
+              cell_mass(i, j) += 7850. * values.shape_value(i, q) *
+                                 values.shape_value(j, q) * values.JxW(q);
+      cell->get_dof_indices(indices);
+      mass.add(indices, cell_mass);
+    }
+  mass.compress(VectorOperation::add);
+
+  fem::CompactRows compact;
+  ASSERT_TRUE(compact.reinit(mass.trilinos_matrix()));
+  EXPECT_EQ(2 * compact.n_entries(), mass.n_nonzero_elements());
+  TrilinosWrappers::MPI::Vector x(dofs.locally_owned_dofs(), MPI_COMM_SELF),
+    y(x), z(x);
+  std::mt19937                           random(3);
+  std::uniform_real_distribution<double> uniform(-1., 1.);
+  for (unsigned int trial = 0; trial < 3; ++trial)
+    {
+      for (double &entry : x)
+        entry = std::ldexp(uniform(random), trial * 20 - 20);
+      mass.vmult(y, x);
+      compact.vmult(z.begin(), x.begin());
+      unsigned int n_different = 0;
+      for (unsigned int i = 0; i < dofs.n_dofs(); ++i)
+        n_different += y[i] != z[i];
+      EXPECT_EQ(n_different, 0u) << "trial " << trial;
+    }
+  std::cout << mass.n_nonzero_elements() << " stored entries, "
+            << compact.n_entries() << " non-zero\n";
 }
 
 int
