@@ -50,8 +50,29 @@ namespace dem
         line_status = ellipse_segment_contact(e, p0, p1, line, s);
         return s;
       };
+    // Where the particle projects onto segment p0 → p1, when that is
+    // known without an ellipse's support point: −1 surely before p0
+    // (t ≤ 0), +1 surely past p1 (t ≥ 1), 0 not known (a disk: always 0).
+    // The support point projects within a − b of the centre's projection
+    // (its offset along the line, (a² − b²) sin θ cos θ / (a² cos² θ + b²
+    // sin² θ)^½ for a normal at θ to the major axis, is at most a − b);
+    // the margin of 10⁻⁹ a is far above round-off, so every outcome is the
+    // one the support point gives.
+    const auto sure_side = [&](const Vec2 &p0, const Vec2 &p1) {
+      const Vec2   q        = p1 - p0;
+      const double length_2 = norm_squared(q);
+      if (disk || !(length_2 > 0))
+        return 0;
+      const double slack =
+        (std::abs(e.a - e.b) + 1e-9 * std::max(e.a, e.b)) * std::sqrt(length_2);
+      const double along = dot(c - p0, q);
+      return along - slack >= length_2 ? 1 : along + slack <= 0 ? -1 : 0;
+    };
     ContactGeometry line;
-    t = parameter(a, b, line);
+    const int       side = sure_side(a, b);
+    if (side > 0 && wall.has_next(k))
+      return false; // the next segment's
+    t = side < 0 ? 0 : side > 0 ? 1 : parameter(a, b, line);
     if (line_status == GeometryStatus::too_deep && t > 0 && t < 1)
       {
         too_deep = true;
@@ -79,6 +100,8 @@ namespace dem
                                     const Vec2  &q1,
                                     const double here,
                                     const bool   before) {
+          if (sure_side(q0, q1) != 0)
+            return;
           ContactGeometry neighbour;
           const double    along = parameter(q0, q1, neighbour);
           if (along > 0 && along < 1 && bent_slightly(q0, q1))
@@ -121,10 +144,14 @@ namespace dem
         if (wall.has_previous(k))
           {
             const std::size_t kp = k == 0 ? wall.n_segments() - 1 : k - 1;
-            ContactGeometry   previous;
-            const double tp = parameter(wall.segment_start(kp), a, previous);
-            if (tp > 0 && tp < 1)
-              return false;
+            if (sure_side(wall.segment_start(kp), a) == 0)
+              {
+                ContactGeometry previous;
+                const double    tp =
+                  parameter(wall.segment_start(kp), a, previous);
+                if (tp > 0 && tp < 1)
+                  return false;
+              }
           }
         t      = 0;
         vertex = a;

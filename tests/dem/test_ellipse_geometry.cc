@@ -351,7 +351,8 @@ TEST(EllipseGeometry, SupportFunctionsAgainstBoundary)
 
 
 
-// R = b²/a at the tips and a²/b on the flanks (doc/design.md §2.2), to round-off.
+// R = b²/a at the tips and a²/b on the flanks (doc/design.md §2.2), to
+// round-off.
 TEST(EllipseGeometry, CurvatureAtTipsAndFlanks)
 {
   for (const double theta : {0.0, 0.3, -2.0, pi / 2})
@@ -607,6 +608,43 @@ TEST(EllipseGeometry, EllipseSegmentAgainstBruteForce)
   std::printf("[ ellipse-segment ] max |Δt| |p1 − p0| / a %.2e\n", max_t);
   stats.expect_within_tolerance();
   EXPECT_LE(max_t, 1e-6);
+}
+
+
+
+// The bound the particle–wall geometry uses to skip an ellipse's support
+// point (dem/source/wall_contacts.cc, sure_side): the point of
+// ellipse_segment_contact projects onto the segment's line within a − b of
+// the centre's projection, and the bound is tight (its maximum
+// (a² − b²) sin θ cos θ / (a² cos² θ + b² sin² θ)^½ over θ is a − b,
+// reached at tan θ = (b/a)^½). 10⁵ random ellipses (a/b up to 5) and
+// segments in [−5, 5]², on either side of the line.
+TEST(EllipseGeometry, SupportPointProjectsWithinTheAxesDifference)
+{
+  Random random(17);
+  double largest = 0.0; // |Δt| |p1 − p0| / (a − b)
+  for (int i = 0; i < 100000; ++i)
+    {
+      const Body a = random_ellipse(random);
+      const Vec2 p0{uniform(random, -5, 5), uniform(random, -5, 5)};
+      const Vec2 e =
+        uniform(random, 0.2, 5.0) * dem::unit_vector(uniform(random, -pi, pi));
+      ContactGeometry g;
+      double          t;
+      dem::ellipse_segment_contact(ellipse_of(a), p0, p0 + e, g, t);
+      const double t_centre = dot(a.c - p0, e) / dot(e, e);
+      const double shift    = std::abs(t - t_centre) * norm(e);
+      // (Round-off of the two projections: 10⁻¹² of the lengths involved;
+      // the geometry's margin is 10⁻⁹ a.)
+      ASSERT_LE(shift, (a.a - a.b) + 1e-12 * (a.a + norm(a.c - p0)))
+        << "a " << a.a << ", b " << a.b;
+      if (a.a > a.b) // (5 % are circles: no shift)
+        largest = std::max(largest, shift / (a.a - a.b));
+    }
+  std::printf("[ support shift ] max |t − t_centre| |p1 − p0| / (a − b) "
+              "%.6f\n",
+              largest);
+  EXPECT_GT(largest, 0.999);
 }
 
 
