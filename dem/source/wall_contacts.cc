@@ -69,10 +69,10 @@ namespace dem
       return along - slack >= length_2 ? 1 : along + slack <= 0 ? -1 : 0;
     };
     ContactGeometry line;
-    const int       side = sure_side(a, b);
-    if (side > 0 && wall.has_next(k))
+    const int       known_side = sure_side(a, b);
+    if (known_side > 0 && wall.has_next(k))
       return false; // the next segment's
-    t = side < 0 ? 0 : side > 0 ? 1 : parameter(a, b, line);
+    t = known_side < 0 ? 0 : known_side > 0 ? 1 : parameter(a, b, line);
     if (line_status == GeometryStatus::too_deep && t > 0 && t < 1)
       {
         too_deep = true;
@@ -81,6 +81,29 @@ namespace dem
     Vec2 vertex;
     if (t > 0 && t < 1)
       {
+        // Interior: the contact first (the shares matter for a contact
+        // only).
+        if (!disk)
+          {
+            g = line;
+            if (!(g.overlap > 0))
+              return false;
+          }
+        else
+          {
+            // The distance along the segment's unit normal (better
+            // conditioned than the difference to the projected point).
+            const Vec2   unit_normal = (1.0 / norm(b - a)) * perp(b - a);
+            const double side        = dot(c - a, unit_normal);
+            const double r           = store.radius[i];
+            if (!(std::abs(side) < r))
+              return false;
+            g.normal   = side > 0 ? -unit_normal : unit_normal;
+            g.overlap  = r - std::abs(side);
+            g.point    = c + (r - 0.5 * g.overlap) * g.normal;
+            g.radius_a = r;
+            g.radius_b = infinity;
+          }
         // A vertex where the polyline bends by less than 10° towards the
         // particle: the particle may project into the interior of both
         // segments there, and both would press it with nearly the same
@@ -120,23 +143,6 @@ namespace dem
                      wall.segment_end(k + 1 == wall.n_segments() ? 0 : k + 1),
                      (1 - t) * length,
                      false);
-        if (!disk)
-          {
-            g = line;
-            return g.overlap > 0;
-          }
-        // Interior: the distance along the segment's unit normal (better
-        // conditioned than the difference to the projected point).
-        const Vec2   unit_normal = (1.0 / norm(b - a)) * perp(b - a);
-        const double side        = dot(c - a, unit_normal);
-        const double r           = store.radius[i];
-        if (!(std::abs(side) < r))
-          return false;
-        g.normal   = side > 0 ? -unit_normal : unit_normal;
-        g.overlap  = r - std::abs(side);
-        g.point    = c + (r - 0.5 * g.overlap) * g.normal;
-        g.radius_a = r;
-        g.radius_b = infinity;
         return true;
       }
     else if (t <= 0)
