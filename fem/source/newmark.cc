@@ -193,13 +193,48 @@ namespace fem
 
 
   // r = M a + C v + K u − f: at the prescribed DOFs, the support's force on
-  // the body.
+  // the body. reaction_force() reads those rows only: on one rank only they
+  // are formed, each the same sum in the same order as a row of the whole
+  // product (the same bits).
   template <int dim>
   void
   ElasticBody<dim>::Impl::compute_residual() const
   {
     if (residual_valid)
       return;
+    const auto local_columns = [](const LA::MPI::SparseMatrix &matrix) {
+      const Epetra_CrsMatrix &m = matrix.trilinos_matrix();
+      return m.Comm().NumProc() == 1 && m.ColMap().SameAs(m.RowMap());
+    };
+    const bool rows_only =
+      local_columns(stiffness_matrix) && local_columns(mass_matrix);
+    // residual = A x (add: residual += A x).
+    const auto product = [&](const LA::MPI::SparseMatrix &matrix,
+                             const LA::MPI::Vector       &x,
+                             const bool                   add) {
+      if (!rows_only)
+        {
+          if (add)
+            matrix.vmult_add(residual, x);
+          else
+            matrix.vmult(residual, x);
+          return;
+        }
+      const Epetra_CrsMatrix &m  = matrix.trilinos_matrix();
+      const double           *xp = x.begin();
+      double                 *r  = residual.begin();
+      for (const unsigned int k : constrained_local)
+        {
+          int     n       = 0;
+          double *entries = nullptr;
+          int    *columns = nullptr;
+          m.ExtractMyRowView(k, n, entries, columns);
+          double sum = 0.;
+          for (int e = 0; e < n; ++e)
+            sum += entries[e] * xp[columns[e]];
+          r[k] = add ? r[k] + sum : sum;
+        }
+    };
     LA::MPI::Vector tmp(displacement);
     if (parameters.integration == TimeIntegration::newmark &&
         parameters.load_timing == LoadTiming::step_mean)
@@ -211,22 +246,30 @@ namespace fem
         v_mean.add(-0.5 * dt, acceleration);
         tmp.add(-0.5 * dt, velocity, 0.25 * dt * dt, acceleration);
         tmp.add(parameters.rayleigh_stiffness, v_mean);
-        stiffness_matrix.vmult(residual, tmp);
+        product(stiffness_matrix, tmp, false);
         tmp = acceleration;
         tmp.add(parameters.rayleigh_mass, v_mean);
-        mass_matrix.vmult_add(residual, tmp);
+        product(mass_matrix, tmp, true);
       }
     else if (parameters.integration == TimeIntegration::newmark)
       {
         tmp.add(parameters.rayleigh_stiffness, velocity);
-        stiffness_matrix.vmult(residual, tmp);
+        product(stiffness_matrix, tmp, false);
         tmp = acceleration;
         tmp.add(parameters.rayleigh_mass, velocity);
-        mass_matrix.vmult_add(residual, tmp);
+        product(mass_matrix, tmp, true);
       }
     else
-      stiffness_matrix.vmult(residual, tmp);
-    residual.add(-1., load);
+      product(stiffness_matrix, tmp, false);
+    if (rows_only)
+      {
+        double       *r = residual.begin();
+        const double *f = load.begin();
+        for (const unsigned int k : constrained_local)
+          r[k] -= f[k];
+      }
+    else
+      residual.add(-1., load);
     residual_valid = true;
   }
 
