@@ -50,8 +50,8 @@ namespace coupling
       {
         polylines[f]        = frame.inner_face_polyline(frame_faces[f]);
         const std::size_t n = polylines[f].positions.size();
-        window_start[f]     = positions(f);
-        window_end[f]       = window_start[f];
+        positions(f, window_start[f]);
+        window_end[f] = window_start[f];
         window_velocity[f].assign(n, dem::Vec2{});
         pending_loads[f].assign(n, dem::Vec2{});
         vertex_forces[f].assign(n, dem::Vec2{});
@@ -63,14 +63,14 @@ namespace coupling
 
 
 
-  std::vector<dem::Vec2>
-  FrameCoupler::Impl::positions(const unsigned int face) const
+  void
+  FrameCoupler::Impl::positions(const unsigned int      face,
+                                std::vector<dem::Vec2> &x) const
   {
-    const fem::FramePolyline p = frame.inner_face_polyline(frame_faces[face]);
-    std::vector<dem::Vec2>   x(p.positions.size());
+    frame.inner_face_positions(frame_faces[face], position_scratch);
+    x.resize(position_scratch.size());
     for (std::size_t a = 0; a < x.size(); ++a)
-      x[a] = to_vec(p.positions[a]);
-    return x;
+      x[a] = to_vec(position_scratch[a]);
   }
 
 
@@ -148,7 +148,7 @@ namespace coupling
       }
 
     for (unsigned int f = 0; f < 4; ++f)
-      window_start[f] = positions(f);
+      positions(f, window_start[f]);
     const Clock::time_point solve_start = Clock::now();
     frame.advance(window);
     ++n_windows;
@@ -174,7 +174,7 @@ namespace coupling
       }
     for (unsigned int f = 0; f < 4; ++f)
       {
-        window_end[f] = positions(f);
+        positions(f, window_end[f]);
         for (std::size_t a = 0; a < window_end[f].size(); ++a)
           {
             impulse_deficit[f][a] -= window * window_load[f][a];
@@ -243,7 +243,7 @@ namespace coupling
         dem::Wall &w      = result[f];
         const bool platen = f < 2;
         w.name            = names[f];
-        w.points          = impl->positions(f);
+        impl->positions(f, w.points);
         w.velocities.assign(w.points.size(), dem::Vec2{});
         w.material        = platen ? impl->parameters.platen_material :
                                      impl->parameters.membrane_material;

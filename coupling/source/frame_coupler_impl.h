@@ -47,9 +47,9 @@ namespace coupling
          const CouplingParameters   &parameters,
          MPI_Comm                    mpi_communicator);
 
-    /// The face polylines' positions now.
-    std::vector<dem::Vec2>
-    positions(const unsigned int face) const;
+    /// The face polyline's positions now, into @p x (its storage reused).
+    void
+    positions(const unsigned int face, std::vector<dem::Vec2> &x) const;
 
     void
     start_window(const dem::System &system);
@@ -84,6 +84,8 @@ namespace coupling
 
     /// Per face: degree, ξ_j and reference positions of the support points.
     std::array<fem::FramePolyline, 4> polylines;
+    /// positions()' copy of the frame's.
+    mutable std::vector<std::array<double, 2>> position_scratch;
 
     std::array<std::vector<dem::Vec2>, 4> window_start, window_end;
     std::array<std::vector<dem::Vec2>, 4> window_velocity;

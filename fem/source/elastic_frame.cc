@@ -303,6 +303,20 @@ namespace fem
 
 
   void
+  ElasticFrame::inner_face_positions(
+    const FrameFace                     face,
+    std::vector<std::array<double, 2>> &positions) const
+  {
+    const BoundaryPolyline<2> &p =
+      impl->body->boundary_polyline(impl->polyline(face));
+    positions.resize(p.points.size());
+    for (unsigned int a = 0; a < p.points.size(); ++a)
+      positions[a] = {{p.points[a][0], p.points[a][1]}};
+  }
+
+
+
+  void
   ElasticFrame::clear_point_loads()
   {
     impl->body->clear_point_loads();

@@ -205,6 +205,12 @@ namespace fem
     FramePolyline
     inner_face_polyline(const FrameFace face) const;
 
+    /// The positions of inner_face_polyline() alone, into @p positions
+    /// (resized; its storage is reused from call to call).
+    void
+    inner_face_positions(const FrameFace                     face,
+                         std::vector<std::array<double, 2>> &positions) const;
+
     /// @name Loads from the grains (doc/design.md §2.8)
     /// @{
 
