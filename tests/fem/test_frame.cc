@@ -189,6 +189,13 @@ TEST(Frame, SwitchToDisplacementControlKeepsTheState)
   frame.advance(1.);
   const auto after = frame.inner_face_polyline(fem::FrameFace::top).positions;
   EXPECT_LT(max_difference(before, after), 1e-8 * u_max);
+  // The positions alone, as the coupler reads them each window.
+  std::vector<std::array<double, 2>> positions(3);
+  for (const fem::FrameFace face : {fem::FrameFace::top, fem::FrameFace::left})
+    {
+      frame.inner_face_positions(face, positions);
+      EXPECT_EQ(positions, frame.inner_face_polyline(face).positions);
+    }
   EXPECT_NEAR(frame.top_displacement(), s, 1e-12 * std::abs(s));
   EXPECT_NEAR(frame.reaction_force(fem::FrameFace::top)[1],
               -resultant,
