@@ -8,13 +8,36 @@
 namespace fem
 {
   bool
+  has_local_columns(const Epetra_CrsMatrix &matrix)
+  {
+    return matrix.Comm().NumProc() == 1 && matrix.Filled() &&
+           matrix.ColMap().SameAs(matrix.RowMap());
+  }
+
+
+
+  double
+  row_product(const Epetra_CrsMatrix &matrix, const int row, const double *x)
+  {
+    int     n       = 0;
+    double *entries = nullptr;
+    int    *columns = nullptr;
+    matrix.ExtractMyRowView(row, n, entries, columns);
+    double sum = 0.;
+    for (int k = 0; k < n; ++k)
+      sum += entries[k] * x[columns[k]];
+    return sum;
+  }
+
+
+
+  bool
   CompactRows::reinit(const Epetra_CrsMatrix &matrix)
   {
     row_start.clear();
     column.clear();
     value.clear();
-    if (matrix.Comm().NumProc() != 1 || !matrix.Filled() ||
-        !matrix.ColMap().SameAs(matrix.RowMap()))
+    if (!has_local_columns(matrix))
       return false;
     const int n_rows = matrix.NumMyRows();
     row_start.reserve(n_rows + 1);

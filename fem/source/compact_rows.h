@@ -11,6 +11,18 @@
 
 namespace fem
 {
+  /// True if @p matrix lives on one rank, filled, with its columns
+  /// numbered as its rows: its local indices then address the vectors'
+  /// entries directly.
+  bool
+  has_local_columns(const Epetra_CrsMatrix &matrix);
+
+  /// Row @p row of A x with all of the row's stored entries, summed one
+  /// after the other in their stored order, as Epetra's product does (the
+  /// same bits as that row of it); needs has_local_columns().
+  double
+  row_product(const Epetra_CrsMatrix &matrix, int row, const double *x);
+
   /**
    * The locally stored rows of an Epetra matrix on one rank, each in its
    * stored column order, with the entries that are exactly zero left out:

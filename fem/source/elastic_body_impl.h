@@ -23,7 +23,8 @@
 //   condensation.cc        the static condensation of chosen materials'
 //                          interiors (condensed_materials)
 //   direct_solver.h/.cc    Amesos_Klu (TransposedDirectSolver)
-//   compact_rows.h/.cc     M without its stored zeros (CompactRows)
+//   compact_rows.h/.cc     M without its stored zeros (CompactRows), rows
+//                          of a product
 //   solve_thread.h/.cc     the worker thread (StepWorker)
 
 #include <deal.II/base/data_out_base.h>

@@ -202,12 +202,9 @@ namespace fem
   {
     if (residual_valid)
       return;
-    const auto local_columns = [](const LA::MPI::SparseMatrix &matrix) {
-      const Epetra_CrsMatrix &m = matrix.trilinos_matrix();
-      return m.Comm().NumProc() == 1 && m.ColMap().SameAs(m.RowMap());
-    };
     const bool rows_only =
-      local_columns(stiffness_matrix) && local_columns(mass_matrix);
+      has_local_columns(stiffness_matrix.trilinos_matrix()) &&
+      has_local_columns(mass_matrix.trilinos_matrix());
     // residual = A x (add: residual += A x).
     const auto product = [&](const LA::MPI::SparseMatrix &matrix,
                              const LA::MPI::Vector       &x,
@@ -225,14 +222,8 @@ namespace fem
       double                 *r  = residual.begin();
       for (const unsigned int k : constrained_local)
         {
-          int     n       = 0;
-          double *entries = nullptr;
-          int    *columns = nullptr;
-          m.ExtractMyRowView(k, n, entries, columns);
-          double sum = 0.;
-          for (int e = 0; e < n; ++e)
-            sum += entries[e] * xp[columns[e]];
-          r[k] = add ? r[k] + sum : sum;
+          const double sum = row_product(m, k, xp);
+          r[k]             = add ? r[k] + sum : sum;
         }
     };
     LA::MPI::Vector tmp(displacement);

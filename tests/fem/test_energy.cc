@@ -136,7 +136,8 @@ TEST(Energy, WorkOfLoadsBalancesEnergy)
 // distorted 5×3 mesh. Every entry of the 1D Q2 mass matrix is non-zero, so
 // exactly the cross-component half of the stored entries is left out, and
 // each row sums the same products in the same order as Epetra's product:
-// the results must agree bit for bit, for any x.
+// the results must agree bit for bit, for any x; so must each row of it
+// by row_product() (the rows the reactions read).
 TEST(Energy, MassProductWithoutStoredZerosIsEpetrasBitForBit)
 {
   Triangulation<2> tria;
@@ -185,10 +186,15 @@ TEST(Energy, MassProductWithoutStoredZerosIsEpetrasBitForBit)
         entry = std::ldexp(uniform(random), trial * 20 - 20);
       mass.vmult(y, x);
       compact.vmult(z.begin(), x.begin());
-      unsigned int n_different = 0;
+      unsigned int n_different = 0, n_rows_different = 0;
       for (unsigned int i = 0; i < dofs.n_dofs(); ++i)
-        n_different += y[i] != z[i];
+        {
+          n_different += y[i] != z[i];
+          n_rows_different +=
+            y[i] != fem::row_product(mass.trilinos_matrix(), i, x.begin());
+        }
       EXPECT_EQ(n_different, 0u) << "trial " << trial;
+      EXPECT_EQ(n_rows_different, 0u) << "trial " << trial;
     }
   std::cout << mass.n_nonzero_elements() << " stored entries, "
             << compact.n_entries() << " non-zero\n";
