@@ -17,9 +17,10 @@
 
 #include <fem/elastic_body.h>
 
-// The private product of fem/source that the Newmark step uses for M.
 #include <gtest/gtest.h>
 
+// The private products of fem/source (M's in the Newmark step, the rows
+// the reactions read).
 #include "../../fem/source/compact_rows.h"
 
 #include <cmath>
