@@ -147,6 +147,11 @@ TEST(ShippedCases, CoupledDefaultIsTheRigidExperimentsSpecimen)
   EXPECT_EQ(coupled.cyclic.cycles, rigid.cyclic.cycles);
   EXPECT_EQ(coupled.system.time_step, rigid.system.time_step);
   EXPECT_EQ(coupled.system.time_step_safety, rigid.system.time_step_safety);
+
+  // The faces' elements are twice the particle radius long, the mesh the
+  // face-mesh study of 48 paired specimens compared with one radius
+  // (cases/README.md, "Face mesh").
+  EXPECT_EQ(coupled.frame.element_length, 2 * a.particle_radius);
 }
 
 
