@@ -29,7 +29,9 @@ namespace
 {
   using test_support::Case;
 
-  /// The frame of cases/coupled-backbone.prm around a small specimen.
+  /// The frame of cases/coupled-backbone.prm around a small specimen, with
+  /// elements of one particle radius along the faces unless told (the
+  /// shipped case has 2r).
   std::string
   coupled_case(const std::string &specimen,
                const unsigned     cycles,
