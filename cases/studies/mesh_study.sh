@@ -12,7 +12,7 @@
 # LENGTHS: comma-separated element lengths in m, the reference first;
 # default 0.001,0.002,0.004 (r, 2r, 4r of the case's grains). SUB_STEPS:
 # the `sub steps` of the cycles in every compare (default: the case's, 16;
-# the study in cases/README.md ran with auto, m = 4). DEMFEM_RANKS sets the
+# the 4r study in cases/README.md ran with auto, m = 4). DEMFEM_RANKS sets the
 # MPI ranks of each compare (default 2).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
