@@ -399,23 +399,31 @@ TEST(CoupledTriaxial, SubSteppingChangesTheStressAmplitudeByLessThanTwoPercent)
 // DEM steps run on the lattice, where they stop with α_K = 1e-6 s (below),
 // and agree with m = 1 at the same damping; both consolidate with 1e-6 s.
 // Measured: +0.02 % (m = 16). With 1e-5 s in both phases m = 16 gave
-// −0.02 % and m = 24 −0.43 %, and m = 32 stopped.
+// −0.02 % and m = 24 −0.43 %, and m = 32 stopped. The same with the
+// shipped case's elements of twice the particle radius (0.002 here):
+// measured −0.004 %.
 TEST(CoupledTriaxial, SixteenStepWindowsWithTheShippedDampingAgreeWithOneStep)
 {
-  double      amplitude[2] = {0, 0};
-  const char *m[2]         = {"1", "16"};
-  for (unsigned k = 0; k < 2; ++k)
+  for (const std::string element_length : {"0.0007", "0.002"})
     {
-      const cases::CyclicResult r =
-        Case(coupled_case(lattice_specimen, 2, m[k], "0.0007", "1e-5"))
-          .run_cyclic();
-      amplitude[k] = r.backbone.stress_amplitude;
-      std::cout << "alpha_K = 1e-5 s, m = " << m[k] << ": stress amplitude "
-                << amplitude[k] << " Pa, D = " << r.backbone.damping_ratio
-                << std::endl;
+      SCOPED_TRACE("element length " + element_length);
+      double      amplitude[2] = {0, 0};
+      const char *m[2]         = {"1", "16"};
+      for (unsigned k = 0; k < 2; ++k)
+        {
+          const cases::CyclicResult r =
+            Case(
+              coupled_case(lattice_specimen, 2, m[k], element_length, "1e-5"))
+              .run_cyclic();
+          amplitude[k] = r.backbone.stress_amplitude;
+          std::cout << "element length " << element_length
+                    << ", alpha_K = 1e-5 s, m = " << m[k]
+                    << ": stress amplitude " << amplitude[k]
+                    << " Pa, D = " << r.backbone.damping_ratio << std::endl;
+        }
+      EXPECT_GT(amplitude[0], 1e3);
+      EXPECT_NEAR(amplitude[1] / amplitude[0], 1.0, 0.02);
     }
-  EXPECT_GT(amplitude[0], 1e3);
-  EXPECT_NEAR(amplitude[1] / amplitude[0], 1.0, 0.02);
 }
 
 
